@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(dembreak VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(DEMBREAK_WERROR "Treat warnings as errors" ON)
+option(DEMBREAK_NATIVE "Optimise for the build machine (-march=native)" ON)
+option(DEMBREAK_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DEMBREAK_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
+
+set(DEMBREAK_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(DEMBREAK_WERROR)
+  list(APPEND DEMBREAK_WARNINGS -Werror)
+endif()
+
+add_library(dembreak_lib
+  src/core/ParticleStore.cpp
+  src/contact/ContactStore.cpp
+  src/neighbor/NeighborGrid.cpp
+  src/wall/PlanarWall.cpp
+  src/integrate/Leapfrog.cpp
+  src/engine/Simulation.cpp
+  src/specimen/RandomPacking.cpp
+  src/io/Units.cpp
+  src/io/Config.cpp
+  src/io/AtomicFile.cpp
+  src/io/PackingFile.cpp
+  src/app/Scenario.cpp
+  src/app/Stages.cpp
+  src/app/HistoryWriter.cpp
+  src/app/Progress.cpp
+  src/app/Bench.cpp
+)
+target_include_directories(dembreak_lib PUBLIC src)
+target_compile_options(dembreak_lib PRIVATE ${DEMBREAK_WARNINGS})
+target_link_libraries(dembreak_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
+                                          PkgConfig::TOMLPLUSPLUS)
+if(DEMBREAK_NATIVE)
+  target_compile_options(dembreak_lib PUBLIC -march=native)
+endif()
+# Bit-identical results need the same arithmetic everywhere: no contraction into FMA that the
+# compiler may apply differently in differently inlined copies of the same expression.
+target_compile_options(dembreak_lib PUBLIC -ffp-contract=off)
+
+add_executable(dembreak src/app/main.cpp)
+target_link_libraries(dembreak PRIVATE dembreak_lib CLI11::CLI11)
+target_compile_options(dembreak PRIVATE ${DEMBREAK_WARNINGS})
+
+if(DEMBREAK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DEMBREAK_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,35 @@
+# Quick start on a fresh Debian 12 machine (as root): `make demo`, then `make test`.
+BUILD ?= build
+JOBS ?= $(shell nproc)
+DEBIAN_PACKAGES := cmake g++ make pkg-config libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev \
+  nlohmann-json3-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib
+
+.PHONY: deps configure build demo test test-all clean
+
+deps:
+	@missing=""; for p in $(DEBIAN_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	fi
+
+configure: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	$(BUILD)/dembreak run examples/demo.toml --out $(BUILD)/demo-out
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE study
+
+test-all: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+clean:
+	rm -rf $(BUILD)

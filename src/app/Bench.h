@@ -1,0 +1,24 @@
+#pragma once
+// `dembreak bench`: particle-steps per second on a dense confined packing, or on the packing
+// shared with the peer codes (../shared/peers) under the peers' physical setup.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+namespace dembreak {
+
+struct BenchOptions {
+  std::uint64_t particles = 50'000;
+  std::uint64_t steps = 1000;
+  std::uint64_t warmup = 200;
+  int threads = 0;
+  std::uint64_t seed = 1;
+  std::optional<std::filesystem::path> packing;
+  bool quiet = false;
+};
+
+nlohmann::json run_benchmark(const BenchOptions& options);
+
+}  // namespace dembreak

@@ -1,0 +1,206 @@
+#include "app/Stages.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "app/HistoryWriter.h"
+#include "app/Progress.h"
+#include "core/Error.h"
+#include "specimen/RandomPacking.h"
+
+namespace dembreak {
+
+std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ratio, std::uint64_t history_interval) {
+  Simulation& sim = ctx.sim;
+  const std::uint64_t start = sim.step;
+  double ratio = 0.0;
+  constexpr std::uint64_t check_interval = 100;  // R_unb is checked every 100 cycles (§5.5)
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    sim.cycle_once();
+    const std::uint64_t done = sim.step - start;
+    const bool record = history_interval > 0 && sim.step % history_interval == 0;
+    const bool check = until_ratio > 0.0 && done % check_interval == 0;
+    if (record || check || ctx.progress.enabled()) {
+      if (record || check) ratio = sim.unbalanced_force_ratio();
+      if (record) ctx.history.record(sim, ctx.stage_name);
+      ctx.progress.update(done, sim.time, ratio);
+      if (check && ratio < until_ratio) break;
+    }
+  }
+  return sim.step - start;
+}
+
+namespace {
+
+class PackStage final : public Stage {
+ public:
+  PackSettings settings;
+  std::string type() const override { return "pack"; }
+  nlohmann::json run(StageContext& ctx) override {
+    const std::size_t placed = pack_random(ctx.sim, settings, ctx.rng);
+    ctx.sim.update_time_step();
+    return {{"placed", placed}};
+  }
+};
+
+class ExpandStage final : public Stage {
+ public:
+  double factor = 2.0;
+  std::uint64_t cycles = 2000, increments = 20, settle_cycles = 0;
+  std::string type() const override { return "expand"; }
+  nlohmann::json run(StageContext& ctx) override {
+    Simulation& sim = ctx.sim;
+    const double ratio = std::pow(factor, 1.0 / static_cast<double>(increments));
+    const std::uint64_t per = cycles / increments;
+    ctx.progress.begin_stage(ctx.stage_name, cycles + settle_cycles);
+    for (std::uint64_t k = 0; k < increments; ++k) {
+      for (std::size_t i = 0; i < sim.particles.size(); ++i) {
+        sim.particles.radius[i] *= ratio;
+        sim.particles.update_mass(i, sim.integration.density_scale);
+      }
+      sim.request_rebuild();
+      sim.update_time_step();
+      run_cycles(ctx, per, 0.0, ctx.history_interval);
+    }
+    run_cycles(ctx, settle_cycles, 0.0, ctx.history_interval);
+    ctx.progress.end_stage();
+    return {{"factor", factor}, {"unbalanced_ratio", sim.unbalanced_force_ratio()}};
+  }
+};
+
+class CycleStage final : public Stage {
+ public:
+  std::uint64_t steps = 0;
+  double until_ratio = 0.0;
+  std::string type() const override { return "cycle"; }
+  nlohmann::json run(StageContext& ctx) override {
+    ctx.progress.begin_stage(ctx.stage_name, steps);
+    const std::uint64_t done = run_cycles(ctx, steps, until_ratio, ctx.history_interval);
+    ctx.progress.end_stage();
+    const double ratio = ctx.sim.unbalanced_force_ratio();
+    nlohmann::json j{{"cycles", done}, {"unbalanced_ratio", ratio}};
+    if (until_ratio > 0.0) j["reached_ratio"] = ratio < until_ratio;
+    return j;
+  }
+};
+
+class MoveWallStage final : public Stage {
+ public:
+  std::string wall;
+  double velocity = 0.0;
+  std::uint64_t steps = 0;
+  std::string type() const override { return "move_wall"; }
+  nlohmann::json run(StageContext& ctx) override {
+    Simulation& sim = ctx.sim;
+    const std::size_t w = sim.wall_index(wall);
+    // Refuse a motion that would carry the wall through its opposite (walls that cross).
+    if (sim.dt <= 0.0) sim.update_time_step();
+    const double travel = velocity * sim.dt * static_cast<double>(steps) * 1.05;
+    for (std::size_t o = 0; o < sim.walls.size(); ++o) {
+      if (o == w || dot(sim.walls[o].normal, sim.walls[w].normal) > -1.0 + 1e-9) continue;
+      const double gap = dot(sim.walls[o].point - sim.walls[w].point, sim.walls[w].normal);
+      if (travel >= gap)
+        throw InputError(fmt::format(
+            "stage '{}': moving wall '{}' at {} m/s for {} steps would carry it {:.4g} m, past the opposite wall "
+            "'{}' {:.4g} m away; reduce velocity or steps",
+            name, wall, velocity, steps, travel / 1.05, sim.walls[o].name, gap));
+    }
+    sim.walls[w].velocity = velocity;
+    const Vec3 start = sim.walls[w].point;
+    ctx.progress.begin_stage(ctx.stage_name, steps);
+    const std::uint64_t done = run_cycles(ctx, steps, 0.0, ctx.history_interval);
+    ctx.progress.end_stage();
+    sim.walls[w].velocity = 0.0;
+    return {{"cycles", done},
+            {"displacement_m", dot(sim.walls[w].point - start, sim.walls[w].normal)},
+            {"wall_stress_Pa", sim.wall_stress(w)}};
+  }
+};
+
+class StrainCellStage final : public Stage {
+ public:
+  Vec3 compression_rate{};
+  std::uint64_t steps = 0;
+  std::string type() const override { return "strain_cell"; }
+  nlohmann::json run(StageContext& ctx) override {
+    Simulation& sim = ctx.sim;
+    sim.domain.initial_length = sim.domain.length();
+    sim.domain.compression_rate = compression_rate;
+    ctx.progress.begin_stage(ctx.stage_name, steps);
+    const std::uint64_t done = run_cycles(ctx, steps, 0.0, ctx.history_interval);
+    ctx.progress.end_stage();
+    sim.domain.compression_rate = Vec3{};
+    const Vec3 len = sim.domain.length();
+    return {{"cycles", done}, {"cell_length_m", {len.x, len.y, len.z}}};
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const MaterialDefaults& material,
+                                  std::size_t index) {
+  const std::string type = cfg.choice("type", std::nullopt, {"pack", "expand", "cycle", "move_wall", "strain_cell"});
+  std::unique_ptr<Stage> stage;
+  constexpr std::int64_t max_steps = std::int64_t{1} << 40;
+  if (type == "pack") {
+    auto s = std::make_unique<PackStage>();
+    auto& p = s->settings;
+    p.lo = cfg.vec3("region_lo", Dimension::length, sim.domain.lo);
+    p.hi = cfg.vec3("region_hi", Dimension::length, sim.domain.hi);
+    for (int k = 0; k < 3; ++k)
+      if (!(p.hi[k] > p.lo[k]))
+        cfg.fail("region_hi", fmt::format("must exceed region_lo on axis {} ({} <= {})", "xyz"[k], p.hi[k], p.lo[k]));
+    p.radius_min = cfg.quantity("radius_min", Dimension::length, std::nullopt, Range::positive());
+    p.radius_max = cfg.quantity("radius_max", Dimension::length, std::nullopt, Range::positive());
+    if (p.radius_max < p.radius_min)
+      cfg.fail("radius_max", fmt::format("{} m is below radius_min = {} m", p.radius_max, p.radius_min));
+    p.radius_scale = cfg.number("radius_scale", 1.0, {0.0, 1.0, true, false});
+    p.count = static_cast<std::uint64_t>(cfg.integer("count", 0, 0, 100'000'000));
+    p.target_porosity = cfg.number("target_porosity", p.count ? 0.0 : 0.4, {0.0, 1.0, false, true});
+    if (p.count == 0 && p.target_porosity < 0.26)
+      cfg.fail("target_porosity", fmt::format("{} is below the densest sphere packing (0.26); no packing can reach it",
+                                              p.target_porosity));
+    p.density = cfg.quantity("density", Dimension::density, material.density, Range::positive());
+    p.friction = cfg.number("friction", material.friction, Range::non_negative());
+    p.max_attempts = static_cast<std::uint64_t>(cfg.integer("max_attempts", 20000, 1));
+    stage = std::move(s);
+  } else if (type == "expand") {
+    auto s = std::make_unique<ExpandStage>();
+    s->factor = cfg.number("factor", 2.0, {1.0, 10.0, true, false});
+    s->cycles = static_cast<std::uint64_t>(cfg.integer("cycles", 2000, 1, max_steps));
+    s->increments = static_cast<std::uint64_t>(cfg.integer("increments", 20, 1, 1'000'000));
+    s->settle_cycles = static_cast<std::uint64_t>(cfg.integer("settle_cycles", 0, 0, max_steps));
+    stage = std::move(s);
+  } else if (type == "cycle") {
+    auto s = std::make_unique<CycleStage>();
+    s->steps = static_cast<std::uint64_t>(cfg.integer("steps", std::nullopt, 0, max_steps));
+    s->until_ratio = cfg.number("until_ratio", 0.0, Range::non_negative());
+    stage = std::move(s);
+  } else if (type == "move_wall") {
+    auto s = std::make_unique<MoveWallStage>();
+    s->wall = cfg.string("wall", std::nullopt);
+    try {
+      (void)sim.wall_index(s->wall);
+    } catch (const InputError& e) {
+      cfg.fail("wall", e.what());
+    }
+    s->velocity = cfg.quantity("velocity", Dimension::velocity, std::nullopt);
+    s->steps = static_cast<std::uint64_t>(cfg.integer("steps", std::nullopt, 0, max_steps));
+    stage = std::move(s);
+  } else {
+    auto s = std::make_unique<StrainCellStage>();
+    s->compression_rate = cfg.vec3("compression_rate", Dimension::rate, std::nullopt);
+    for (int k = 0; k < 3; ++k)
+      if (s->compression_rate[k] != 0.0 && !sim.domain.periodic[k])
+        cfg.fail("compression_rate", fmt::format("axis {} is not periodic (domain.periodic)", "xyz"[k]));
+    s->steps = static_cast<std::uint64_t>(cfg.integer("steps", std::nullopt, 0, max_steps));
+    stage = std::move(s);
+  }
+  stage->name = cfg.string("name", fmt::format("{}-{}", type, index));
+  cfg.finish();
+  return stage;
+}
+
+
+}  // namespace dembreak

@@ -1,0 +1,111 @@
+// dembreak command line: run a scenario, benchmark the engine.
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "app/Bench.h"
+#include "app/Scenario.h"
+#include "core/Error.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+using namespace dembreak;
+
+namespace {
+void set_threads(int threads) {
+#ifdef _OPENMP
+  if (threads > 0) omp_set_num_threads(threads);
+#else
+  (void)threads;
+#endif
+}
+
+void print_summary(const nlohmann::json& s) {
+  std::printf("particles %s, contacts %s, steps %s, simulated time %.4g s, R_unb %.3g\n",
+              s["particles"].dump().c_str(), s["contacts"].dump().c_str(), s["steps"].dump().c_str(),
+              s["time_s"].get<double>(), s["unbalanced_ratio"].get<double>());
+  for (const auto& [name, w] : s["walls"].items())
+    std::printf("  wall %-6s stress %10.4f MPa  contacts %s\n", name.c_str(), w["stress_Pa"].get<double>() / 1e6,
+                w["contacts"].dump().c_str());
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dembreak: discrete element engine for bonded rock"};
+  app.require_subcommand(1);
+
+  auto* run = app.add_subcommand("run", "run a TOML scenario");
+  std::string scenario_file, out_dir = "out";
+  std::vector<std::string> overrides;
+  int threads = 0;
+  bool quiet = false;
+  run->add_option("scenario", scenario_file, "scenario file (TOML)")->required();
+  run->add_option("--out", out_dir, "output folder")->capture_default_str();
+  run->add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
+  run->add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  run->add_flag("--quiet", quiet, "no progress line");
+
+  auto* bench = app.add_subcommand("bench", "measure particle-steps per second");
+  BenchOptions bo;
+  bool bench_json = false;
+  std::string packing;
+  bench->add_option("--particles", bo.particles, "particles in the dense packing")->capture_default_str();
+  bench->add_option("--steps", bo.steps, "timed steps")->capture_default_str();
+  bench->add_option("--warmup", bo.warmup, "untimed steps before timing")->capture_default_str();
+  bench->add_option("--threads", bo.threads, "OpenMP threads (0 = all cores)");
+  bench->add_option("--seed", bo.seed, "seed of the packing")->capture_default_str();
+  bench->add_option("--packing", packing, "packing file '# Lx Ly Lz N' + 'x y z r' (periodic, peers' setup)");
+  bench->add_flag("--json", bench_json, "print one JSON object");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    if (*run) {
+      set_threads(threads);
+      Scenario sc = load_scenario(scenario_file, overrides);
+      RunOptions ro;
+      ro.out_dir = out_dir;
+      ro.progress = !quiet && isatty(STDERR_FILENO);
+      const nlohmann::json summary = run_scenario(sc, ro);
+      if (!quiet) print_summary(summary);
+      return 0;
+    }
+    if (*bench) {
+      if (!packing.empty()) bo.packing = packing;
+      if (bo.particles < 2) throw InputError("--particles must be at least 2");
+      const nlohmann::json r = run_benchmark(bo);
+      if (bench_json) {
+        std::cout << r.dump() << '\n';
+      } else {
+        std::cout << fmt::format(
+            "particles {}  contacts {:.0f} (Z {:.2f})  steps {}  threads {}  {:.3f} s\n"
+            "particle-steps/s {:.3e}  contact-steps/s {:.3e}  ({:.1f} ns per contact-step per thread, {} rebuilds)\n",
+            r["particles"].get<std::size_t>(), r["contacts"].get<double>(), r["contacts_per_particle"].get<double>(),
+            r["steps"].get<std::uint64_t>(), r["threads"].get<int>(), r["seconds"].get<double>(),
+            r["particle_steps_per_s"].get<double>(), r["contact_steps_per_s"].get<double>(),
+            r["ns_per_contact_step_per_thread"].get<double>(), r["neighbor_rebuilds"].get<std::uint64_t>());
+      }
+      return 0;
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "dembreak: error: %s\n", e.what());
+    return 2;
+  } catch (const SimulationError& e) {
+    std::fprintf(stderr, "dembreak: simulation stopped: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dembreak: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

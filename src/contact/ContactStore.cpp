@@ -1,0 +1,63 @@
+#include "contact/ContactStore.h"
+
+#include <algorithm>
+
+namespace dembreak {
+
+void ContactStore::stash_history(std::span<const std::uint64_t> id) {
+  stash_.clear();
+  for (std::size_t c = 0; c < a.size(); ++c) {
+    if (history[c].state & bits(ContactState::touching))
+      stash_.emplace_back(pair_key(id[a[c]], id[b[c]]), history[c]);
+  }
+  std::sort(stash_.begin(), stash_.end(),
+            [](const auto& l, const auto& r) { return l.first < r.first; });
+}
+
+void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint32_t>>&& pairs,
+                                 std::span<const std::uint64_t> id, std::size_t particle_count) {
+  const std::size_t n = pairs.size();
+  a.resize(n);
+  b.resize(n);
+  history.assign(n, ContactHistory{});
+  force_on_b.assign(n, Vec3{});
+  torque_a.assign(n, Vec3{});
+  torque_b.assign(n, Vec3{});
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < n; ++c) {
+    auto [i, j] = pairs[c];
+    if (id[j] < id[i]) std::swap(i, j);
+    a[c] = i;
+    b[c] = j;
+    if (stash_.empty()) continue;
+    const std::uint64_t key = pair_key(id[i], id[j]);
+    auto it = std::lower_bound(stash_.begin(), stash_.end(), key,
+                               [](const auto& e, std::uint64_t k) { return e.first < k; });
+    if (it != stash_.end() && it->first == key) history[c] = it->second;
+  }
+  stash_.clear();
+
+  // Incidence lists: each particle's contacts in increasing contact index, which fixes the
+  // summation order of its force independently of the thread count.
+  incidence_offset.assign(particle_count + 1, 0);
+  for (std::size_t c = 0; c < n; ++c) {
+    ++incidence_offset[a[c] + 1];
+    ++incidence_offset[b[c] + 1];
+  }
+  for (std::size_t p = 0; p < particle_count; ++p) incidence_offset[p + 1] += incidence_offset[p];
+  incidence.resize(2 * n);
+  std::vector<std::uint32_t> fill(incidence_offset.begin(), incidence_offset.end() - 1);
+  for (std::size_t c = 0; c < n; ++c) {
+    incidence[fill[a[c]]++] = static_cast<std::uint32_t>(c << 1);
+    incidence[fill[b[c]]++] = static_cast<std::uint32_t>((c << 1) | 1u);
+  }
+}
+
+std::size_t ContactStore::touching_count() const {
+  std::size_t n = 0;
+  for (const auto& h : history) n += (h.state & bits(ContactState::touching)) ? 1 : 0;
+  return n;
+}
+
+}  // namespace dembreak

@@ -1,0 +1,487 @@
+#include "engine/Simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/Error.h"
+#include "neighbor/NeighborGrid.h"
+
+namespace dembreak {
+
+namespace {
+// Fixed-size chunks make reductions independent of the thread count.
+constexpr std::size_t reduction_chunk = 4096;
+
+template <class F>
+double chunked_sum(std::size_t n, F&& term) {
+  const std::size_t chunks = (n + reduction_chunk - 1) / reduction_chunk;
+  std::vector<double> partial(chunks, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    double s = 0.0;
+    const std::size_t end = std::min(n, (c + 1) * reduction_chunk);
+    for (std::size_t i = c * reduction_chunk; i < end; ++i) s += term(i);
+    partial[c] = s;
+  }
+  double total = 0.0;
+  for (double s : partial) total += s;
+  return total;
+}
+}  // namespace
+
+double Simulation::skin() const {
+  if (neighbor.skin > 0.0) return neighbor.skin;
+  if (particles.empty()) return 0.0;
+  return 0.5 * *std::min_element(particles.radius.begin(), particles.radius.end());
+}
+
+void Simulation::set_density_scale(double f) {
+  integration.density_scale = f;
+  particles.update_all_masses(f);
+}
+
+bool Simulation::needs_rebuild() const {
+  if (rebuild_requested_ || ref_position_.size() != particles.size()) return true;
+  const std::size_t n = particles.size();
+  double max_move = 0.0;
+  const Vec3* x = particles.position.data();
+  const double* r = particles.radius.data();
+#pragma omp parallel for schedule(static) reduction(max : max_move)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double move = norm(x[i] - ref_position_[i]) + std::max(0.0, r[i] - ref_radius_[i]);
+    max_move = std::max(max_move, move);
+  }
+  double wall_move = 0.0;
+  for (const auto& w : walls) wall_move = std::max(wall_move, w.displacement_since_rebuild);
+  const double rmax = n ? *std::max_element(particles.radius.begin(), particles.radius.end()) : 0.0;
+  // A pair closes by at most the two balls' motions plus the affine change of its branch vector.
+  const double affine = affine_strain_since_rebuild_ * (2.0 * rmax + skin());
+  return max_move + wall_move + affine > 0.5 * skin();
+}
+
+void Simulation::stash_histories() {
+  contacts.stash_history(particles.id);
+  wall_stash_.assign(walls.size(), {});
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    auto& stash = wall_stash_[w];
+    for (const auto& c : walls[w].contacts)
+      if (c.history.state & bits(ContactState::touching)) stash.emplace_back(particles.id[c.slot], c.history);
+    std::sort(stash.begin(), stash.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+  }
+}
+
+void Simulation::install_neighbors() {
+  const std::size_t n = particles.size();
+  // Wrap periodic coordinates into the cell; the cell list and minimum image rely on it.
+  for (int k = 0; k < 3; ++k) {
+    if (!domain.periodic[k]) continue;
+    const double lo = domain.lo[k], len = domain.hi[k] - domain.lo[k];
+    for (auto& x : particles.position) {
+      if (x[k] < lo || x[k] >= lo + len) x[k] -= len * std::floor((x[k] - lo) / len);
+    }
+  }
+  const double s = skin();
+  contacts.install_pairs(find_candidate_pairs(particles.position, particles.radius, domain, s), particles.id, n);
+
+  wall_stash_.resize(walls.size());
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    auto& wall = walls[w];
+    const auto& stash = wall_stash_[w];
+    wall.contacts.clear();
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (wall.distance(particles.position[i]) < particles.radius[i] + s) {
+        WallContact c;
+        c.slot = i;
+        auto it = std::lower_bound(stash.begin(), stash.end(), particles.id[i],
+                                   [](const auto& e, std::uint64_t k) { return e.first < k; });
+        if (it != stash.end() && it->first == particles.id[i]) c.history = it->second;
+        wall.contacts.push_back(c);
+      }
+    }
+    wall.displacement_since_rebuild = 0.0;
+  }
+  wall_stash_.clear();
+  ref_position_ = particles.position;
+  ref_radius_ = particles.radius;
+  affine_strain_since_rebuild_ = 0.0;
+  rebuild_requested_ = false;
+  ++counters.rebuilds;
+}
+
+void Simulation::rebuild(bool resort) {
+  stash_histories();
+  if (resort && particles.size() > 1) {
+    const double rmax = *std::max_element(particles.radius.begin(), particles.radius.end());
+    const auto order = morton_order(particles.position, 2.0 * rmax + skin());
+    particles.permute(order);
+    last_sort_step_ = step;
+    ++counters.sorts;
+  }
+  install_neighbors();
+}
+
+void Simulation::remove_particles(std::span<const std::uint8_t> remove) {
+  stash_histories();
+  particles.remove_if(remove);
+  install_neighbors();
+}
+
+void Simulation::compute_ball_forces() {
+  const std::size_t nc = contacts.size();
+  const Vec3* x = particles.position.data();
+  const Vec3* v = particles.velocity.data();
+  const Vec3* w = particles.angular_velocity.data();
+  const double* r = particles.radius.data();
+  const double* mu = particles.friction.data();
+  const double* sf = particles.stiffness_factor.data();
+  const std::uint32_t* ca = contacts.a.data();
+  const std::uint32_t* cb = contacts.b.data();
+  ContactHistory* hist = contacts.history.data();
+  Vec3* out_f = contacts.force_on_b.data();
+  Vec3* out_ta = contacts.torque_a.data();
+  Vec3* out_tb = contacts.torque_b.data();
+  const LinearContact law = contact_law;
+  const Domain dom = domain;
+  const bool periodic = domain.any_periodic();
+  const Vec3 grad = domain.velocity_gradient();
+  const double h = dt;
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < nc; ++c) {
+    const std::uint32_t i = ca[c], j = cb[c];
+    Vec3 d = x[j] - x[i];
+    if (periodic) dom.minimum_image(d);
+    const double sum_r = r[i] + r[j];
+    const double dist2 = norm2(d);
+    ContactHistory& hc = hist[c];
+    if (dist2 >= sum_r * sum_r) {
+      // Contact open: F_n = 0 and the shear force is reset (physics.md §1.1).
+      hc.state = 0;
+      hc.shear_force = Vec3{};
+      out_f[c] = Vec3{};
+      out_ta[c] = Vec3{};
+      out_tb[c] = Vec3{};
+      continue;
+    }
+    // Kinematics of physics.md §0.3 (A = i, B = j, n from A to B).
+    const double dist = std::sqrt(dist2);
+    const Vec3 n = d * (1.0 / dist);
+    const double overlap = sum_r - dist;
+    const double arm_a = r[i] - 0.5 * overlap, arm_b = r[j] - 0.5 * overlap;
+    Vec3 vrel = (v[j] + cross(w[j], -arm_b * n)) - (v[i] + cross(w[i], arm_a * n));
+    if (periodic) vrel += hadamard(grad, d);
+    const Vec3 vs = vrel - dot(vrel, n) * n;
+    const ContactStiffness k = law.pair(r[i], r[j], sf[i], sf[j]);
+    const double fn = k.kn * overlap;
+    const Vec3 spin_dt = (0.5 * dot(w[i] + w[j], n) * h) * n;
+    const bool was_touching = (hc.state & bits(ContactState::touching)) != 0;
+    const bool slides = update_shear_force(hc.shear_force, hc.normal, n, was_touching, spin_dt, vs * h, k.ks,
+                                           std::min(mu[i], mu[j]) * fn);
+    hc.normal = n;
+    hc.state = bits(ContactState::touching) | (slides ? bits(ContactState::sliding) : 0);
+    const Vec3& fs = hc.shear_force;
+    out_f[c] = fn * n + fs;
+    // Moments about the centres: (x_c − x_B) × F on B and (x_c − x_A) × (−F) on A.
+    const Vec3 nxfs = cross(n, fs);
+    out_tb[c] = -arm_b * nxfs;
+    out_ta[c] = -arm_a * nxfs;
+  }
+}
+
+void Simulation::compute_wall_forces() {
+  const Vec3* x = particles.position.data();
+  const Vec3* v = particles.velocity.data();
+  const Vec3* w = particles.angular_velocity.data();
+  const double* r = particles.radius.data();
+  const double* mu = particles.friction.data();
+  const double* sf = particles.stiffness_factor.data();
+  const LinearContact law = contact_law;
+  const double h = dt;
+  for (auto& wall : walls) {
+    const Vec3 n = wall.normal;
+    const Vec3 vwall = wall.velocity * n;
+    const double mu_w = wall.friction;
+    WallContact* cs = wall.contacts.data();
+    const std::size_t nc = wall.contacts.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t c = 0; c < nc; ++c) {
+      WallContact& wc = cs[c];
+      const std::uint32_t i = wc.slot;
+      const double overlap = r[i] - wall.distance(x[i]);
+      if (overlap <= 0.0 || !wall.within_extent(x[i])) {
+        wc.history.state = 0;
+        wc.history.shear_force = Vec3{};
+        wc.force_on_ball = Vec3{};
+        wc.torque_on_ball = Vec3{};
+        wc.kn = 0.0;
+        continue;
+      }
+      // The wall plays the role of A; n is the wall normal, into the ball (physics.md §0.3).
+      const double arm = r[i] - 0.5 * overlap;
+      const Vec3 vrel = v[i] + cross(w[i], -arm * n) - vwall;
+      const Vec3 vs = vrel - dot(vrel, n) * n;
+      const ContactStiffness k = law.wall(r[i], sf[i]);
+      const double fn = k.kn * overlap;
+      const Vec3 spin_dt = (0.5 * dot(w[i], n) * h) * n;
+      const bool was_touching = (wc.history.state & bits(ContactState::touching)) != 0;
+      const bool slides = update_shear_force(wc.history.shear_force, n, n, was_touching, spin_dt, vs * h, k.ks,
+                                             std::min(mu[i], mu_w) * fn);
+      wc.history.normal = n;
+      wc.history.state = bits(ContactState::touching) | (slides ? bits(ContactState::sliding) : 0);
+      wc.force_on_ball = fn * n + wc.history.shear_force;
+      wc.torque_on_ball = -arm * cross(n, wc.history.shear_force);
+      wc.kn = k.kn;
+    }
+    // Wall resultants in a fixed order.
+    Vec3 total{};
+    double fn_sum = 0.0, k_sum = 0.0;
+    std::size_t touching = 0;
+    for (std::size_t c = 0; c < nc; ++c) {
+      total -= cs[c].force_on_ball;
+      fn_sum += dot(cs[c].force_on_ball, n);
+      k_sum += cs[c].kn;
+      touching += cs[c].kn > 0.0 ? 1 : 0;
+    }
+    wall.force = total;
+    wall.normal_force = fn_sum;
+    wall.stiffness = k_sum;
+    wall.touching = touching;
+  }
+}
+
+void Simulation::gather_forces() {
+  const std::size_t n = particles.size();
+  Vec3* f = particles.force.data();
+  Vec3* t = particles.torque.data();
+  const double* m = particles.mass.data();
+  const std::uint32_t* off = contacts.incidence_offset.data();
+  const std::uint32_t* inc = contacts.incidence.data();
+  const Vec3* cf = contacts.force_on_b.data();
+  const Vec3* cta = contacts.torque_a.data();
+  const Vec3* ctb = contacts.torque_b.data();
+  // Gravity acts on the physical mass, not on the density-scaled inertial mass.
+  const Vec3 g = integration.gravity * (1.0 / integration.density_scale);
+#pragma omp parallel for schedule(static)
+  for (std::size_t p = 0; p < n; ++p) {
+    Vec3 fp = m[p] * g, tp{};
+    for (std::uint32_t e = off[p]; e < off[p + 1]; ++e) {
+      const std::uint32_t c = inc[e] >> 1;
+      if (inc[e] & 1u) {
+        fp += cf[c];
+        tp += ctb[c];
+      } else {
+        fp -= cf[c];
+        tp += cta[c];
+      }
+    }
+    f[p] = fp;
+    t[p] = tp;
+  }
+  for (const auto& wall : walls) {
+    const WallContact* cs = wall.contacts.data();
+    const std::size_t nc = wall.contacts.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t c = 0; c < nc; ++c) {
+      f[cs[c].slot] += cs[c].force_on_ball;
+      t[cs[c].slot] += cs[c].torque_on_ball;
+    }
+  }
+}
+
+void Simulation::advance_boundaries() {
+  for (auto& wall : walls) wall.advance(dt);
+  if (!domain.any_periodic()) return;
+  // Affine remap of a strained periodic cell about its centre; velocities stay peculiar.
+  Vec3 scale{1, 1, 1};
+  double max_strain = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    if (!domain.periodic[k] || domain.compression_rate[k] == 0.0) continue;
+    const double len = domain.hi[k] - domain.lo[k];
+    const double new_len = len - domain.compression_rate[k] * domain.initial_length[k] * dt;
+    const double centre = 0.5 * (domain.lo[k] + domain.hi[k]);
+    domain.lo[k] = centre - 0.5 * new_len;
+    domain.hi[k] = centre + 0.5 * new_len;
+    scale[k] = new_len / len;
+    max_strain = std::max(max_strain, std::abs(1.0 - scale[k]));
+    for (auto& x : particles.position) x[k] = centre + (x[k] - centre) * scale[k];
+    for (auto& x : ref_position_) x[k] = centre + (x[k] - centre) * scale[k];
+  }
+  affine_strain_since_rebuild_ += max_strain;
+}
+
+void Simulation::cycle_once() {
+  if (dt <= 0.0) update_time_step();
+  if (needs_rebuild()) {
+    const bool resort = neighbor.sort_interval > 0 && step - last_sort_step_ >= neighbor.sort_interval;
+    rebuild(resort || counters.rebuilds == 0);
+  }
+  compute_ball_forces();
+  compute_wall_forces();
+  gather_forces();
+  leapfrog_step(particles, integration, dt);
+  advance_boundaries();
+  ++step;
+  time += dt;
+  if (integration.timestep_interval > 0 && step % static_cast<std::uint64_t>(integration.timestep_interval) == 0)
+    update_time_step();
+}
+
+std::uint64_t Simulation::cycle(std::uint64_t n, const std::function<bool()>& every, std::uint64_t every_interval) {
+  for (std::uint64_t k = 0; k < n; ++k) {
+    cycle_once();
+    if (every && step % every_interval == 0 && !every()) return k + 1;
+  }
+  return n;
+}
+
+double Simulation::critical_time_step() const {
+  const std::size_t n = particles.size();
+  if (n == 0) return std::numeric_limits<double>::infinity();
+  std::vector<double> kt(n, 0.0), kr(n, 0.0);
+  const auto& r = particles.radius;
+  const auto& sf = particles.stiffness_factor;
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    if (!(contacts.history[c].state & bits(ContactState::touching))) continue;
+    const std::uint32_t i = contacts.a[c], j = contacts.b[c];
+    const ContactStiffness k = contact_law.pair(r[i], r[j], sf[i], sf[j]);
+    const double kmax = std::max(k.kn, k.ks);
+    kt[i] += kmax;
+    kt[j] += kmax;
+    kr[i] += k.ks * r[i] * r[i];
+    kr[j] += k.ks * r[j] * r[j];
+  }
+  for (const auto& wall : walls)
+    for (const auto& c : wall.contacts) {
+      if (c.kn <= 0.0) continue;
+      const ContactStiffness k = contact_law.wall(r[c.slot], sf[c.slot]);
+      kt[c.slot] += std::max(k.kn, k.ks);
+      kr[c.slot] += k.ks * r[c.slot] * r[c.slot];
+    }
+  double dt_min = std::numeric_limits<double>::infinity();
+  for (std::size_t p = 0; p < n; ++p) {
+    // A ball without contacts is rated as if it touched one equal ball, so that a loose
+    // packing does not start with an unbounded step.
+    const ContactStiffness k1 = contact_law.pair(r[p], r[p], 1.0, 1.0);
+    const double ktp = std::max(kt[p], std::max(k1.kn, k1.ks));
+    const double krp = std::max(kr[p], k1.ks * r[p] * r[p]);
+    if (ktp > 0.0) dt_min = std::min(dt_min, std::sqrt(particles.mass[p] / ktp));
+    if (krp > 0.0) dt_min = std::min(dt_min, std::sqrt(particles.inertia[p] / krp));
+  }
+  return dt_min;
+}
+
+void Simulation::update_time_step() {
+  const double limit = integration.safety_factor * critical_time_step();
+  if (integration.fixed_timestep > 0.0) {
+    if (integration.fixed_timestep > limit)
+      throw InputError(fmt::format(
+          "integration.timestep = {:.4g} s is above the stable limit {:.4g} s (safety factor {} × critical "
+          "time step at step {}); lower it, or omit it for the automatic time step",
+          integration.fixed_timestep, limit, integration.safety_factor, step));
+    dt = integration.fixed_timestep;
+  } else {
+    if (!std::isfinite(limit)) throw SimulationError("no particles: cannot estimate a time step");
+    dt = limit;
+  }
+}
+
+double Simulation::kinetic_energy() const {
+  const auto& p = particles;
+  return chunked_sum(p.size(), [&](std::size_t i) {
+    return 0.5 * (p.mass[i] * norm2(p.velocity[i]) + p.inertia[i] * norm2(p.angular_velocity[i]));
+  });
+}
+
+double Simulation::strain_energy() const {
+  const auto& r = particles.radius;
+  const auto& sf = particles.stiffness_factor;
+  double e = chunked_sum(contacts.size(), [&](std::size_t c) {
+    const auto& h = contacts.history[c];
+    if (!(h.state & bits(ContactState::touching))) return 0.0;
+    const std::uint32_t i = contacts.a[c], j = contacts.b[c];
+    Vec3 d = particles.position[j] - particles.position[i];
+    domain.minimum_image(d);
+    const double overlap = r[i] + r[j] - norm(d);
+    const ContactStiffness k = contact_law.pair(r[i], r[j], sf[i], sf[j]);
+    double s = overlap > 0.0 ? 0.5 * k.kn * overlap * overlap : 0.0;
+    if (k.ks > 0.0) s += 0.5 * norm2(h.shear_force) / k.ks;
+    return s;
+  });
+  for (const auto& wall : walls)
+    for (const auto& c : wall.contacts) {
+      if (c.kn <= 0.0) continue;
+      const double overlap = r[c.slot] - wall.distance(particles.position[c.slot]);
+      const ContactStiffness k = contact_law.wall(r[c.slot], sf[c.slot]);
+      if (overlap > 0.0) e += 0.5 * k.kn * overlap * overlap;
+      if (k.ks > 0.0) e += 0.5 * norm2(c.history.shear_force) / k.ks;
+    }
+  return e;
+}
+
+double Simulation::unbalanced_force_ratio() const {
+  const auto& p = particles;
+  double free_balls = 0.0;
+  const double sum_unb = chunked_sum(p.size(), [&](std::size_t i) {
+    return has_flag(p.flags[i], ParticleFlag::fixed_velocity) ? 0.0 : norm(p.force[i]);
+  });
+  for (std::size_t i = 0; i < p.size(); ++i) free_balls += has_flag(p.flags[i], ParticleFlag::fixed_velocity) ? 0 : 1;
+  double carrying = 0.0;
+  double sum_c = chunked_sum(contacts.size(), [&](std::size_t c) {
+    return (contacts.history[c].state & bits(ContactState::touching)) ? norm(contacts.force_on_b[c]) : 0.0;
+  });
+  carrying += static_cast<double>(contacts.touching_count());
+  for (const auto& wall : walls)
+    for (const auto& c : wall.contacts)
+      if (c.kn > 0.0) {
+        sum_c += norm(c.force_on_ball);
+        carrying += 1.0;
+      }
+  if (free_balls == 0.0) return 0.0;
+  if (carrying == 0.0 || sum_c == 0.0) return sum_unb > 0.0 ? std::numeric_limits<double>::infinity() : 0.0;
+  return (sum_unb / free_balls) / (sum_c / carrying);
+}
+
+std::size_t Simulation::touching_contacts() const {
+  std::size_t n = contacts.touching_count();
+  for (const auto& wall : walls) n += wall.touching;
+  return n;
+}
+
+std::size_t Simulation::wall_index(const std::string& name) const {
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    if (walls[w].name == name) return w;
+  std::string known;
+  for (const auto& w : walls) known += (known.empty() ? "" : ", ") + w.name;
+  throw InputError(fmt::format("unknown wall '{}' (walls: {})", name, known.empty() ? "none" : known));
+}
+
+double Simulation::wall_area(std::size_t w) const {
+  const auto& wall = walls[w];
+  if (wall.area) return *wall.area;
+  if (wall.half_extent) return 4.0 * (*wall.half_extent)[0] * (*wall.half_extent)[1];
+  // Axis-aligned box wall: area from the current separations of the other axes' walls (§4.3).
+  int axis = -1;
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(wall.normal[k]) > 1.0 - 1e-12) axis = k;
+  if (axis < 0) return 0.0;
+  auto separation = [&](int k) {
+    double lo = std::numeric_limits<double>::quiet_NaN(), hi = lo;
+    for (const auto& o : walls) {
+      if (o.normal[k] > 1.0 - 1e-12) lo = o.point[k];
+      if (o.normal[k] < -1.0 + 1e-12) hi = o.point[k];
+    }
+    if (std::isnan(lo) || std::isnan(hi)) return domain.hi[k] - domain.lo[k];
+    return hi - lo;
+  };
+  return separation((axis + 1) % 3) * separation((axis + 2) % 3);
+}
+
+double Simulation::wall_stress(std::size_t w) const {
+  const double area = wall_area(w);
+  return area > 0.0 ? walls[w].normal_force / area : 0.0;
+}
+
+}  // namespace dembreak

@@ -1,0 +1,90 @@
+#pragma once
+// The state of one DEM model and its explicit cycle (physics.md §3.3): neighbour update,
+// force–displacement laws, force gathering, law of motion, wall motion.
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "contact/ContactStore.h"
+#include "contact/LinearContact.h"
+#include "core/Domain.h"
+#include "core/ParticleStore.h"
+#include "integrate/Leapfrog.h"
+#include "wall/PlanarWall.h"
+
+namespace dembreak {
+
+struct NeighborSettings {
+  double skin = 0.0;               ///< Verlet skin; 0 = automatic (0.5 R_min)
+  std::uint64_t sort_interval = 2000;  ///< steps between spatial re-sorts (0 = never)
+};
+
+struct CycleCounters {
+  std::uint64_t rebuilds = 0;
+  std::uint64_t sorts = 0;
+};
+
+class Simulation {
+ public:
+  ParticleStore particles;
+  ContactStore contacts;
+  std::vector<PlanarWall> walls;
+  Domain domain;
+  LinearContact contact_law;
+  IntegrationSettings integration;
+  NeighborSettings neighbor;
+
+  std::uint64_t step = 0;
+  double time = 0.0;
+  double dt = 0.0;
+  CycleCounters counters;
+
+  /// Runs n cycles. `every` (if given) is called after each cycle whose step is a multiple of
+  /// `every_interval`; returning false stops early. Returns the cycles run.
+  std::uint64_t cycle(std::uint64_t n, const std::function<bool()>& every = {},
+                      std::uint64_t every_interval = 100);
+  void cycle_once();
+
+  /// Forces a neighbour rebuild before the next cycle (after radii, walls or particles change).
+  void request_rebuild() { rebuild_requested_ = true; }
+  /// Deletes the particles with remove[slot] != 0 with their contacts.
+  void remove_particles(std::span<const std::uint8_t> remove);
+  void set_density_scale(double f);
+
+  /// Δt_crit of physics.md §3.4 (without the safety factor).
+  double critical_time_step() const;
+  /// Sets dt from the critical estimate, or checks a user time step against it.
+  void update_time_step();
+
+  double skin() const;
+  double kinetic_energy() const;
+  /// Energy stored in the linear springs, Σ F_n²/2K_n + |F_s|²/2K_s.
+  double strain_energy() const;
+  /// R_unb of physics.md §5.5, from the forces of the last cycle.
+  double unbalanced_force_ratio() const;
+  std::size_t touching_contacts() const;  ///< ball–ball plus ball–wall
+  double wall_stress(std::size_t w) const;  ///< compression positive (physics.md §4.3)
+  double wall_area(std::size_t w) const;
+  std::size_t wall_index(const std::string& name) const;  ///< throws InputError if unknown
+
+ private:
+  bool rebuild_requested_ = true;
+  std::uint64_t last_sort_step_ = 0;
+  std::vector<Vec3> ref_position_;
+  std::vector<double> ref_radius_;
+  double affine_strain_since_rebuild_ = 0.0;
+  std::vector<std::vector<std::pair<std::uint64_t, ContactHistory>>> wall_stash_;
+
+  bool needs_rebuild() const;
+  void stash_histories();
+  void install_neighbors();
+  void rebuild(bool resort);
+  void compute_ball_forces();
+  void compute_wall_forces();
+  void gather_forces();
+  void advance_boundaries();
+};
+
+}  // namespace dembreak

@@ -1,0 +1,28 @@
+#pragma once
+// Central-difference (leapfrog) law of motion with local non-viscous damping
+// (physics.md §3.2, §3.3).
+#include "core/ParticleStore.h"
+#include "core/Vec3.h"
+
+namespace dembreak {
+
+struct IntegrationSettings {
+  double local_damping = 0.7;  ///< α of physics.md §3.2 (PFC default)
+  Vec3 gravity{};              ///< g; the study uses none
+  double density_scale = 1.0;  ///< uniform inertial density factor f (physics.md §3.5)
+  double safety_factor = 0.8;  ///< s of physics.md §3.4
+  double fixed_timestep = 0.0; ///< 0 = automatic Δt = s·Δt_crit
+  int timestep_interval = 100; ///< cycles between critical time-step estimates
+};
+
+/// Local damping force component, F_d = −α |F| sign(v) (physics.md §3.2), sign(0) = 0.
+inline double local_damping_force(double f, double v, double alpha) {
+  const double af = alpha * (f < 0.0 ? -f : f);
+  return v > 0.0 ? -af : (v < 0.0 ? af : 0.0);
+}
+
+/// Advances every free particle by one step; `force`/`torque` must hold the resultants at t
+/// (contacts and body forces). Returns nothing; positions move by v(t+Δt/2)·Δt.
+void leapfrog_step(ParticleStore& p, const IntegrationSettings& s, double dt);
+
+}  // namespace dembreak

@@ -1,0 +1,27 @@
+#pragma once
+// Output files appear complete or not at all: content goes to "<path>.tmp", then rename(2).
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace dembreak {
+
+void write_file_atomically(const std::filesystem::path& path, const std::string& content);
+
+/// A stream to "<path>.part" that is renamed to `path` by commit() (or by the destructor).
+class AtomicStream {
+ public:
+  explicit AtomicStream(std::filesystem::path path);
+  ~AtomicStream();
+  AtomicStream(const AtomicStream&) = delete;
+  AtomicStream& operator=(const AtomicStream&) = delete;
+  std::ofstream& stream() { return out_; }
+  void commit();
+
+ private:
+  std::filesystem::path path_, tmp_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+}  // namespace dembreak

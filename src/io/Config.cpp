@@ -1,0 +1,235 @@
+#include "io/Config.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/Error.h"
+
+namespace dembreak {
+
+std::string Range::describe() const {
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  if (has_lo && has_hi) return fmt::format("{}{}, {}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
+  if (has_lo) return fmt::format("{} {}", lo_open ? ">" : ">=", lo);
+  if (has_hi) return fmt::format("{} {}", hi_open ? "<" : "<=", hi);
+  return "any value";
+}
+
+Config::Config(toml::table& table, std::string path, std::shared_ptr<const std::string> file)
+    : table_(&table), path_(std::move(path)), file_(std::move(file)) {}
+
+std::string Config::key_path(std::string_view key) const {
+  return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+}
+
+std::string Config::where(std::string_view key) const {
+  const toml::node* n = table_->get(key);
+  const auto& src = (n ? n->source() : table_->source());
+  std::string file = file_ ? *file_ : std::string("<scenario>");
+  if (src.begin.line == 0) return file + " (command line or default)";
+  return fmt::format("{}:{}:{}", file, src.begin.line, src.begin.column);
+}
+
+void Config::fail(std::string_view key, const std::string& message) const {
+  throw InputError(fmt::format("{}: {}: {}", where(key), key_path(key), message));
+}
+
+const toml::node* Config::get(std::string_view key) {
+  read_.insert(std::string(key));
+  return table_->get(key);
+}
+
+double Config::to_si(std::string_view key, const toml::node& node, Dimension dim) const {
+  if (auto v = node.value<double>(); v && (node.is_floating_point() || node.is_integer())) return *v;
+  if (node.is_string()) {
+    std::string err;
+    const std::string text = *node.value<std::string>();
+    if (auto q = parse_quantity(text, dim, err)) return *q;
+    fail(key, fmt::format("\"{}\": {}", text, err));
+  }
+  fail(key, fmt::format("expected a number or a quantity string for a {}", dimension_name(dim)));
+}
+
+double Config::quantity(std::string_view key, Dimension dim, std::optional<double> fallback, Range range) {
+  const toml::node* n = get(key);
+  double v;
+  if (!n) {
+    if (!fallback) fail(key, fmt::format("missing required key ({})", dimension_name(dim)));
+    v = *fallback;
+    table_->insert(key, v);
+  } else {
+    v = to_si(key, *n, dim);
+  }
+  if (!range.contains(v)) fail(key, fmt::format("value {} is out of range: allowed {}", v, range.describe()));
+  return v;
+}
+
+std::int64_t Config::integer(std::string_view key, std::optional<std::int64_t> fallback, std::int64_t lo,
+                             std::int64_t hi) {
+  const toml::node* n = get(key);
+  std::int64_t v;
+  if (!n) {
+    if (!fallback) fail(key, "missing required key (integer)");
+    v = *fallback;
+    table_->insert(key, v);
+  } else if (n->is_integer()) {
+    v = *n->value<std::int64_t>();
+  } else if (n->is_floating_point() && std::floor(*n->value<double>()) == *n->value<double>() &&
+             std::abs(*n->value<double>()) < 9e15) {
+    v = static_cast<std::int64_t>(*n->value<double>());
+  } else {
+    fail(key, "expected an integer");
+  }
+  if (v < lo || v > hi) fail(key, fmt::format("value {} is out of range: allowed [{}, {}]", v, lo, hi));
+  return v;
+}
+
+bool Config::boolean(std::string_view key, bool fallback) {
+  const toml::node* n = get(key);
+  if (!n) {
+    table_->insert(key, fallback);
+    return fallback;
+  }
+  if (!n->is_boolean()) fail(key, "expected true or false");
+  return *n->value<bool>();
+}
+
+std::string Config::string(std::string_view key, std::optional<std::string> fallback) {
+  const toml::node* n = get(key);
+  if (!n) {
+    if (!fallback) fail(key, "missing required key (string)");
+    table_->insert(key, *fallback);
+    return *fallback;
+  }
+  if (!n->is_string()) fail(key, "expected a string");
+  return *n->value<std::string>();
+}
+
+std::string Config::choice(std::string_view key, std::optional<std::string> fallback,
+                           std::initializer_list<std::string_view> allowed) {
+  const std::string v = string(key, std::move(fallback));
+  for (auto a : allowed)
+    if (a == v) return v;
+  std::string list;
+  for (auto a : allowed) list += (list.empty() ? "\"" : ", \"") + std::string(a) + "\"";
+  fail(key, fmt::format("\"{}\" is not one of {}", v, list));
+}
+
+Vec3 Config::vec3(std::string_view key, Dimension dim, std::optional<Vec3> fallback) {
+  const toml::node* n = get(key);
+  if (!n) {
+    if (!fallback) fail(key, "missing required key (array of 3 values)");
+    table_->insert(key, toml::array{fallback->x, fallback->y, fallback->z});
+    return *fallback;
+  }
+  const toml::array* arr = n->as_array();
+  if (!arr || arr->size() != 3) fail(key, fmt::format("expected an array of 3 values ({})", dimension_name(dim)));
+  Vec3 v;
+  for (int k = 0; k < 3; ++k) v[k] = to_si(key, *arr->get(static_cast<std::size_t>(k)), dim);
+  return v;
+}
+
+std::array<bool, 3> Config::bool3(std::string_view key, std::array<bool, 3> fallback) {
+  const toml::node* n = get(key);
+  if (!n) {
+    table_->insert(key, toml::array{fallback[0], fallback[1], fallback[2]});
+    return fallback;
+  }
+  const toml::array* arr = n->as_array();
+  if (!arr || arr->size() != 3) fail(key, "expected an array of 3 booleans");
+  std::array<bool, 3> v{};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const toml::node* e = arr->get(k);
+    if (!e->is_boolean()) fail(key, "expected an array of 3 booleans");
+    v[k] = *e->value<bool>();
+  }
+  return v;
+}
+
+Config Config::table(std::string_view key) {
+  const toml::node* n = get(key);
+  if (!n) {
+    table_->insert(key, toml::table{});
+  } else if (!n->is_table()) {
+    fail(key, "expected a table");
+  }
+  return Config(*table_->get(key)->as_table(), key_path(key), file_);
+}
+
+std::vector<Config> Config::array_of_tables(std::string_view key) {
+  const toml::node* n = get(key);
+  std::vector<Config> out;
+  if (!n) return out;
+  toml::array* arr = table_->get(key)->as_array();
+  if (!arr) fail(key, "expected an array of tables ([[" + std::string(key) + "]])");
+  for (std::size_t k = 0; k < arr->size(); ++k) {
+    toml::table* t = arr->get(k)->as_table();
+    if (!t) fail(key, fmt::format("element {} is not a table", k));
+    out.emplace_back(*t, fmt::format("{}.{}", key_path(key), k), file_);
+  }
+  return out;
+}
+
+void Config::finish() const {
+  for (const auto& [k, v] : *table_) {
+    if (read_.count(k.str())) continue;
+    std::string known;
+    for (const auto& r : read_) known += (known.empty() ? "" : ", ") + r;
+    fail(k.str(), fmt::format("unknown key (known keys here: {})", known));
+  }
+}
+
+void apply_override(toml::table& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(fmt::format("--set '{}': expected key=value", assignment));
+  const std::string path = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  toml::node* cur = &root;
+  std::string seg;
+  std::vector<std::string> segs;
+  for (std::size_t s = 0, e; s <= path.size(); s = e + 1) {
+    e = path.find('.', s);
+    if (e == std::string::npos) e = path.size();
+    segs.push_back(path.substr(s, e - s));
+  }
+  for (std::size_t k = 0; k + 1 < segs.size(); ++k) {
+    const std::string& part = segs[k];
+    if (auto* t = cur->as_table()) {
+      if (!t->contains(part)) t->insert(part, toml::table{});
+      cur = t->get(part);
+    } else if (auto* a = cur->as_array()) {
+      std::size_t idx = 0;
+      try {
+        idx = std::stoul(part);
+      } catch (...) {
+        throw InputError(fmt::format("--set {}: '{}' must be an array index", path, part));
+      }
+      if (idx >= a->size()) throw InputError(fmt::format("--set {}: index {} is past the end ({} elements)", path, idx, a->size()));
+      cur = a->get(idx);
+    } else {
+      throw InputError(fmt::format("--set {}: '{}' is not a table", path, part));
+    }
+  }
+  toml::node_view<toml::node> value;
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + text);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{};
+    parsed.insert("v", text);
+  }
+  const std::string& last = segs.back();
+  if (auto* t = cur->as_table()) {
+    t->insert_or_assign(last, *parsed.get("v"));
+  } else if (auto* a = cur->as_array()) {
+    std::size_t idx = std::stoul(last);
+    if (idx >= a->size()) throw InputError(fmt::format("--set {}: index {} is past the end", path, idx));
+    a->replace(a->cbegin() + static_cast<std::ptrdiff_t>(idx), *parsed.get("v"));
+  } else {
+    throw InputError(fmt::format("--set {}: parent is not a table", path));
+  }
+}
+
+}  // namespace dembreak

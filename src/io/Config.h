@@ -1,0 +1,81 @@
+#pragma once
+// Typed, validated access to one TOML table of a scenario. Every read names the full dotted key
+// and its file position in errors; missing keys get their default written back, so the table
+// becomes the resolved scenario; `finish()` rejects keys nobody read.
+#include <array>
+#include <cstdint>
+#include <initializer_list>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "core/Vec3.h"
+#include "io/Units.h"
+
+namespace dembreak {
+
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+
+  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
+  static Range closed(double a, double b) { return {a, b, false, false}; }
+  bool contains(double v) const {
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  std::string describe() const;
+};
+
+class Config {
+ public:
+  Config(toml::table& table, std::string path, std::shared_ptr<const std::string> file);
+
+  double quantity(std::string_view key, Dimension dim, std::optional<double> fallback, Range range = {});
+  double number(std::string_view key, std::optional<double> fallback, Range range = {}) {
+    return quantity(key, Dimension::dimensionless, fallback, range);
+  }
+  std::int64_t integer(std::string_view key, std::optional<std::int64_t> fallback, std::int64_t lo,
+                       std::int64_t hi = std::numeric_limits<std::int64_t>::max());
+  bool boolean(std::string_view key, bool fallback);
+  std::string choice(std::string_view key, std::optional<std::string> fallback,
+                     std::initializer_list<std::string_view> allowed);
+  std::string string(std::string_view key, std::optional<std::string> fallback);
+  Vec3 vec3(std::string_view key, Dimension dim, std::optional<Vec3> fallback);
+  std::array<bool, 3> bool3(std::string_view key, std::array<bool, 3> fallback);
+
+  bool has(std::string_view key) const { return table_->contains(key); }
+  /// Sub-table; created empty when absent.
+  Config table(std::string_view key);
+  std::vector<Config> array_of_tables(std::string_view key);
+
+  /// Throws if the table holds a key that was never read.
+  void finish() const;
+
+  std::string key_path(std::string_view key) const;
+  std::string where(std::string_view key) const;
+  [[noreturn]] void fail(std::string_view key, const std::string& message) const;
+
+ private:
+  toml::table* table_;
+  std::string path_;
+  std::shared_ptr<const std::string> file_;
+  std::set<std::string, std::less<>> read_;
+
+  const toml::node* get(std::string_view key);
+  double to_si(std::string_view key, const toml::node& node, Dimension dim) const;
+};
+
+/// Applies `--set a.b.c=value` to a parsed table. Numeric path segments index arrays
+/// (`stages.1.steps=200`). The value is TOML (`45`, `true`, `"45 MPa"`), or a bare string.
+void apply_override(toml::table& root, const std::string& assignment);
+
+}  // namespace dembreak

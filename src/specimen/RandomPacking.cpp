@@ -1,0 +1,131 @@
+#include "specimen/RandomPacking.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <unordered_map>
+
+#include <fmt/format.h>
+
+#include "core/Error.h"
+
+namespace dembreak {
+
+std::vector<double> draw_radii(const PackSettings& s, Random& rng) {
+  std::vector<double> radii;
+  const Vec3 len = s.hi - s.lo;
+  const double region = len.x * len.y * len.z;
+  if (s.count > 0) {
+    radii.reserve(s.count);
+    for (std::uint64_t k = 0; k < s.count; ++k) radii.push_back(rng.uniform(s.radius_min, s.radius_max));
+  } else {
+    // Σ (4/3)π R³ = (1 − n_t) V (physics.md §5.1 step 2).
+    const double solid = (1.0 - s.target_porosity) * region;
+    double vol = 0.0;
+    while (vol < solid) {
+      const double r = rng.uniform(s.radius_min, s.radius_max);
+      const double v = (4.0 / 3.0) * std::numbers::pi * r * r * r;
+      if (vol + v > solid && vol + 0.5 * v > solid) break;
+      radii.push_back(r);
+      vol += v;
+    }
+  }
+  std::stable_sort(radii.begin(), radii.end(), std::greater<>());
+  return radii;
+}
+
+std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng) {
+  const std::vector<double> radii = draw_radii(s, rng);
+  if (radii.empty()) return 0;
+  const double rmax = radii.front() * s.radius_scale;
+  const double h = 2.0 * rmax;
+  const Vec3 len = s.hi - s.lo;
+  std::array<long, 3> n{};
+  for (int k = 0; k < 3; ++k) n[k] = std::max(1L, static_cast<long>(len[k] / h));
+  auto cell_of = [&](const Vec3& x, int k) {
+    long c = static_cast<long>((x[k] - s.lo[k]) / len[k] * static_cast<double>(n[k]));
+    return std::clamp(c, 0L, n[k] - 1);
+  };
+  auto key = [&](long cx, long cy, long cz) { return (cz * n[1] + cy) * n[0] + cx; };
+  std::unordered_map<long, std::vector<std::uint32_t>> grid;
+  std::vector<Vec3> placed;
+  std::vector<double> placed_r;
+  const auto& periodic = sim.domain.periodic;
+
+  for (std::size_t k = 0; k < radii.size(); ++k) {
+    const double r = radii[k] * s.radius_scale;
+    bool ok = false;
+    Vec3 x;
+    for (std::uint64_t attempt = 0; attempt < s.max_attempts && !ok; ++attempt) {
+      for (int a = 0; a < 3; ++a) {
+        const double margin = periodic[a] ? 0.0 : r;
+        if (len[a] <= 2.0 * margin)
+          throw InputError(fmt::format("pack: region is {:.4g} m along {}, too thin for a ball of radius {:.4g} m",
+                                       len[a], "xyz"[a], r));
+        x[a] = rng.uniform(s.lo[a] + margin, s.hi[a] - margin);
+      }
+      ok = true;
+      const long cx = cell_of(x, 0), cy = cell_of(x, 1), cz = cell_of(x, 2);
+      for (long dz = -1; dz <= 1 && ok; ++dz)
+        for (long dy = -1; dy <= 1 && ok; ++dy)
+          for (long dx = -1; dx <= 1 && ok; ++dx) {
+            long c[3] = {cx + dx, cy + dy, cz + dz};
+            bool skip = false;
+            for (int a = 0; a < 3; ++a) {
+              if (c[a] < 0 || c[a] >= n[a]) {
+                if (!periodic[a]) skip = true;
+                else c[a] = (c[a] + n[a]) % n[a];
+              }
+            }
+            if (skip) continue;
+            auto it = grid.find(key(c[0], c[1], c[2]));
+            if (it == grid.end()) continue;
+            for (std::uint32_t j : it->second) {
+              Vec3 d = placed[j] - x;
+              sim.domain.minimum_image(d);
+              const double sum = placed_r[j] + r;
+              if (norm2(d) < sum * sum) { ok = false; break; }
+            }
+          }
+    }
+    if (!ok)
+      throw InputError(fmt::format(
+          "pack: placed only {} of {} balls after {} attempts for the next one; the requested {} cannot be "
+          "reached by random insertion at radius_scale = {} (lower the count or porosity target, or insert at a "
+          "smaller radius_scale and use an 'expand' stage)",
+          k, radii.size(), s.max_attempts,
+          s.count > 0 ? fmt::format("count = {}", s.count) : fmt::format("target_porosity = {}", s.target_porosity),
+          s.radius_scale));
+    grid[key(cell_of(x, 0), cell_of(x, 1), cell_of(x, 2))].push_back(static_cast<std::uint32_t>(placed.size()));
+    placed.push_back(x);
+    placed_r.push_back(r);
+  }
+  for (std::size_t k = 0; k < placed.size(); ++k) {
+    ParticleInit p;
+    p.position = placed[k];
+    p.radius = placed_r[k];
+    p.density = s.density;
+    p.friction = s.friction;
+    sim.particles.add(p, sim.integration.density_scale);
+  }
+  sim.request_rebuild();
+  sim.dt = 0.0;
+  return placed.size();
+}
+
+void expand_radii(Simulation& sim, double factor, std::uint64_t cycles, std::uint64_t increments) {
+  increments = std::max<std::uint64_t>(1, increments);
+  const double ratio = std::pow(factor, 1.0 / static_cast<double>(increments));
+  const std::uint64_t per = cycles / increments;
+  for (std::uint64_t k = 0; k < increments; ++k) {
+    for (std::size_t i = 0; i < sim.particles.size(); ++i) {
+      sim.particles.radius[i] *= ratio;
+      sim.particles.update_mass(i, sim.integration.density_scale);
+    }
+    sim.request_rebuild();
+    sim.update_time_step();
+    sim.cycle(per);
+  }
+}
+
+}  // namespace dembreak

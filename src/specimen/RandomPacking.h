@@ -1,0 +1,33 @@
+#pragma once
+// Random sequential insertion of non-overlapping spheres, and radius expansion: the first two
+// steps of specimen genesis (physics.md §5.1 steps 2–3).
+#include <cstdint>
+#include <vector>
+
+#include "core/Random.h"
+#include "core/Vec3.h"
+#include "engine/Simulation.h"
+
+namespace dembreak {
+
+struct PackSettings {
+  Vec3 lo{}, hi{};            ///< region the spheres must lie in (whole spheres on walled axes)
+  double radius_min = 0.0;    ///< full-size radius range, drawn uniformly [m]
+  double radius_max = 0.0;
+  double radius_scale = 1.0;  ///< insert at radius_scale × R (0.5 = the study's half size)
+  std::uint64_t count = 0;    ///< number of balls; 0 = from target_porosity
+  double target_porosity = 0.0;  ///< porosity of the full-size balls in the region
+  double density = 2650.0;
+  double friction = 0.0;
+  std::uint64_t max_attempts = 20000;  ///< insertion attempts per ball before giving up
+};
+
+/// Draws the full-size radii (seeded), largest first.
+std::vector<double> draw_radii(const PackSettings& s, Random& rng);
+/// Inserts balls at radius_scale × R; returns the number inserted. Throws InputError naming
+/// the porosity/count if the region cannot take them.
+std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng);
+/// Grows every radius by `factor` over `cycles` cycles in `increments` equal ratio steps.
+void expand_radii(Simulation& sim, double factor, std::uint64_t cycles, std::uint64_t increments);
+
+}  // namespace dembreak
