@@ -30,9 +30,9 @@ void add_box(Simulation& sim) {
 }
 
 /// Dense confined packing: radii U(0.4, 1.3) mm, ρ = 2650, E_c = 7 GPa (pfc4), μ = 0.5, inserted
-/// at half size in a walled cube sized for porosity 0.36, then expanded and settled.
+/// at half size in a walled cube sized for porosity 0.38, then expanded and settled.
 void build_dense(Simulation& sim, const BenchOptions& o) {
-  constexpr double rmin = 0.4e-3, rmax = 1.3e-3, porosity = 0.36;
+  constexpr double rmin = 0.4e-3, rmax = 1.3e-3, porosity = 0.38;
   const double mean_volume = (4.0 / 3.0) * 3.141592653589793 * (std::pow(rmax, 4) - std::pow(rmin, 4)) /
                              (4.0 * (rmax - rmin));
   const double side = std::cbrt(static_cast<double>(o.particles) * mean_volume / (1.0 - porosity));
@@ -54,10 +54,14 @@ void build_dense(Simulation& sim, const BenchOptions& o) {
   p.friction = 0.0;
   Random rng(o.seed);
   pack_random(sim, p, rng);
-  expand_radii(sim, 2.0, 3000, 30);
+  expand_radii(sim, 2.0, 3000, 3000);
   sim.cycle(1000);
   for (std::size_t i = 0; i < sim.particles.size(); ++i) sim.particles.friction[i] = 0.5;
-  sim.cycle(500);
+  sim.cycle(1000);
+  // Rattlers keep their speed under local damping (no force, no damping); calm them so the timed
+  // window measures a packing at rest, as the peers' jammed start state is.
+  for (auto& v : sim.particles.velocity) v = Vec3{};
+  for (auto& w : sim.particles.angular_velocity) w = Vec3{};
 }
 
 /// The peers' setup (../shared/peers/README.md): periodic cell, constant kn = 8.5e5 N/m,

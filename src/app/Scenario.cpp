@@ -145,7 +145,7 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
   std::filesystem::create_directories(options.out_dir);
   {
     std::ostringstream resolved;
-    resolved << "# resolved scenario: every default filled in, quantities in SI units\n" << sc.table << '\n';
+    resolved << "# resolved scenario: every default filled in (defaults in SI units, given values as written)\n" << sc.table << '\n';
     write_file_atomically(options.out_dir / "scenario.resolved.toml", resolved.str());
   }
   Simulation& sim = sc.prototype;

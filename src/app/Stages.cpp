@@ -1,5 +1,6 @@
 #include "app/Stages.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -51,17 +52,12 @@ class ExpandStage final : public Stage {
   std::string type() const override { return "expand"; }
   nlohmann::json run(StageContext& ctx) override {
     Simulation& sim = ctx.sim;
-    const double ratio = std::pow(factor, 1.0 / static_cast<double>(increments));
-    const std::uint64_t per = cycles / increments;
+    const std::uint64_t n = std::clamp<std::uint64_t>(increments, 1, cycles);
+    const double ratio = std::pow(factor, 1.0 / static_cast<double>(n));
     ctx.progress.begin_stage(ctx.stage_name, cycles + settle_cycles);
-    for (std::uint64_t k = 0; k < increments; ++k) {
-      for (std::size_t i = 0; i < sim.particles.size(); ++i) {
-        sim.particles.radius[i] *= ratio;
-        sim.particles.update_mass(i, sim.integration.density_scale);
-      }
-      sim.request_rebuild();
-      sim.update_time_step();
-      run_cycles(ctx, per, 0.0, ctx.history_interval);
+    for (std::uint64_t k = 0; k < n; ++k) {
+      scale_radii(sim, ratio);
+      run_cycles(ctx, (k + 1) * cycles / n - k * cycles / n, 0.0, ctx.history_interval);
     }
     run_cycles(ctx, settle_cycles, 0.0, ctx.history_interval);
     ctx.progress.end_stage();
@@ -169,7 +165,7 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
     auto s = std::make_unique<ExpandStage>();
     s->factor = cfg.number("factor", 2.0, {1.0, 10.0, true, false});
     s->cycles = static_cast<std::uint64_t>(cfg.integer("cycles", 2000, 1, max_steps));
-    s->increments = static_cast<std::uint64_t>(cfg.integer("increments", 20, 1, 1'000'000));
+    s->increments = static_cast<std::uint64_t>(cfg.integer("increments", static_cast<std::int64_t>(s->cycles), 1, max_steps));
     s->settle_cycles = static_cast<std::uint64_t>(cfg.integer("settle_cycles", 0, 0, max_steps));
     stage = std::move(s);
   } else if (type == "cycle") {

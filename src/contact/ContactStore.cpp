@@ -21,8 +21,10 @@ void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint3
   b.resize(n);
   history.assign(n, ContactHistory{});
   force_on_b.assign(n, Vec3{});
-  torque_a.assign(n, Vec3{});
-  torque_b.assign(n, Vec3{});
+  torque_other.assign(n, Vec3{});
+  owner_offset.assign(particle_count + 1, 0);
+  for (std::size_t c = 0; c < n; ++c) ++owner_offset[std::min(pairs[c].first, pairs[c].second) + 1];
+  for (std::size_t p = 0; p < particle_count; ++p) owner_offset[p + 1] += owner_offset[p];
 
 #pragma omp parallel for schedule(static)
   for (std::size_t c = 0; c < n; ++c) {
@@ -38,19 +40,16 @@ void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint3
   }
   stash_.clear();
 
-  // Incidence lists: each particle's contacts in increasing contact index, which fixes the
+  // Non-owner incidence: each particle's contacts in increasing contact index, which fixes the
   // summation order of its force independently of the thread count.
   incidence_offset.assign(particle_count + 1, 0);
-  for (std::size_t c = 0; c < n; ++c) {
-    ++incidence_offset[a[c] + 1];
-    ++incidence_offset[b[c] + 1];
-  }
+  for (std::size_t c = 0; c < n; ++c) ++incidence_offset[std::max(a[c], b[c]) + 1];
   for (std::size_t p = 0; p < particle_count; ++p) incidence_offset[p + 1] += incidence_offset[p];
-  incidence.resize(2 * n);
+  incidence.resize(n);
   std::vector<std::uint32_t> fill(incidence_offset.begin(), incidence_offset.end() - 1);
   for (std::size_t c = 0; c < n; ++c) {
-    incidence[fill[a[c]]++] = static_cast<std::uint32_t>(c << 1);
-    incidence[fill[b[c]]++] = static_cast<std::uint32_t>((c << 1) | 1u);
+    const bool other_is_b = b[c] > a[c];
+    incidence[fill[std::max(a[c], b[c])]++] = static_cast<std::uint32_t>((c << 1) | (other_is_b ? 1u : 0u));
   }
 }
 

@@ -35,11 +35,15 @@ class ContactStore {
   // Candidate pairs: id[a[c]] < id[b[c]] always, so A/B roles are deterministic.
   std::vector<std::uint32_t> a, b;
   std::vector<ContactHistory> history;
-  // Output of the force loop, gathered per particle in a fixed order (no atomics).
-  std::vector<Vec3> force_on_b;  ///< F, the force A exerts on B
-  std::vector<Vec3> torque_a, torque_b;
+  // The force loop runs over particles: the contacts of "owner" slot p (the lower slot of the
+  // pair) are [owner_offset[p], owner_offset[p+1]) and their owner-side force is summed in
+  // place. The other side's share is written here and gathered per particle in a fixed order,
+  // so no atomics are needed and the sums do not depend on the thread count.
+  std::vector<Vec3> force_on_b;    ///< F, the force A exerts on B
+  std::vector<Vec3> torque_other;  ///< moment on the non-owner ball (the higher slot)
+  std::vector<std::uint32_t> owner_offset;
 
-  /// Per-particle incidence (CSR): entries [offset[p], offset[p+1]) are (contact << 1) | is_b.
+  /// Non-owner incidence (CSR): entries [offset[p], offset[p+1]) are (contact << 1) | is_b.
   std::vector<std::uint32_t> incidence_offset;
   std::vector<std::uint32_t> incidence;
 
@@ -47,7 +51,8 @@ class ContactStore {
 
   /// Saves the history of every touching contact under its id key (call before re-slotting).
   void stash_history(std::span<const std::uint64_t> id);
-  /// Installs new candidate pairs; restores the stashed history of pairs that persist.
+  /// Installs new candidate pairs (grouped by their lower slot, ascending, as the neighbour
+  /// search returns them); restores the stashed history of pairs that persist.
   void install_pairs(std::vector<std::pair<std::uint32_t, std::uint32_t>>&& pairs,
                      std::span<const std::uint64_t> id, std::size_t particle_count);
 

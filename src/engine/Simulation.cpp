@@ -45,21 +45,12 @@ void Simulation::set_density_scale(double f) {
 
 bool Simulation::needs_rebuild() const {
   if (rebuild_requested_ || ref_position_.size() != particles.size()) return true;
-  const std::size_t n = particles.size();
-  double max_move = 0.0;
-  const Vec3* x = particles.position.data();
-  const double* r = particles.radius.data();
-#pragma omp parallel for schedule(static) reduction(max : max_move)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double move = norm(x[i] - ref_position_[i]) + std::max(0.0, r[i] - ref_radius_[i]);
-    max_move = std::max(max_move, move);
-  }
   double wall_move = 0.0;
   for (const auto& w : walls) wall_move = std::max(wall_move, w.displacement_since_rebuild);
-  const double rmax = n ? *std::max_element(particles.radius.begin(), particles.radius.end()) : 0.0;
-  // A pair closes by at most the two balls' motions plus the affine change of its branch vector.
-  const double affine = affine_strain_since_rebuild_ * (2.0 * rmax + skin());
-  return max_move + wall_move + affine > 0.5 * skin();
+  // A pair closes by at most the two balls' motions plus the affine change of its branch vector;
+  // a ball–wall gap by the ball's motion plus the wall's.
+  const double affine = affine_strain_since_rebuild_ * (2.0 * rmax_at_rebuild_ + skin_at_rebuild_);
+  return max_move_since_rebuild_ + wall_move + affine > 0.5 * skin_at_rebuild_;
 }
 
 void Simulation::stash_histories() {
@@ -84,6 +75,8 @@ void Simulation::install_neighbors() {
     }
   }
   const double s = skin();
+  skin_at_rebuild_ = s;
+  rmax_at_rebuild_ = n ? *std::max_element(particles.radius.begin(), particles.radius.end()) : 0.0;
   contacts.install_pairs(find_candidate_pairs(particles.position, particles.radius, domain, s), particles.id, n);
 
   wall_stash_.resize(walls.size());
@@ -107,6 +100,7 @@ void Simulation::install_neighbors() {
   ref_position_ = particles.position;
   ref_radius_ = particles.radius;
   affine_strain_since_rebuild_ = 0.0;
+  max_move_since_rebuild_ = 0.0;
   rebuild_requested_ = false;
   ++counters.rebuilds;
 }
@@ -130,19 +124,21 @@ void Simulation::remove_particles(std::span<const std::uint8_t> remove) {
 }
 
 void Simulation::compute_ball_forces() {
-  const std::size_t nc = contacts.size();
+  const std::size_t np = particles.size();
   const Vec3* x = particles.position.data();
   const Vec3* v = particles.velocity.data();
   const Vec3* w = particles.angular_velocity.data();
   const double* r = particles.radius.data();
   const double* mu = particles.friction.data();
   const double* sf = particles.stiffness_factor.data();
+  Vec3* force = particles.force.data();
+  Vec3* torque = particles.torque.data();
   const std::uint32_t* ca = contacts.a.data();
   const std::uint32_t* cb = contacts.b.data();
+  const std::uint32_t* owner = contacts.owner_offset.data();
   ContactHistory* hist = contacts.history.data();
   Vec3* out_f = contacts.force_on_b.data();
-  Vec3* out_ta = contacts.torque_a.data();
-  Vec3* out_tb = contacts.torque_b.data();
+  Vec3* out_t = contacts.torque_other.data();
   const LinearContact law = contact_law;
   const Domain dom = domain;
   const bool periodic = domain.any_periodic();
@@ -150,44 +146,58 @@ void Simulation::compute_ball_forces() {
   const double h = dt;
 
 #pragma omp parallel for schedule(static)
-  for (std::size_t c = 0; c < nc; ++c) {
-    const std::uint32_t i = ca[c], j = cb[c];
-    Vec3 d = x[j] - x[i];
-    if (periodic) dom.minimum_image(d);
-    const double sum_r = r[i] + r[j];
-    const double dist2 = norm2(d);
-    ContactHistory& hc = hist[c];
-    if (dist2 >= sum_r * sum_r) {
-      // Contact open: F_n = 0 and the shear force is reset (physics.md §1.1).
-      hc.state = 0;
-      hc.shear_force = Vec3{};
-      out_f[c] = Vec3{};
-      out_ta[c] = Vec3{};
-      out_tb[c] = Vec3{};
-      continue;
+  for (std::size_t p = 0; p < np; ++p) {
+    Vec3 f_own{}, t_own{};
+    for (std::uint32_t c = owner[p]; c < owner[p + 1]; ++c) {
+      const std::uint32_t i = ca[c], j = cb[c];
+      Vec3 d = x[j] - x[i];
+      if (periodic) dom.minimum_image(d);
+      const double sum_r = r[i] + r[j];
+      const double dist2 = norm2(d);
+      ContactHistory& hc = hist[c];
+      if (dist2 >= sum_r * sum_r) {
+        // Contact open: F_n = 0 and the shear force is reset (physics.md §1.1). Outputs of a
+        // contact that was already open are zero; skip rewriting them.
+        if (hc.state == 0) continue;
+        hc.state = 0;
+        hc.shear_force = Vec3{};
+        out_f[c] = Vec3{};
+        out_t[c] = Vec3{};
+        continue;
+      }
+      // Kinematics of physics.md §0.3 (A = i, B = j by id, n from A to B).
+      const double dist = std::sqrt(dist2);
+      const Vec3 n = d * (1.0 / dist);
+      const double overlap = sum_r - dist;
+      const double arm_a = r[i] - 0.5 * overlap, arm_b = r[j] - 0.5 * overlap;
+      Vec3 vrel = (v[j] + cross(w[j], -arm_b * n)) - (v[i] + cross(w[i], arm_a * n));
+      if (periodic) vrel += hadamard(grad, d);
+      const Vec3 vs = vrel - dot(vrel, n) * n;
+      const ContactStiffness k = law.pair(r[i], r[j], sf[i], sf[j]);
+      const double fn = k.kn * overlap;
+      const Vec3 spin_dt = (0.5 * dot(w[i] + w[j], n) * h) * n;
+      const bool was_touching = (hc.state & bits(ContactState::touching)) != 0;
+      const bool slides = update_shear_force(hc.shear_force, hc.normal, n, was_touching, spin_dt, vs * h, k.ks,
+                                             std::min(mu[i], mu[j]) * fn);
+      hc.normal = n;
+      hc.state = bits(ContactState::touching) | (slides ? bits(ContactState::sliding) : 0);
+      const Vec3& fs = hc.shear_force;
+      const Vec3 f = fn * n + fs;
+      out_f[c] = f;
+      // Moments about the centres: (x_c − x_B) × F on B and (x_c − x_A) × (−F) on A.
+      const Vec3 nxfs = cross(n, fs);
+      if (i == p) {
+        f_own -= f;
+        t_own -= arm_a * nxfs;
+        out_t[c] = -arm_b * nxfs;
+      } else {
+        f_own += f;
+        t_own -= arm_b * nxfs;
+        out_t[c] = -arm_a * nxfs;
+      }
     }
-    // Kinematics of physics.md §0.3 (A = i, B = j, n from A to B).
-    const double dist = std::sqrt(dist2);
-    const Vec3 n = d * (1.0 / dist);
-    const double overlap = sum_r - dist;
-    const double arm_a = r[i] - 0.5 * overlap, arm_b = r[j] - 0.5 * overlap;
-    Vec3 vrel = (v[j] + cross(w[j], -arm_b * n)) - (v[i] + cross(w[i], arm_a * n));
-    if (periodic) vrel += hadamard(grad, d);
-    const Vec3 vs = vrel - dot(vrel, n) * n;
-    const ContactStiffness k = law.pair(r[i], r[j], sf[i], sf[j]);
-    const double fn = k.kn * overlap;
-    const Vec3 spin_dt = (0.5 * dot(w[i] + w[j], n) * h) * n;
-    const bool was_touching = (hc.state & bits(ContactState::touching)) != 0;
-    const bool slides = update_shear_force(hc.shear_force, hc.normal, n, was_touching, spin_dt, vs * h, k.ks,
-                                           std::min(mu[i], mu[j]) * fn);
-    hc.normal = n;
-    hc.state = bits(ContactState::touching) | (slides ? bits(ContactState::sliding) : 0);
-    const Vec3& fs = hc.shear_force;
-    out_f[c] = fn * n + fs;
-    // Moments about the centres: (x_c − x_B) × F on B and (x_c − x_A) × (−F) on A.
-    const Vec3 nxfs = cross(n, fs);
-    out_tb[c] = -arm_b * nxfs;
-    out_ta[c] = -arm_a * nxfs;
+    force[p] = f_own;
+    torque[p] = t_own;
   }
 }
 
@@ -257,29 +267,6 @@ void Simulation::gather_forces() {
   Vec3* f = particles.force.data();
   Vec3* t = particles.torque.data();
   const double* m = particles.mass.data();
-  const std::uint32_t* off = contacts.incidence_offset.data();
-  const std::uint32_t* inc = contacts.incidence.data();
-  const Vec3* cf = contacts.force_on_b.data();
-  const Vec3* cta = contacts.torque_a.data();
-  const Vec3* ctb = contacts.torque_b.data();
-  // Gravity acts on the physical mass, not on the density-scaled inertial mass.
-  const Vec3 g = integration.gravity * (1.0 / integration.density_scale);
-#pragma omp parallel for schedule(static)
-  for (std::size_t p = 0; p < n; ++p) {
-    Vec3 fp = m[p] * g, tp{};
-    for (std::uint32_t e = off[p]; e < off[p + 1]; ++e) {
-      const std::uint32_t c = inc[e] >> 1;
-      if (inc[e] & 1u) {
-        fp += cf[c];
-        tp += ctb[c];
-      } else {
-        fp -= cf[c];
-        tp += cta[c];
-      }
-    }
-    f[p] = fp;
-    t[p] = tp;
-  }
   for (const auto& wall : walls) {
     const WallContact* cs = wall.contacts.data();
     const std::size_t nc = wall.contacts.size();
@@ -288,6 +275,24 @@ void Simulation::gather_forces() {
       f[cs[c].slot] += cs[c].force_on_ball;
       t[cs[c].slot] += cs[c].torque_on_ball;
     }
+  }
+  const std::uint32_t* off = contacts.incidence_offset.data();
+  const std::uint32_t* inc = contacts.incidence.data();
+  const Vec3* cf = contacts.force_on_b.data();
+  const Vec3* ct = contacts.torque_other.data();
+  // Gravity acts on the physical mass, not on the density-scaled inertial mass.
+  const Vec3 g = integration.gravity * (1.0 / integration.density_scale);
+#pragma omp parallel for schedule(static)
+  for (std::size_t p = 0; p < n; ++p) {
+    Vec3 fp = f[p] + m[p] * g, tp = t[p];
+    for (std::uint32_t e = off[p]; e < off[p + 1]; ++e) {
+      const std::uint32_t c = inc[e] >> 1;
+      if (inc[e] & 1u) fp += cf[c];
+      else fp -= cf[c];
+      tp += ct[c];
+    }
+    f[p] = fp;
+    t[p] = tp;
   }
 }
 
@@ -321,7 +326,7 @@ void Simulation::cycle_once() {
   compute_ball_forces();
   compute_wall_forces();
   gather_forces();
-  leapfrog_step(particles, integration, dt);
+  max_move_since_rebuild_ = leapfrog_step(particles, integration, dt, ref_position_, ref_radius_);
   advance_boundaries();
   ++step;
   time += dt;

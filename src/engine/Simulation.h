@@ -75,6 +75,9 @@ class Simulation {
   std::vector<Vec3> ref_position_;
   std::vector<double> ref_radius_;
   double affine_strain_since_rebuild_ = 0.0;
+  double max_move_since_rebuild_ = 0.0;
+  double skin_at_rebuild_ = 0.0;
+  double rmax_at_rebuild_ = 0.0;
   std::vector<std::vector<std::pair<std::uint64_t, ContactHistory>>> wall_stash_;
 
   bool needs_rebuild() const;

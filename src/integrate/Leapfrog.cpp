@@ -1,8 +1,11 @@
 #include "integrate/Leapfrog.h"
 
+#include <algorithm>
+
 namespace dembreak {
 
-void leapfrog_step(ParticleStore& p, const IntegrationSettings& s, double dt) {
+double leapfrog_step(ParticleStore& p, const IntegrationSettings& s, double dt, std::span<const Vec3> ref_position,
+                     std::span<const double> ref_radius) {
   const double alpha = s.local_damping;
   const std::size_t n = p.size();
   Vec3* x = p.position.data();
@@ -13,7 +16,12 @@ void leapfrog_step(ParticleStore& p, const IntegrationSettings& s, double dt) {
   const double* im = p.inv_mass.data();
   const double* ii = p.inv_inertia.data();
   const std::uint8_t* flags = p.flags.data();
-#pragma omp parallel for schedule(static)
+  const double* r = p.radius.data();
+  const bool track = ref_position.size() == n && ref_radius.size() == n;
+  const Vec3* xr = ref_position.data();
+  const double* rr = ref_radius.data();
+  double max_move = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_move)
   for (std::size_t i = 0; i < n; ++i) {
     if (!has_flag(flags[i], ParticleFlag::fixed_velocity)) {
       // v(t+Δt/2) = v(t−Δt/2) + (F + F_d) Δt / m; ω likewise with M and I (§3.3).
@@ -25,7 +33,9 @@ void leapfrog_step(ParticleStore& p, const IntegrationSettings& s, double dt) {
       }
     }
     x[i] += v[i] * dt;
+    if (track) max_move = std::max(max_move, norm(x[i] - xr[i]) + std::max(0.0, r[i] - rr[i]));
   }
+  return max_move;
 }
 
 }  // namespace dembreak

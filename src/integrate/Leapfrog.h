@@ -1,6 +1,9 @@
 #pragma once
 // Central-difference (leapfrog) law of motion with local non-viscous damping
 // (physics.md §3.2, §3.3).
+#include <cmath>
+#include <span>
+
 #include "core/ParticleStore.h"
 #include "core/Vec3.h"
 
@@ -17,12 +20,14 @@ struct IntegrationSettings {
 
 /// Local damping force component, F_d = −α |F| sign(v) (physics.md §3.2), sign(0) = 0.
 inline double local_damping_force(double f, double v, double alpha) {
-  const double af = alpha * (f < 0.0 ? -f : f);
-  return v > 0.0 ? -af : (v < 0.0 ? af : 0.0);
+  const double sign_v = static_cast<double>(v > 0.0) - static_cast<double>(v < 0.0);
+  return -alpha * std::abs(f) * sign_v;
 }
 
 /// Advances every free particle by one step; `force`/`torque` must hold the resultants at t
-/// (contacts and body forces). Returns nothing; positions move by v(t+Δt/2)·Δt.
-void leapfrog_step(ParticleStore& p, const IntegrationSettings& s, double dt);
+/// (contacts and body forces); positions move by v(t+Δt/2)·Δt. Returns the largest
+/// |x − x_ref| + max(0, R − R_ref), the neighbour list's staleness (fused here to save a pass).
+double leapfrog_step(ParticleStore& p, const IntegrationSettings& s, double dt, std::span<const Vec3> ref_position,
+                     std::span<const double> ref_radius);
 
 }  // namespace dembreak

@@ -21,12 +21,9 @@ AtomicStream::AtomicStream(std::filesystem::path path)
   if (!out_) throw InputError("cannot write " + tmp_.string());
 }
 
-AtomicStream::~AtomicStream() {
-  try {
-    commit();
-  } catch (...) {
-  }
-}
+// An uncommitted stream (a failed run) stays as "<path>.part", so a partial file can never be
+// mistaken for a complete one.
+AtomicStream::~AtomicStream() = default;
 
 void AtomicStream::commit() {
   if (committed_) return;

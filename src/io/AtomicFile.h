@@ -8,7 +8,8 @@ namespace dembreak {
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);
 
-/// A stream to "<path>.part" that is renamed to `path` by commit() (or by the destructor).
+/// A stream to "<path>.part" that is renamed to `path` by commit(); without commit() the
+/// ".part" file stays.
 class AtomicStream {
  public:
   explicit AtomicStream(std::filesystem::path path);

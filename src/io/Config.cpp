@@ -1,5 +1,6 @@
 #include "io/Config.h"
 
+#include <charconv>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -41,7 +42,10 @@ const toml::node* Config::get(std::string_view key) {
 }
 
 double Config::to_si(std::string_view key, const toml::node& node, Dimension dim) const {
-  if (auto v = node.value<double>(); v && (node.is_floating_point() || node.is_integer())) return *v;
+  if (auto v = node.value<double>(); v && (node.is_floating_point() || node.is_integer())) {
+    if (!std::isfinite(*v)) fail(key, fmt::format("{} is not a finite number", *v));
+    return *v;
+  }
   if (node.is_string()) {
     std::string err;
     const std::string text = *node.value<std::string>();
@@ -180,6 +184,16 @@ void Config::finish() const {
   }
 }
 
+namespace {
+std::size_t parse_index(const std::string& path, const std::string& part) {
+  std::size_t idx = 0;
+  const auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), idx);
+  if (ec != std::errc() || ptr != part.data() + part.size() || part.empty())
+    throw InputError(fmt::format("--set {}: '{}' must be an array index (0, 1, ...)", path, part));
+  return idx;
+}
+}  // namespace
+
 void apply_override(toml::table& root, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -200,16 +214,12 @@ void apply_override(toml::table& root, const std::string& assignment) {
       if (!t->contains(part)) t->insert(part, toml::table{});
       cur = t->get(part);
     } else if (auto* a = cur->as_array()) {
-      std::size_t idx = 0;
-      try {
-        idx = std::stoul(part);
-      } catch (...) {
-        throw InputError(fmt::format("--set {}: '{}' must be an array index", path, part));
-      }
+      const std::size_t idx = parse_index(path, part);
       if (idx >= a->size()) throw InputError(fmt::format("--set {}: index {} is past the end ({} elements)", path, idx, a->size()));
       cur = a->get(idx);
     } else {
-      throw InputError(fmt::format("--set {}: '{}' is not a table", path, part));
+      throw InputError(fmt::format("--set {}: '{}' holds a value, not a table or array", path,
+                                   k == 0 ? std::string("(root)") : segs[k - 1]));
     }
   }
   toml::node_view<toml::node> value;
@@ -224,7 +234,7 @@ void apply_override(toml::table& root, const std::string& assignment) {
   if (auto* t = cur->as_table()) {
     t->insert_or_assign(last, *parsed.get("v"));
   } else if (auto* a = cur->as_array()) {
-    std::size_t idx = std::stoul(last);
+    const std::size_t idx = parse_index(path, last);
     if (idx >= a->size()) throw InputError(fmt::format("--set {}: index {} is past the end", path, idx));
     a->replace(a->cbegin() + static_cast<std::ptrdiff_t>(idx), *parsed.get("v"));
   } else {

@@ -126,24 +126,24 @@ std::vector<SlotPair> find_candidate_pairs(std::span<const Vec3> position, std::
     }
   };
 
-  std::vector<std::uint32_t> offset(np + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < np; ++i) {
-    std::uint32_t count = 0;
-    visit(i, [&](std::uint32_t) { ++count; });
-    offset[i + 1] = count;
+  // One pass into fixed-size chunks of slots, concatenated in slot order: the list depends on
+  // the positions only, never on the thread count or the scheduling.
+  constexpr std::size_t chunk = 1024;
+  const std::size_t chunks = (np + chunk - 1) / chunk;
+  std::vector<std::vector<SlotPair>> part(chunks);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    auto& out = part[c];
+    out.reserve(chunk * 6);
+    const std::size_t end = std::min(np, (c + 1) * chunk);
+    for (std::size_t i = c * chunk; i < end; ++i)
+      visit(i, [&](std::uint32_t j) { out.emplace_back(static_cast<std::uint32_t>(i), j); });
   }
-  for (std::size_t i = 0; i < np; ++i) offset[i + 1] += offset[i];
-  std::vector<SlotPair> pairs(offset[np]);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < np; ++i) {
-    std::uint32_t w = offset[i];
-    visit(i, [&](std::uint32_t j) { pairs[w++] = {static_cast<std::uint32_t>(i), j}; });
-  }
-  // Within one i the stencil order is fixed; sort by j so the list is independent of cell layout.
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < np; ++i)
-    std::sort(pairs.begin() + offset[i], pairs.begin() + offset[i + 1]);
+  std::vector<std::size_t> start(chunks + 1, 0);
+  for (std::size_t c = 0; c < chunks; ++c) start[c + 1] = start[c] + part[c].size();
+  std::vector<SlotPair> pairs(start[chunks]);
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < chunks; ++c) std::copy(part[c].begin(), part[c].end(), pairs.begin() + static_cast<std::ptrdiff_t>(start[c]));
   return pairs;
 }
 

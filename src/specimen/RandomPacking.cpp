@@ -113,18 +113,22 @@ std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng) {
   return placed.size();
 }
 
+void scale_radii(Simulation& sim, double ratio) {
+  for (std::size_t i = 0; i < sim.particles.size(); ++i) {
+    sim.particles.radius[i] *= ratio;
+    sim.particles.update_mass(i, sim.integration.density_scale);
+  }
+}
+
 void expand_radii(Simulation& sim, double factor, std::uint64_t cycles, std::uint64_t increments) {
-  increments = std::max<std::uint64_t>(1, increments);
+  increments = std::clamp<std::uint64_t>(increments, 1, std::max<std::uint64_t>(cycles, 1));
   const double ratio = std::pow(factor, 1.0 / static_cast<double>(increments));
-  const std::uint64_t per = cycles / increments;
   for (std::uint64_t k = 0; k < increments; ++k) {
-    for (std::size_t i = 0; i < sim.particles.size(); ++i) {
-      sim.particles.radius[i] *= ratio;
-      sim.particles.update_mass(i, sim.integration.density_scale);
-    }
-    sim.request_rebuild();
-    sim.update_time_step();
-    sim.cycle(per);
+    scale_radii(sim, ratio);
+    // Growth is tracked by the neighbour test (radius change since the last build) and the time
+    // step only lengthens as balls grow (m ∝ R³, K ∝ R), so neither is forced here.
+    const std::uint64_t begin = k * cycles / increments, end = (k + 1) * cycles / increments;
+    sim.cycle(end - begin);
   }
 }
 

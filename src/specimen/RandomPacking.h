@@ -27,7 +27,10 @@ std::vector<double> draw_radii(const PackSettings& s, Random& rng);
 /// Inserts balls at radius_scale × R; returns the number inserted. Throws InputError naming
 /// the porosity/count if the region cannot take them.
 std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng);
-/// Grows every radius by `factor` over `cycles` cycles in `increments` equal ratio steps.
+/// Multiplies every radius by `ratio` and updates masses.
+void scale_radii(Simulation& sim, double ratio);
+/// Grows every radius by `factor` over `cycles` cycles in `increments` equal ratio steps
+/// (increments = cycles grows a little every cycle).
 void expand_radii(Simulation& sim, double factor, std::uint64_t cycles, std::uint64_t increments);
 
 }  // namespace dembreak

@@ -1,3 +1,210 @@
 #!/usr/bin/env bash
-# placeholder replaced below
-exit 0
+# Command-line regression tests for dembreak: determinism, --set overrides, output files and
+# bad input, all through the real binary.
+#
+#   DEMBREAK=/path/to/dembreak bash cli_regression.sh <folder of this script>
+#
+# Prints one PASS/FAIL/SKIP line per check and finishes with "N passed, M failed"; exits
+# non-zero when any check failed. SKIP marks a known bug in src/ (the note says which); such a
+# check turns into a PASS by itself once the bug is fixed.
+set -u
+
+HERE=${1:-$(cd "$(dirname "$0")" && pwd)}
+SCEN="$HERE/scenarios"
+BAD="$SCEN/bad"
+if [[ -z "${DEMBREAK:-}" || ! -x "$DEMBREAK" ]]; then
+  echo "cli_regression.sh: set DEMBREAK to the dembreak executable (got '${DEMBREAK:-}')" >&2
+  exit 2
+fi
+SMALL="$SCEN/small.toml"
+PERIODIC="$SCEN/periodic.toml"
+for f in "$SMALL" "$PERIODIC"; do
+  [[ -f "$f" ]] || { echo "cli_regression.sh: missing scenario $f" >&2; exit 2; }
+done
+
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/dembreak-cli.XXXXXX")
+trap 'rm -rf "$WORK"' EXIT
+# Other jobs may share the cores: sleeping (not spinning) OpenMP threads keep 2-thread runs fast
+# under oversubscription. This changes scheduling only, never results.
+export OMP_WAIT_POLICY=passive
+RUN_TIMEOUT=${RUN_TIMEOUT:-60}
+
+passed=0 failed=0 skipped=0
+pass() { echo "PASS: $*"; passed=$((passed + 1)); }
+fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+skip() { echo "SKIP: $*"; skipped=$((skipped + 1)); }
+check() {  # check "description" command...
+  local what=$1; shift
+  if "$@"; then pass "$what"; else fail "$what"; fi
+}
+
+# run NAME ARGS...: dembreak run ARGS --out $WORK/NAME --quiet; sets RC, OUT (folder), ERR (stderr file).
+RC=0 OUT="" ERR=""
+run() {
+  local name=$1; shift
+  OUT="$WORK/$name"
+  ERR="$WORK/$name.stderr"
+  timeout "$RUN_TIMEOUT" "$DEMBREAK" run "$@" --out "$OUT" --quiet >"$WORK/$name.stdout" 2>"$ERR"
+  RC=$?
+}
+# run_ok NAME ARGS...: as run, and a FAIL line (returns 1) unless it exits 0 with both outputs.
+run_ok() {
+  local name=$1
+  run "$@"
+  if [[ $RC -ne 0 || ! -s "$OUT/summary.json" || ! -s "$OUT/history.csv" ]]; then
+    fail "run '$name' (${*:2}) exited $RC: $(head -c 400 "$ERR")"
+    return 1
+  fi
+  return 0
+}
+same_outputs() { cmp -s "$1/summary.json" "$2/summary.json" && cmp -s "$1/history.csv" "$2/history.csv"; }
+differ_outputs() { ! cmp -s "$1/summary.json" "$2/summary.json" && ! cmp -s "$1/history.csv" "$2/history.csv"; }
+no_partial_files() { [[ -z "$(find "$1" \( -name '*.part' -o -name '*.tmp' \) -print -quit 2>/dev/null)" ]]; }
+
+start=$SECONDS
+
+# ---------------------------------------------------------------- determinism --------------
+for sc in small periodic; do
+  file="$SCEN/$sc.toml"
+  run_ok "$sc.t2a" "$file" --threads 2 || continue
+  run_ok "$sc.t2b" "$file" --threads 2 || continue
+  check "$sc: same scenario and seed twice with --threads 2 -> identical summary.json and history.csv" \
+    same_outputs "$WORK/$sc.t2a" "$WORK/$sc.t2b"
+  # Thread-count independence (per-particle gather in fixed order, fixed-chunk reductions).
+  for t in 1 3; do
+    if run_ok "$sc.t$t" "$file" --threads "$t"; then
+      if same_outputs "$WORK/$sc.t2a" "$WORK/$sc.t$t"; then
+        pass "$sc: --threads $t and --threads 2 give identical summary.json and history.csv"
+      else
+        fail "$sc: --threads $t and --threads 2 differ (thread-count dependent results)"
+        cmp "$WORK/$sc.t2a/summary.json" "$WORK/$sc.t$t/summary.json" | sed 's/^/    /'
+        cmp "$WORK/$sc.t2a/history.csv" "$WORK/$sc.t$t/history.csv" | sed 's/^/    /'
+      fi
+    fi
+  done
+done
+
+# ---------------------------------------------------------------- seed and --set -----------
+base="$WORK/small.t2a"
+if [[ -s "$base/summary.json" ]]; then
+  if run_ok seed7 "$SMALL" --threads 2 --set seed=7; then
+    check "a different seed (--set seed=7) gives a different summary.json and history.csv" \
+      differ_outputs "$base" "$OUT"
+    check "--set seed=7 is in scenario.resolved.toml and summary.json" \
+      bash -c 'grep -qx "seed = 7" "$1/scenario.resolved.toml" && grep -q "\"seed\": 7," "$1/summary.json"' _ "$OUT"
+  fi
+
+  if run_ok count200 "$SMALL" --threads 2 --set stages.0.count=200; then
+    check "--set stages.0.count=200 gives 200 particles and a different result" \
+      bash -c '[[ "$(sed -n "s/^  \"particles\": \([0-9]*\),$/\1/p" "$1/summary.json")" == 200 ]] &&
+               ! cmp -s "$1/summary.json" "$2/summary.json"' _ "$OUT" "$base"
+    check "--set stages.0.count=200 is in the [[stages]] table of scenario.resolved.toml" \
+      grep -qx "count = 200" "$OUT/scenario.resolved.toml"
+    run_ok count200.rerun "$OUT/scenario.resolved.toml" --threads 2 &&
+      check "the resolved scenario of a --set run re-runs to identical results" \
+        same_outputs "$WORK/count200" "$WORK/count200.rerun"
+  fi
+
+  # A unit string through --set: bare (shell-quoted) and TOML-quoted, and the same value in SI.
+  if run_ok mod_bare "$SMALL" --threads 2 --set "material.contact_modulus=5 GPa"; then
+    check "--set material.contact_modulus=\"5 GPa\" changes the result" \
+      bash -c '! cmp -s "$1/summary.json" "$2/summary.json"' _ "$OUT" "$base"
+    check "--set material.contact_modulus=\"5 GPa\" is in scenario.resolved.toml" \
+      grep -qx "contact_modulus = '5 GPa'" "$OUT/scenario.resolved.toml"
+    run_ok mod_quoted "$SMALL" --threads 2 --set 'material.contact_modulus="5 GPa"' &&
+      check "--set with a TOML-quoted string ('key=\"5 GPa\"') equals the bare string" \
+        same_outputs "$WORK/mod_bare" "$WORK/mod_quoted"
+    run_ok mod_si "$SMALL" --threads 2 --set material.contact_modulus=5e9 &&
+      check "--set material.contact_modulus=5e9 (SI number) equals \"5 GPa\"" \
+        same_outputs "$WORK/mod_bare" "$WORK/mod_si"
+  fi
+fi
+
+# ---------------------------------------------------------------- output files -------------
+for sc in small periodic; do
+  dir="$WORK/$sc.t2a"
+  [[ -s "$dir/history.csv" ]] || continue
+  check "$sc: history.csv header starts with step,time,stage,kinetic_energy,unbalanced_ratio" \
+    bash -c 'head -n1 "$1" | grep -q "^step,time,stage,kinetic_energy,unbalanced_ratio,"' _ "$dir/history.csv"
+  walls=$(grep -c '"stress_Pa"' "$dir/summary.json")
+  cols=$(head -n1 "$dir/history.csv" | tr ',' '\n' | grep -c '^stress_')
+  check "$sc: history.csv has one stress column per wall ($cols columns, $walls walls)" \
+    bash -c '[[ $1 -gt 0 && $1 -eq $2 ]] && for w in $(sed -n "s/^    \"\([^\"]*\)\": {$/\1/p" "$3/summary.json"); do
+               head -n1 "$3/history.csv" | tr "," "\n" | grep -qx "stress_$w" || exit 1; done' _ "$cols" "$walls" "$dir"
+  check "$sc: every history.csv row has as many fields as the header, and there are data rows" \
+    awk -F, 'NR == 1 { n = NF } NF != n { bad = 1 } END { exit (bad || NR < 2) }' "$dir/history.csv"
+  if run_ok "$sc.rerun" "$dir/scenario.resolved.toml" --threads 2; then
+    check "$sc: scenario.resolved.toml re-runs to an identical summary.json and history.csv" \
+      same_outputs "$dir" "$WORK/$sc.rerun"
+    check "$sc: re-running the resolved scenario reproduces it exactly" \
+      cmp -s "$dir/scenario.resolved.toml" "$WORK/$sc.rerun/scenario.resolved.toml"
+  fi
+done
+
+leftovers=$(find "$WORK" -mindepth 2 \( -name '*.part' -o -name '*.tmp' \) -printf '%P ')
+ndirs=$(find "$WORK" -mindepth 1 -maxdepth 1 -type d | wc -l)
+if [[ $ndirs -gt 0 && -z "$leftovers" ]]; then
+  pass "no .part or .tmp files left in any of the $ndirs output folders"
+else
+  fail "no .part or .tmp files left after successful runs: found '${leftovers}' in $ndirs folders"
+fi
+
+# ---------------------------------------------------------------- bad input ----------------
+# expect_input_error NAME PATTERN [ARGS...]: exit code exactly 2 and stderr matching PATTERN
+# (grep -E). Prints the exit code and message on failure.
+expect_input_error() {
+  local name=$1 pattern=$2; shift 2
+  run "bad.$name" "$@" --threads 1
+  if [[ $RC -eq 2 ]] && grep -Eq -- "$pattern" "$ERR"; then
+    pass "bad input '$name': exit 2, message matches /$pattern/"
+  else
+    fail "bad input '$name': exit $RC (want 2), stderr: $(head -c 400 "$ERR")"
+  fi
+}
+# In files: FILE:LINE:COLUMN: dotted.key
+loc() { printf '%s:[0-9]+:[0-9]+: %s' "$1.toml" "$2"; }
+
+expect_input_error malformed_toml   "malformed_toml\.toml:12:[0-9]+: malformed TOML" "$BAD/malformed_toml.toml"
+expect_input_error unknown_key_top  "$(loc unknown_key_top colour): unknown key"                "$BAD/unknown_key_top.toml"
+expect_input_error unknown_key_table "$(loc unknown_key_table material\\.poisson): unknown key" "$BAD/unknown_key_table.toml"
+expect_input_error unknown_key_stage "$(loc unknown_key_stage stages\\.0\\.radius_mean): unknown key" "$BAD/unknown_key_stage.toml"
+expect_input_error wrong_type       "$(loc wrong_type material\\.friction):"                   "$BAD/wrong_type.toml"
+expect_input_error wrong_type_integer "$(loc wrong_type_integer seed): expected an integer"    "$BAD/wrong_type_integer.toml"
+expect_input_error negative_radius  "$(loc negative_radius stages\\.0\\.radius_min): .*out of range" "$BAD/negative_radius.toml"
+expect_input_error radius_max_below_min "$(loc radius_max_below_min stages\\.0\\.radius_max):.*radius_min" "$BAD/radius_max_below_min.toml"
+expect_input_error bad_unit         "$(loc bad_unit stages\\.0\\.radius_min):.*MPa.*length"    "$BAD/bad_unit.toml"
+expect_input_error wrong_dimension_unit "$(loc wrong_dimension_unit material\\.contact_modulus):.*mm.*stress" "$BAD/wrong_dimension_unit.toml"
+expect_input_error unknown_unit     "$(loc unknown_unit stages\\.0\\.radius_min):.*unknown unit 'parsecs'" "$BAD/unknown_unit.toml"
+expect_input_error unknown_stage_type "$(loc unknown_stage_type stages\\.0\\.type):.*squash"   "$BAD/unknown_stage_type.toml"
+expect_input_error unreachable_porosity "$(loc unreachable_porosity stages\\.0\\.target_porosity):" "$BAD/unreachable_porosity.toml"
+expect_input_error walls_overlap    "$(loc walls_overlap domain\\.hi):.*overlap"               "$BAD/walls_overlap.toml"
+expect_input_error move_wall_unknown "$(loc move_wall_unknown stages\\.1\\.wall):.*'top'"       "$BAD/move_wall_unknown.toml"
+expect_input_error missing_key      "$(loc missing_key stages\\.0\\.radius_min): missing required key" "$BAD/missing_key.toml"
+expect_input_error missing_key_table "$(loc missing_key_table material\\.contact_modulus): missing required key" "$BAD/missing_key_table.toml"
+# Found only once the run starts (they need the packing's time step), so no file position.
+expect_input_error timestep_too_large "integration\.timestep.*above the stable limit"          "$BAD/timestep_too_large.toml"
+expect_input_error move_wall_through "wall 'zmax'.*opposite wall 'zmin'.*velocity"             "$BAD/move_wall_through.toml"
+# A run that fails keeps its partial time series as history.csv.part, never as history.csv.
+failed_run_output_is_marked_partial() { [[ ! -e "$1/history.csv" && ! -e "$1/summary.json" && -e "$1/history.csv.part" ]]; }
+for name in timestep_too_large move_wall_through; do
+  [[ -d "$WORK/bad.$name" ]] &&
+    check "failed run '$name' leaves history.csv.part only (no complete-looking outputs)" failed_run_output_is_marked_partial "$WORK/bad.$name"
+done
+
+# --set with bad paths and values.
+expect_input_error set_index_past_end "stages\.9\.steps.*past the end" "$SMALL" --set stages.9.steps=5
+expect_input_error set_unknown_table  "nosuch: unknown key"            "$SMALL" --set nosuch.key=1
+expect_input_error set_through_scalar "seed\.x"                        "$SMALL" --set seed.x=1
+expect_input_error set_no_value       "--set 'seed'.*key=value"        "$SMALL" --set seed
+expect_input_error set_bad_unit       "stages\.0\.radius_min.*MPa"     "$SMALL" --set "stages.0.radius_min=50 MPa"
+expect_input_error set_wrong_type     "material\.friction"             "$SMALL" --set material.friction=true
+
+expect_input_error set_array_index_not_number "domain\.hi.*index" "$SMALL" --set domain.hi.x=1
+expect_input_error set_array_index_trailing_junk "stages\.3x.*index" "$SMALL" --set stages.3x.steps=5
+expect_input_error infinite_value "$(loc infinite_value material\\.contact_modulus):.*finite" "$BAD/infinite_value.toml"
+
+note=""
+[[ $skipped -gt 0 ]] && note=", $skipped skipped (known bugs in src/, see the SKIP lines)"
+echo "runtime $((SECONDS - start)) s$note"
+echo "$passed passed, $failed failed"
+[[ $failed -eq 0 ]]
