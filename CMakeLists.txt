@@ -28,6 +28,8 @@ endif()
 add_library(dembreak_lib
   src/core/ParticleStore.cpp
   src/contact/ContactStore.cpp
+  src/bond/BondStore.cpp
+  src/bond/BondInstaller.cpp
   src/neighbor/NeighborGrid.cpp
   src/wall/PlanarWall.cpp
   src/integrate/Leapfrog.cpp

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "bond/BondInstaller.h"
 #include "core/Random.h"
 #include "engine/Simulation.h"
 #include "io/PackingFile.h"
@@ -102,6 +103,19 @@ nlohmann::json run_benchmark(const BenchOptions& o) {
   const auto t_setup = std::chrono::steady_clock::now();
   if (o.packing) build_peer_packing(sim, o);
   else build_dense(sim, o);
+  if (o.bonded_fraction > 0.0) {
+    // Table 1 cement (physics.md §2.6): Ē_c = 20 GPa, σ̄_c = 400 MPa, τ̄_c = 900 MPa, λ̄ ~ U(0, 1].
+    BondSettings b;
+    b.fraction = o.bonded_fraction;
+    // On the peers' packing the springs are ~24× softer (kn = 8.5e5 N/m at Δt = 2e-7 s); a
+    // cement of 2 GPa gives bond springs k̄_n Ā of the same order, so the peers' Δt stays stable.
+    b.cement_modulus = o.packing ? 2e9 : 20e9;
+    b.tensile_strength = Distribution::constant(400e6);
+    b.cohesion = Distribution::constant(900e6);
+    Random rng(o.seed + 1);
+    install_bonds(sim, b, rng);
+    sim.update_time_step();
+  }
   sim.cycle(o.warmup);
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
 
@@ -126,6 +140,8 @@ nlohmann::json run_benchmark(const BenchOptions& o) {
       {"seconds", seconds},
       {"setup_seconds", setup_s},
       {"neighbor_rebuilds", sim.counters.rebuilds - rebuilds0},
+      {"bonded_fraction", o.bonded_fraction},
+      {"bonds_intact", sim.bonds.intact_count()},
       {"timestep_s", sim.dt},
       {"particle_steps_per_s", n * steps / seconds},
       {"contact_steps_per_s", contacts * steps / seconds},

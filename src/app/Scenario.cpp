@@ -50,6 +50,31 @@ void parse_material(Config cfg, Simulation& sim, MaterialDefaults& defaults) {
   cfg.finish();
 }
 
+void write_crack_log(const std::filesystem::path& path, const Simulation& sim) {
+  std::string out = "step,time,stage,mode,x,y,z,id_a,id_b,radius_multiplier,sigma_max,tau_max\n";
+  for (const BondBreak& e : sim.bonds.breaks)
+    out += fmt::format("{},{:.10e},{},{},{:.9e},{:.9e},{:.9e},{},{},{:.6f},{:.6e},{:.6e}\n", e.step, e.time,
+                       sim.stage_names.at(e.stage), e.mode == BondState::broken_tension ? "tension" : "shear",
+                       e.point.x, e.point.y, e.point.z, e.id_a, e.id_b, e.radius_multiplier, e.sigma_max, e.tau_max);
+  write_file_atomically(path, out);
+}
+
+nlohmann::json bond_summary(const Simulation& sim) {
+  const auto [tension, shear] = sim.bonds.broken_counts();
+  nlohmann::json by_stage = nlohmann::json::object();
+  for (const BondBreak& e : sim.bonds.breaks) {
+    auto& entry = by_stage[sim.stage_names.at(e.stage)];
+    if (entry.is_null()) entry = {{"tension", 0}, {"shear", 0}};
+    entry[e.mode == BondState::broken_tension ? "tension" : "shear"] =
+        entry[e.mode == BondState::broken_tension ? "tension" : "shear"].get<std::size_t>() + 1;
+  }
+  return {{"installed", sim.bonds.bonds.size()},
+          {"intact", sim.bonds.intact_count()},
+          {"broken_tension", tension},
+          {"broken_shear", shear},
+          {"broken_by_stage", by_stage}};
+}
+
 }  // namespace
 
 Scenario parse_scenario(toml::table table, const std::string& file_label) {
@@ -155,6 +180,8 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
   nlohmann::json stages = nlohmann::json::array();
   for (std::size_t k = 0; k < sc.stages.size(); ++k) {
     Stage& stage = *sc.stages[k];
+    sim.stage_names.push_back(stage.name);
+    sim.stage_index = static_cast<std::uint32_t>(sim.stage_names.size() - 1);
     StageContext ctx{sim, rng, history, progress, stage.name, k, sc.stages.size(), sc.history_interval};
     const std::uint64_t step0 = sim.step;
     nlohmann::json report = stage.run(ctx);
@@ -164,6 +191,7 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
     stages.push_back(std::move(report));
   }
   history.commit();
+  write_crack_log(options.out_dir / "cracks.csv", sim);
 
   nlohmann::json walls = nlohmann::json::object();
   for (std::size_t w = 0; w < sim.walls.size(); ++w) {
@@ -188,6 +216,7 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       {"neighbor_rebuilds", sim.counters.rebuilds},
       {"spatial_sorts", sim.counters.sorts},
       {"walls", walls},
+      {"bonds", bond_summary(sim)},
       {"stages", stages},
   };
   write_file_atomically(options.out_dir / "summary.json", summary.dump(2) + "\n");

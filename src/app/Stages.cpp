@@ -8,6 +8,8 @@
 #include "app/HistoryWriter.h"
 #include "app/Progress.h"
 #include "core/Error.h"
+#include "bond/BondInstaller.h"
+#include "core/Distribution.h"
 #include "specimen/RandomPacking.h"
 
 namespace dembreak {
@@ -64,6 +66,45 @@ class ExpandStage final : public Stage {
     return {{"factor", factor}, {"unbalanced_ratio", sim.unbalanced_force_ratio()}};
   }
 };
+
+class BondStage final : public Stage {
+ public:
+  BondSettings settings;
+  std::string type() const override { return "bond"; }
+  nlohmann::json run(StageContext& ctx) override {
+    const BondInstallReport r = install_bonds(ctx.sim, settings, ctx.rng);
+    ctx.sim.update_time_step();
+    return {{"eligible_contacts", r.eligible}, {"bonds_installed", r.installed}};
+  }
+};
+
+/// A value drawn per bond: a number or quantity (constant), or a table
+/// {distribution = "constant"|"uniform"|"normal"|"weibull", value | min, max | mean, sd | mean, modulus}.
+Distribution read_distribution(Config& cfg, std::string_view key, Dimension dim, std::optional<double> fallback,
+                               Range range) {
+  if (!cfg.is_table(key)) return Distribution::constant(cfg.quantity(key, dim, fallback, range));
+  Config t = cfg.table(key);
+  Distribution d;
+  const std::string kind = t.choice("distribution", std::nullopt, {"constant", "uniform", "normal", "weibull"});
+  if (kind == "constant") {
+    d = Distribution::constant(t.quantity("value", dim, std::nullopt, range));
+  } else if (kind == "uniform") {
+    d.kind = Distribution::Kind::uniform;
+    d.a = t.quantity("min", dim, std::nullopt, range);
+    d.b = t.quantity("max", dim, std::nullopt, range);
+    if (!(d.b > d.a)) t.fail("max", fmt::format("{} must exceed min = {}", d.b, d.a));
+  } else if (kind == "normal") {
+    d.kind = Distribution::Kind::normal;
+    d.a = t.quantity("mean", dim, std::nullopt, range);
+    d.b = t.quantity("sd", dim, std::nullopt, Range::non_negative());
+  } else {
+    d.kind = Distribution::Kind::weibull;
+    d.a = t.quantity("mean", dim, std::nullopt, Range::positive());
+    d.b = t.number("modulus", 3.0, Range::positive());
+  }
+  t.finish();
+  return d;
+}
 
 class CycleStage final : public Stage {
  public:
@@ -136,7 +177,8 @@ class StrainCellStage final : public Stage {
 
 std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const MaterialDefaults& material,
                                   std::size_t index) {
-  const std::string type = cfg.choice("type", std::nullopt, {"pack", "expand", "cycle", "move_wall", "strain_cell"});
+  const std::string type =
+      cfg.choice("type", std::nullopt, {"pack", "expand", "bond", "cycle", "move_wall", "strain_cell"});
   std::unique_ptr<Stage> stage;
   constexpr std::int64_t max_steps = std::int64_t{1} << 40;
   if (type == "pack") {
@@ -167,6 +209,36 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
     s->cycles = static_cast<std::uint64_t>(cfg.integer("cycles", 2000, 1, max_steps));
     s->increments = static_cast<std::uint64_t>(cfg.integer("increments", static_cast<std::int64_t>(s->cycles), 1, max_steps));
     s->settle_cycles = static_cast<std::uint64_t>(cfg.integer("settle_cycles", 0, 0, max_steps));
+    stage = std::move(s);
+  } else if (type == "bond") {
+    auto s = std::make_unique<BondStage>();
+    auto& b = s->settings;
+    b.fraction = cfg.number("fraction", 1.0, Range::closed(0.0, 1.0));
+    b.gap_tolerance = cfg.quantity("gap_tolerance", Dimension::length, -1.0);
+    b.cement_modulus = cfg.quantity("cement_modulus", Dimension::stress, std::nullopt, Range::positive());
+    b.kn_over_ks = cfg.number("pb_kn_over_ks", 5.0, Range::positive());
+    b.moment_factor = cfg.number("moment_factor", 1.0, Range::closed(0.0, 1.0));
+    b.friction_angle_deg = cfg.quantity("friction_angle", Dimension::angle, 0.0, {0.0, 90.0, false, true});
+    b.tensile_strength = read_distribution(cfg, "tensile_strength", Dimension::stress, std::nullopt, Range::non_negative());
+    b.cohesion = read_distribution(cfg, "shear_strength", Dimension::stress, std::nullopt, Range::non_negative());
+    if (cfg.is_table("radius_multiplier")) {
+      b.radius_multiplier = read_distribution(cfg, "radius_multiplier", Dimension::dimensionless, std::nullopt,
+                                              {0.0, 1.0, false, false});
+      const auto& m = b.radius_multiplier;
+      const bool ok = m.kind == Distribution::Kind::uniform ? (m.a >= 0.0 && m.b <= 1.0)
+                      : m.kind == Distribution::Kind::constant ? (m.a > 0.0 && m.a <= 1.0)
+                                                               : false;
+      if (!ok)
+        cfg.fail("radius_multiplier",
+                 "must be a constant in (0, 1] or {distribution = \"uniform\", min, max} with 0 <= min < max <= 1");
+    } else if (cfg.has("radius_multiplier")) {
+      b.radius_multiplier = Distribution::constant(
+          cfg.number("radius_multiplier", std::nullopt, {0.0, 1.0, true, false}));
+    } else {
+      // Default [Paper]: λ̄ uniform on (0, 1] (physics.md §2.1).
+      cfg.insert_default("radius_multiplier", toml::table{{"distribution", "uniform"}, {"min", 0.0}, {"max", 1.0}});
+      b.radius_multiplier = Distribution{Distribution::Kind::uniform, 0.0, 1.0};
+    }
     stage = std::move(s);
   } else if (type == "cycle") {
     auto s = std::make_unique<CycleStage>();

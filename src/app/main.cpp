@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -37,6 +38,14 @@ void print_summary(const nlohmann::json& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // libgomp reads its wait policy when it loads, before main. Its default spins ~300k times
+  // at every barrier, which on a loaded 2-core machine (CI runs tests side by side) made small
+  // runs 30× slower. Unless the user chose a policy, restart once with a short spin.
+  if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT") && !std::getenv("DEMBREAK_NO_REEXEC")) {
+    setenv("GOMP_SPINCOUNT", "2000", 1);
+    setenv("DEMBREAK_NO_REEXEC", "1", 1);
+    execv("/proc/self/exe", argv);  // returns only on failure; then go on with the default
+  }
   CLI::App app{"dembreak: discrete element engine for bonded rock"};
   app.require_subcommand(1);
 
@@ -61,6 +70,8 @@ int main(int argc, char** argv) {
   bench->add_option("--threads", bo.threads, "OpenMP threads (0 = all cores)");
   bench->add_option("--seed", bo.seed, "seed of the packing")->capture_default_str();
   bench->add_option("--packing", packing, "packing file '# Lx Ly Lz N' + 'x y z r' (periodic, peers' setup)");
+  bench->add_option("--bonded-fraction", bo.bonded_fraction, "fraction of contacts bonded (Table 1 cement)")
+      ->check(CLI::Range(0.0, 1.0));
   bench->add_flag("--json", bench_json, "print one JSON object");
 
   try {

@@ -20,6 +20,7 @@ void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint3
   a.resize(n);
   b.resize(n);
   history.assign(n, ContactHistory{});
+  bond.assign(n, -1);
   force_on_b.assign(n, Vec3{});
   torque_other.assign(n, Vec3{});
   owner_offset.assign(particle_count + 1, 0);

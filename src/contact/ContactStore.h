@@ -35,6 +35,7 @@ class ContactStore {
   // Candidate pairs: id[a[c]] < id[b[c]] always, so A/B roles are deterministic.
   std::vector<std::uint32_t> a, b;
   std::vector<ContactHistory> history;
+  std::vector<std::int32_t> bond;  ///< index into BondStore::bonds of an intact bond, or −1
   // The force loop runs over particles: the contacts of "owner" slot p (the lower slot of the
   // pair) are [owner_offset[p], owner_offset[p+1]) and their owner-side force is summed in
   // place. The other side's share is written here and gathered per particle in a fixed order,

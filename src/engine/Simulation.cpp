@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/Error.h"
+#include "core/Parallel.h"
 #include "neighbor/NeighborGrid.h"
 
 namespace dembreak {
@@ -19,7 +20,7 @@ template <class F>
 double chunked_sum(std::size_t n, F&& term) {
   const std::size_t chunks = (n + reduction_chunk - 1) / reduction_chunk;
   std::vector<double> partial(chunks, 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > parallel_min_items)
   for (std::size_t c = 0; c < chunks; ++c) {
     double s = 0.0;
     const std::size_t end = std::min(n, (c + 1) * reduction_chunk);
@@ -77,7 +78,38 @@ void Simulation::install_neighbors() {
   const double s = skin();
   skin_at_rebuild_ = s;
   rmax_at_rebuild_ = n ? *std::max_element(particles.radius.begin(), particles.radius.end()) : 0.0;
-  contacts.install_pairs(find_candidate_pairs(particles.position, particles.radius, domain, s), particles.id, n);
+  std::vector<SlotPair> pairs = find_candidate_pairs(particles.position, particles.radius, domain, s);
+  const auto bond_keys = bonds.intact_keys();
+  if (!bond_keys.empty()) {
+    // A bonded pair stays linked however far it separates (physics.md §2.3): add the intact
+    // bonds that the distance search did not find, then restore the owner grouping.
+    std::vector<std::uint8_t> found(bond_keys.size(), 0);
+    for (const auto& [i, j] : pairs) {
+      const std::uint64_t key = pair_key(particles.id[i], particles.id[j]);
+      auto it = std::lower_bound(bond_keys.begin(), bond_keys.end(), std::make_pair(key, std::uint32_t{0}));
+      if (it != bond_keys.end() && it->first == key) found[static_cast<std::size_t>(it - bond_keys.begin())] = 1;
+    }
+    const auto slot = slot_of_id();
+    bool appended = false;
+    for (std::size_t k = 0; k < bond_keys.size(); ++k) {
+      if (found[k]) continue;
+      const ParallelBond& b = bonds.bonds[bond_keys[k].second];
+      const std::uint32_t sa = slot[b.id_a], sb = slot[b.id_b];
+      pairs.emplace_back(std::min(sa, sb), std::max(sa, sb));
+      appended = true;
+    }
+    if (appended)
+      std::stable_sort(pairs.begin(), pairs.end(), [](const SlotPair& l, const SlotPair& r) { return l.first < r.first; });
+  }
+  contacts.install_pairs(std::move(pairs), particles.id, n);
+  if (!bond_keys.empty()) {
+#pragma omp parallel for schedule(static) if (contacts.size() > parallel_min_items)
+    for (std::size_t c = 0; c < contacts.size(); ++c) {
+      const std::uint64_t key = pair_key(particles.id[contacts.a[c]], particles.id[contacts.b[c]]);
+      auto it = std::lower_bound(bond_keys.begin(), bond_keys.end(), std::make_pair(key, std::uint32_t{0}));
+      if (it != bond_keys.end() && it->first == key) contacts.bond[c] = static_cast<std::int32_t>(it->second);
+    }
+  }
 
   wall_stash_.resize(walls.size());
   for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -144,8 +176,16 @@ void Simulation::compute_ball_forces() {
   const bool periodic = domain.any_periodic();
   const Vec3 grad = domain.velocity_gradient();
   const double h = dt;
+  std::int32_t* bond_of = contacts.bond.data();
+  ParallelBond* bond_data = bonds.bonds.data();
+  const double moment_factor = bonds.moment_factor;
+  const std::uint64_t step_now = step;
+  const double time_now = time;
+  const std::uint32_t stage_now = stage_index;
+  auto& pending = pending_breaks_;
+  pending.clear();
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np > parallel_min_items / 4)
   for (std::size_t p = 0; p < np; ++p) {
     Vec3 f_own{}, t_own{};
     for (std::uint32_t c = owner[p]; c < owner[p + 1]; ++c) {
@@ -155,7 +195,8 @@ void Simulation::compute_ball_forces() {
       const double sum_r = r[i] + r[j];
       const double dist2 = norm2(d);
       ContactHistory& hc = hist[c];
-      if (dist2 >= sum_r * sum_r) {
+      const std::int32_t bi = bond_of[c];
+      if (dist2 >= sum_r * sum_r && bi < 0) {
         // Contact open: F_n = 0 and the shear force is reset (physics.md §1.1). Outputs of a
         // contact that was already open are zero; skip rewriting them.
         if (hc.state == 0) continue;
@@ -172,32 +213,65 @@ void Simulation::compute_ball_forces() {
       const double arm_a = r[i] - 0.5 * overlap, arm_b = r[j] - 0.5 * overlap;
       Vec3 vrel = (v[j] + cross(w[j], -arm_b * n)) - (v[i] + cross(w[i], arm_a * n));
       if (periodic) vrel += hadamard(grad, d);
-      const Vec3 vs = vrel - dot(vrel, n) * n;
-      const ContactStiffness k = law.pair(r[i], r[j], sf[i], sf[j]);
-      const double fn = k.kn * overlap;
+      const double vn = dot(vrel, n);
+      const Vec3 vs = vrel - vn * n;
       const Vec3 spin_dt = (0.5 * dot(w[i] + w[j], n) * h) * n;
-      const bool was_touching = (hc.state & bits(ContactState::touching)) != 0;
-      const bool slides = update_shear_force(hc.shear_force, hc.normal, n, was_touching, spin_dt, vs * h, k.ks,
-                                             std::min(mu[i], mu[j]) * fn);
-      hc.normal = n;
-      hc.state = bits(ContactState::touching) | (slides ? bits(ContactState::sliding) : 0);
-      const Vec3& fs = hc.shear_force;
-      const Vec3 f = fn * n + fs;
+      Vec3 f{}, shear_total{}, moment_b{};
+      if (overlap > 0.0) {
+        const ContactStiffness k = law.pair(r[i], r[j], sf[i], sf[j]);
+        const double fn = k.kn * overlap;
+        const bool was_touching = (hc.state & bits(ContactState::touching)) != 0;
+        const bool slides = update_shear_force(hc.shear_force, hc.normal, n, was_touching, spin_dt, vs * h, k.ks,
+                                               std::min(mu[i], mu[j]) * fn);
+        hc.normal = n;
+        hc.state = bits(ContactState::touching) | (slides ? bits(ContactState::sliding) : 0);
+        f = fn * n + hc.shear_force;
+        shear_total = hc.shear_force;
+      } else if (hc.state != 0) {
+        hc.state = 0;
+        hc.shear_force = Vec3{};
+      }
+      if (bi >= 0) {
+        ParallelBond& b = bond_data[bi];
+        BondStresses st;
+        const BondState result =
+            update_parallel_bond(b, n, spin_dt, vn * h, vs * h, (w[j] - w[i]) * h, moment_factor, st);
+        if (result == BondState::intact) {
+          f += b.fn * n + b.fs;
+          shear_total += b.fs;
+          moment_b = b.mt * n + b.mb;
+        } else {
+          // Fails on the updated state and exerts nothing in this cycle (physics.md §3.6).
+          b.state = result;
+          bond_of[c] = -1;
+          BondBreak e{step_now, time_now, stage_now, result, x[i] + arm_a * n, b.id_a, b.id_b, b.radius_multiplier,
+                      st.sigma_max, st.tau_max};
+#pragma omp critical(dembreak_bond_breaks)
+          pending.push_back(e);
+        }
+      }
       out_f[c] = f;
-      // Moments about the centres: (x_c − x_B) × F on B and (x_c − x_A) × (−F) on A.
-      const Vec3 nxfs = cross(n, fs);
+      // Moments about the centres: (x_c − x_B) × F + M̄ on B and (x_c − x_A) × (−F) − M̄ on A.
+      const Vec3 nxfs = cross(n, shear_total);
       if (i == p) {
         f_own -= f;
-        t_own -= arm_a * nxfs;
-        out_t[c] = -arm_b * nxfs;
+        t_own -= arm_a * nxfs + moment_b;
+        out_t[c] = moment_b - arm_b * nxfs;
       } else {
         f_own += f;
-        t_own -= arm_b * nxfs;
-        out_t[c] = -arm_a * nxfs;
+        t_own += moment_b - arm_b * nxfs;
+        out_t[c] = -(arm_a * nxfs + moment_b);
       }
     }
     force[p] = f_own;
     torque[p] = t_own;
+  }
+  if (!pending.empty()) {
+    // Threads append in any order; the log is ordered by the pair's ids.
+    std::sort(pending.begin(), pending.end(), [](const BondBreak& lhs, const BondBreak& rhs) {
+      return pair_key(lhs.id_a, lhs.id_b) < pair_key(rhs.id_a, rhs.id_b);
+    });
+    bonds.breaks.insert(bonds.breaks.end(), pending.begin(), pending.end());
   }
 }
 
@@ -210,13 +284,16 @@ void Simulation::compute_wall_forces() {
   const double* sf = particles.stiffness_factor.data();
   const LinearContact law = contact_law;
   const double h = dt;
+  std::size_t total = 0;
+  for (const auto& wall : walls) total += wall.contacts.size();
+#pragma omp parallel if (total > parallel_min_items)
   for (auto& wall : walls) {
     const Vec3 n = wall.normal;
     const Vec3 vwall = wall.velocity * n;
     const double mu_w = wall.friction;
     WallContact* cs = wall.contacts.data();
     const std::size_t nc = wall.contacts.size();
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
     for (std::size_t c = 0; c < nc; ++c) {
       WallContact& wc = cs[c];
       const std::uint32_t i = wc.slot;
@@ -245,17 +322,22 @@ void Simulation::compute_wall_forces() {
       wc.torque_on_ball = -arm * cross(n, wc.history.shear_force);
       wc.kn = k.kn;
     }
+  }
+  for (auto& wall : walls) {
     // Wall resultants in a fixed order.
-    Vec3 total{};
+    const Vec3 n = wall.normal;
+    const WallContact* cs = wall.contacts.data();
+    const std::size_t nc = wall.contacts.size();
+    Vec3 total_force{};
     double fn_sum = 0.0, k_sum = 0.0;
     std::size_t touching = 0;
     for (std::size_t c = 0; c < nc; ++c) {
-      total -= cs[c].force_on_ball;
+      total_force -= cs[c].force_on_ball;
       fn_sum += dot(cs[c].force_on_ball, n);
       k_sum += cs[c].kn;
       touching += cs[c].kn > 0.0 ? 1 : 0;
     }
-    wall.force = total;
+    wall.force = total_force;
     wall.normal_force = fn_sum;
     wall.stiffness = k_sum;
     wall.touching = touching;
@@ -267,10 +349,14 @@ void Simulation::gather_forces() {
   Vec3* f = particles.force.data();
   Vec3* t = particles.torque.data();
   const double* m = particles.mass.data();
+  std::size_t total = 0;
+  for (const auto& wall : walls) total += wall.contacts.size();
+  // One wall at a time (a ball can touch two walls); a ball appears once per wall.
+#pragma omp parallel if (total > parallel_min_items)
   for (const auto& wall : walls) {
     const WallContact* cs = wall.contacts.data();
     const std::size_t nc = wall.contacts.size();
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
     for (std::size_t c = 0; c < nc; ++c) {
       f[cs[c].slot] += cs[c].force_on_ball;
       t[cs[c].slot] += cs[c].torque_on_ball;
@@ -282,7 +368,7 @@ void Simulation::gather_forces() {
   const Vec3* ct = contacts.torque_other.data();
   // Gravity acts on the physical mass, not on the density-scaled inertial mass.
   const Vec3 g = integration.gravity * (1.0 / integration.density_scale);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > parallel_min_items)
   for (std::size_t p = 0; p < n; ++p) {
     Vec3 fp = f[p] + m[p] * g, tp = t[p];
     for (std::uint32_t e = off[p]; e < off[p + 1]; ++e) {
@@ -358,6 +444,19 @@ double Simulation::critical_time_step() const {
     kr[i] += k.ks * r[i] * r[i];
     kr[j] += k.ks * r[j] * r[j];
   }
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    if (contacts.bond[c] < 0) continue;
+    // Bond springs (physics.md §3.4): translational max(k̄_n, k̄_s) Ā, rotational
+    // max(k̄_n Ī, k̄_s J̄) + k̄_s Ā R_p².
+    const ParallelBond& b = bonds.bonds[static_cast<std::size_t>(contacts.bond[c])];
+    const double kn = b.kn * b.stiffness_scale, ks = b.ks * b.stiffness_scale;
+    const double area = b.area();
+    const double rot = std::max(kn * b.inertia(), ks * b.polar_inertia());
+    for (const std::uint32_t q : {contacts.a[c], contacts.b[c]}) {
+      kt[q] += std::max(kn, ks) * area;
+      kr[q] += rot + ks * area * r[q] * r[q];
+    }
+  }
   for (const auto& wall : walls)
     for (const auto& c : wall.contacts) {
       if (c.kn <= 0.0) continue;
@@ -415,6 +514,14 @@ double Simulation::strain_energy() const {
     if (k.ks > 0.0) s += 0.5 * norm2(h.shear_force) / k.ks;
     return s;
   });
+  e += chunked_sum(contacts.size(), [&](std::size_t c) {
+    if (contacts.bond[c] < 0) return 0.0;
+    const ParallelBond& b = bonds.bonds[static_cast<std::size_t>(contacts.bond[c])];
+    const double kn = b.kn * b.stiffness_scale, ks = b.ks * b.stiffness_scale;
+    if (kn <= 0.0 || ks <= 0.0) return 0.0;
+    return 0.5 * (b.fn * b.fn / (kn * b.area()) + norm2(b.fs) / (ks * b.area()) +
+                  b.mt * b.mt / (ks * b.polar_inertia()) + norm2(b.mb) / (kn * b.inertia()));
+  });
   for (const auto& wall : walls)
     for (const auto& c : wall.contacts) {
       if (c.kn <= 0.0) continue;
@@ -433,11 +540,11 @@ double Simulation::unbalanced_force_ratio() const {
     return has_flag(p.flags[i], ParticleFlag::fixed_velocity) ? 0.0 : norm(p.force[i]);
   });
   for (std::size_t i = 0; i < p.size(); ++i) free_balls += has_flag(p.flags[i], ParticleFlag::fixed_velocity) ? 0 : 1;
-  double carrying = 0.0;
-  double sum_c = chunked_sum(contacts.size(), [&](std::size_t c) {
-    return (contacts.history[c].state & bits(ContactState::touching)) ? norm(contacts.force_on_b[c]) : 0.0;
+  // Force-carrying contacts: touching or bonded, with nonzero force (physics.md §5.5).
+  double sum_c = chunked_sum(contacts.size(), [&](std::size_t c) { return norm(contacts.force_on_b[c]); });
+  double carrying = chunked_sum(contacts.size(), [&](std::size_t c) {
+    return norm2(contacts.force_on_b[c]) > 0.0 ? 1.0 : 0.0;
   });
-  carrying += static_cast<double>(contacts.touching_count());
   for (const auto& wall : walls)
     for (const auto& c : wall.contacts)
       if (c.kn > 0.0) {
@@ -450,9 +557,17 @@ double Simulation::unbalanced_force_ratio() const {
 }
 
 std::size_t Simulation::touching_contacts() const {
-  std::size_t n = contacts.touching_count();
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < contacts.size(); ++c)
+    n += ((contacts.history[c].state & bits(ContactState::touching)) || contacts.bond[c] >= 0) ? 1 : 0;
   for (const auto& wall : walls) n += wall.touching;
   return n;
+}
+
+std::vector<std::uint32_t> Simulation::slot_of_id() const {
+  std::vector<std::uint32_t> slot(particles.next_id(), std::numeric_limits<std::uint32_t>::max());
+  for (std::uint32_t i = 0; i < particles.size(); ++i) slot[particles.id[i]] = i;
+  return slot;
 }
 
 std::size_t Simulation::wall_index(const std::string& name) const {

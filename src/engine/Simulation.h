@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "bond/BondStore.h"
 #include "contact/ContactStore.h"
 #include "contact/LinearContact.h"
 #include "core/Domain.h"
@@ -30,6 +31,7 @@ class Simulation {
  public:
   ParticleStore particles;
   ContactStore contacts;
+  BondStore bonds;
   std::vector<PlanarWall> walls;
   Domain domain;
   LinearContact contact_law;
@@ -40,6 +42,9 @@ class Simulation {
   double time = 0.0;
   double dt = 0.0;
   CycleCounters counters;
+  /// Name of each stage run so far; crack events refer to it by index.
+  std::vector<std::string> stage_names{"setup"};
+  std::uint32_t stage_index = 0;
 
   /// Runs n cycles. `every` (if given) is called after each cycle whose step is a multiple of
   /// `every_interval`; returning false stops early. Returns the cycles run.
@@ -49,6 +54,10 @@ class Simulation {
 
   /// Forces a neighbour rebuild before the next cycle (after radii, walls or particles change).
   void request_rebuild() { rebuild_requested_ = true; }
+  /// Rebuilds the candidate lists now if they are stale (for code that inspects them).
+  void refresh_neighbors() {
+    if (needs_rebuild()) rebuild(false);
+  }
   /// Deletes the particles with remove[slot] != 0 with their contacts.
   void remove_particles(std::span<const std::uint8_t> remove);
   void set_density_scale(double f);
@@ -64,10 +73,14 @@ class Simulation {
   double strain_energy() const;
   /// R_unb of physics.md §5.5, from the forces of the last cycle.
   double unbalanced_force_ratio() const;
-  std::size_t touching_contacts() const;  ///< ball–ball plus ball–wall
+  std::size_t touching_contacts() const;  ///< touching or bonded ball–ball pairs plus ball–wall contacts
   double wall_stress(std::size_t w) const;  ///< compression positive (physics.md §4.3)
   double wall_area(std::size_t w) const;
   std::size_t wall_index(const std::string& name) const;  ///< throws InputError if unknown
+  /// Slot of each particle id (or UINT32_MAX), for code that addresses balls by id.
+  std::vector<std::uint32_t> slot_of_id() const;
+  /// Links intact bonds to the current contact list (call after adding bonds).
+  void attach_bonds() { rebuild_requested_ = true; }
 
  private:
   bool rebuild_requested_ = true;
@@ -79,6 +92,7 @@ class Simulation {
   double skin_at_rebuild_ = 0.0;
   double rmax_at_rebuild_ = 0.0;
   std::vector<std::vector<std::pair<std::uint64_t, ContactHistory>>> wall_stash_;
+  std::vector<BondBreak> pending_breaks_;
 
   bool needs_rebuild() const;
   void stash_histories();

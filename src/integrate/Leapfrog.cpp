@@ -1,5 +1,7 @@
 #include "integrate/Leapfrog.h"
 
+#include "core/Parallel.h"
+
 #include <algorithm>
 
 namespace dembreak {
@@ -21,7 +23,7 @@ double leapfrog_step(ParticleStore& p, const IntegrationSettings& s, double dt, 
   const Vec3* xr = ref_position.data();
   const double* rr = ref_radius.data();
   double max_move = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_move)
+#pragma omp parallel for schedule(static) reduction(max : max_move) if (n > parallel_min_items)
   for (std::size_t i = 0; i < n; ++i) {
     if (!has_flag(flags[i], ParticleFlag::fixed_velocity)) {
       // v(t+Δt/2) = v(t−Δt/2) + (F + F_d) Δt / m; ω likewise with M and I (§3.3).

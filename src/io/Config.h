@@ -53,6 +53,15 @@ class Config {
   std::array<bool, 3> bool3(std::string_view key, std::array<bool, 3> fallback);
 
   bool has(std::string_view key) const { return table_->contains(key); }
+  /// Records a default sub-table for a missing key (so the resolved scenario shows it).
+  void insert_default(std::string_view key, toml::table value) {
+    read_.insert(std::string(key));
+    if (!table_->contains(key)) table_->insert(key, std::move(value));
+  }
+  bool is_table(std::string_view key) const {
+    const toml::node* n = table_->get(key);
+    return n && n->is_table();
+  }
   /// Sub-table; created empty when absent.
   Config table(std::string_view key);
   std::vector<Config> array_of_tables(std::string_view key);

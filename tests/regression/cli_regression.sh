@@ -203,6 +203,39 @@ expect_input_error set_array_index_not_number "domain\.hi.*index" "$SMALL" --set
 expect_input_error set_array_index_trailing_junk "stages\.3x.*index" "$SMALL" --set stages.3x.steps=5
 expect_input_error infinite_value "$(loc infinite_value material\\.contact_modulus):.*finite" "$BAD/infinite_value.toml"
 
+# ---------------------------------------------------------------- bonds and crack log -------
+BONDED="$SCEN/bonded.toml"
+crack_log_matches_summary() {
+  python3 - "$1" <<'PY'
+import csv, json, sys
+d = sys.argv[1]
+s = json.load(open(f"{d}/summary.json"))["bonds"]
+rows = list(csv.DictReader(open(f"{d}/cracks.csv")))
+t = sum(r["mode"] == "tension" for r in rows)
+sh = sum(r["mode"] == "shear" for r in rows)
+by_stage = {}
+for r in rows:
+    by_stage.setdefault(r["stage"], {"tension": 0, "shear": 0})[r["mode"]] += 1
+ok = (t == s["broken_tension"] and sh == s["broken_shear"] and t + sh > 0
+      and by_stage == s["broken_by_stage"] and s["intact"] + t + sh == s["installed"])
+sys.exit(0 if ok else 1)
+PY
+}
+if run_ok bonded.a "$BONDED" --threads 2; then
+  check "bonded packing loaded past failure: cracks.csv counts match summary.json (by mode and stage)" \
+    crack_log_matches_summary "$WORK/bonded.a"
+  check "cracks.csv has a header row naming its columns" \
+    bash -c 'head -1 "$1/cracks.csv" | grep -q "^step,time,stage,mode,x,y,z,id_a,id_b,radius_multiplier,sigma_max,tau_max$"' _ "$WORK/bonded.a"
+  if run_ok bonded.b "$BONDED" --threads 1; then
+    check "bonded run: identical crack log and summary with 1 and 2 threads" \
+      bash -c 'cmp -s "$1/cracks.csv" "$2/cracks.csv" && cmp -s "$1/summary.json" "$2/summary.json"' _ "$WORK/bonded.a" "$WORK/bonded.b"
+  fi
+fi
+expect_input_error bond_fraction "$(loc bond_bad_fraction stages\\.2\\.fraction):.*\\[0, 1\\]" "$BAD/bond_bad_fraction.toml"
+expect_input_error bond_strength "$(loc bond_bad_tensile_strength stages\\.2\\.tensile_strength):.*>= 0" "$BAD/bond_bad_tensile_strength.toml"
+expect_input_error bond_modulus "$(loc bond_bad_cement_modulus stages\\.2\\.cement_modulus):.*> 0" "$BAD/bond_bad_cement_modulus.toml"
+expect_input_error bond_multiplier "$(loc bond_bad_radius_multiplier stages\\.2\\.radius_multiplier):.*\\(0, 1\\]" "$BAD/bond_bad_radius_multiplier.toml"
+
 note=""
 [[ $skipped -gt 0 ]] && note=", $skipped skipped (known bugs in src/, see the SKIP lines)"
 echo "runtime $((SECONDS - start)) s$note"

@@ -1,5 +1,6 @@
 // Unit tests of the linear contact law's stiffness conventions (physics.md §1.2) and of the
 // shear update helpers (§1.1). Each expectation is a closed-form value.
+// Suite names start with "unit" so that `ctest -R unit` selects them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -39,7 +40,7 @@ LinearContact pfc5(double estar, double kappa, WallLength wl = WallLength::R) {
   return law;
 }
 
-TEST(LinearContactStiffness, Pfc4UnequalBallsSeriesSprings) {
+TEST(unitLinearContactStiffness, Pfc4UnequalBallsSeriesSprings) {
   const double ec = 7e9, ra = 0.4e-3, rb = 1.3e-3;
   const ContactStiffness k = pfc4(ec, 5.0).pair(ra, rb, 1.0, 1.0);
   expect_rel(k.kn, 4.0 * ec * ra * rb / (ra + rb));
@@ -50,21 +51,21 @@ TEST(LinearContactStiffness, Pfc4UnequalBallsSeriesSprings) {
   EXPECT_EQ(k.ks, k2.ks);
 }
 
-TEST(LinearContactStiffness, Pfc4EqualBallsIsTwoEcR) {
+TEST(unitLinearContactStiffness, Pfc4EqualBallsIsTwoEcR) {
   const double ec = 7e9, r = 0.4e-3;
   const ContactStiffness k = pfc4(ec, 2.5).pair(r, r, 1.0, 1.0);
   expect_rel(k.kn, 2.0 * ec * r);
   expect_rel(k.ks, 2.0 * ec * r / 2.5);
 }
 
-TEST(LinearContactStiffness, Pfc4WallMirrorsBallTwoEcR) {
+TEST(unitLinearContactStiffness, Pfc4WallMirrorsBallTwoEcR) {
   const double ec = 7e9, r = 0.7e-3;
   const ContactStiffness k = pfc4(ec, 5.0).wall(r, 1.0);
   expect_rel(k.kn, 2.0 * ec * r);
   expect_rel(k.ks, 2.0 * ec * r / 5.0);
 }
 
-TEST(LinearContactStiffness, Pfc4StiffnessFactorScalesBallSpring) {
+TEST(unitLinearContactStiffness, Pfc4StiffnessFactorScalesBallSpring) {
   // Ball A's spring scaled by s: series of 4 E s R_A and 4 E R_B.
   const double ec = 7e9, ra = 0.5e-3, rb = 0.9e-3, s = 0.5;
   const ContactStiffness k = pfc4(ec, 5.0).pair(ra, rb, s, 1.0);
@@ -75,14 +76,14 @@ TEST(LinearContactStiffness, Pfc4StiffnessFactorScalesBallSpring) {
   EXPECT_EQ(pfc4(ec, 5.0).pair(ra, rb, 0.0, 1.0).kn, 0.0);
 }
 
-TEST(LinearContactStiffness, Pfc5BallBall) {
+TEST(unitLinearContactStiffness, Pfc5BallBall) {
   const double e = 7e9, ra = 0.4e-3, rb = 1.3e-3;
   const ContactStiffness k = pfc5(e, 5.0).pair(ra, rb, 1.0, 1.0);
   expect_rel(k.kn, std::numbers::pi * ra * ra * e / (ra + rb));
   expect_rel(k.ks, k.kn / 5.0);
 }
 
-TEST(LinearContactStiffness, Pfc5OverPfc4Ratio) {
+TEST(unitLinearContactStiffness, Pfc5OverPfc4Ratio) {
   const double e = 7e9;
   // Equal balls: (B)/(A) = π/4 (physics.md §1.2).
   const double r = 0.4e-3;
@@ -94,7 +95,7 @@ TEST(LinearContactStiffness, Pfc5OverPfc4Ratio) {
              std::numbers::pi * ra / (4.0 * rb));
 }
 
-TEST(LinearContactStiffness, Pfc5Wall) {
+TEST(unitLinearContactStiffness, Pfc5Wall) {
   const double e = 7e9, r = 0.6e-3;
   // L = R: K_n = π R E*, twice the equal-ball contact (physics.md §1.2 B).
   const ContactStiffness k = pfc5(e, 5.0).wall(r, 1.0);
@@ -105,7 +106,7 @@ TEST(LinearContactStiffness, Pfc5Wall) {
   expect_rel(pfc5(e, 5.0, WallLength::twoR).wall(r, 1.0).kn, std::numbers::pi * r * e / 2.0);
 }
 
-TEST(LinearContactStiffness, ConstantConvention) {
+TEST(unitLinearContactStiffness, ConstantConvention) {
   LinearContact law;
   law.convention = StiffnessConvention::constant;
   law.kn = 1.0e6;
@@ -118,7 +119,7 @@ TEST(LinearContactStiffness, ConstantConvention) {
   EXPECT_EQ(w.ks, 3.0e5);
 }
 
-TEST(LinearContactStiffness, KsIsKnOverKappa) {
+TEST(unitLinearContactStiffness, KsIsKnOverKappa) {
   // κ = 0.2 is the literal Table 1 value (physics.md §2.6): K_s = 5 K_n.
   for (double kappa : {0.2, 1.0, 2.5, 5.0}) {
     const ContactStiffness k4 = pfc4(7e9, kappa).pair(0.5e-3, 0.8e-3, 1.0, 1.0);
@@ -128,7 +129,7 @@ TEST(LinearContactStiffness, KsIsKnOverKappa) {
   }
 }
 
-TEST(LinearContactStiffness, SeriesFactor) {
+TEST(unitLinearContactStiffness, SeriesFactor) {
   EXPECT_EQ(LinearContact::series_factor(1.0, 1.0), 1.0);
   expect_rel(LinearContact::series_factor(0.5, 0.5), 0.5);
   expect_rel(LinearContact::series_factor(0.5, 1.0), 2.0 * 0.5 / 1.5);
@@ -137,7 +138,7 @@ TEST(LinearContactStiffness, SeriesFactor) {
 
 // --- shear update helpers (physics.md §1.1) ---
 
-TEST(ShearUpdate, RotateIntoPlaneKeepsMagnitudeAndIsTangent) {
+TEST(unitShearUpdate, RotateIntoPlaneKeepsMagnitudeAndIsTangent) {
   const Vec3 fs{0.0, 2.0, 1.0};  // ⊥ n_old = x
   const Vec3 n_old{1.0, 0.0, 0.0};
   const double th = 0.01;
@@ -147,7 +148,7 @@ TEST(ShearUpdate, RotateIntoPlaneKeepsMagnitudeAndIsTangent) {
   EXPECT_LT(std::abs(dot(out, n_new)), 1e-15 * norm(fs));
 }
 
-TEST(ShearUpdate, CoulombCap) {
+TEST(unitShearUpdate, CoulombCap) {
   Vec3 fs{};
   const Vec3 n{0, 0, 1};
   // Elastic increment −K_s ΔU_s, below the cap: stays elastic.

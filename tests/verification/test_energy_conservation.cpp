@@ -10,6 +10,8 @@
 // We therefore store v(t−Δt/2) and x(t) before each cycle, read v(t+Δt/2) after it, and compute U
 // at x(t) by an independent O(N²) sum. The remaining bounded O((ω Δt)²) fluctuation is averaged
 // over a window of steps at the start and at the end; the drift is the change of the averages.
+//
+// Suite names start with "verification" so that `ctest -R verification` selects them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -58,13 +60,14 @@ struct EnergyRun {
   double fluctuation = 0.0;  // max |E − ⟨E⟩_start| / ⟨E⟩_start within the windows
   double naive_drift = 0.0;  // same drift from sim.kinetic_energy() + sim.strain_energy()
   double naive_fluctuation = 0.0;
-  double ke_share = 0.0;     // kinetic / total at the start
   std::size_t touching = 0;
   std::uint64_t rebuilds = 0;
   std::size_t balls = 0;
 };
 
 EnergyRun run_energy(bool periodic, std::uint64_t seed, double dt_fraction) {
+  // 300 balls: one thread is as fast, and immune to a loaded machine's barriers.
+  const dembreak::verification::SingleThread one_thread;
   const double len = 13e-3;
   Simulation sim;
   sim.contact_law.convention = StiffnessConvention::pfc4;
@@ -84,7 +87,9 @@ EnergyRun run_energy(bool periodic, std::uint64_t seed, double dt_fraction) {
   ps.radius_min = 0.8e-3;
   ps.radius_max = 1.2e-3;
   ps.radius_scale = 0.5;
-  ps.count = 300;
+  // Full-size solid fraction: 0.59 walled (jammed by the walls), 0.67 periodic (above
+  // frictionless random close packing, so the expanded packing stays jammed without walls).
+  ps.count = periodic ? 340 : 300;
   ps.friction = 0.0;
   pack_random(sim, ps, rng);
   expand_radii(sim, 2.0, 1500, 15);
@@ -165,10 +170,34 @@ EnergyRun run_energy(bool periodic, std::uint64_t seed, double dt_fraction) {
   return out;
 }
 
-TEST(EnergyConservation, DtScan) {
-  for (double f : {1.0, 0.5, 0.25, 0.125}) run_energy(false, 21, f);
+// Time step: 0.125 × the automatic one (0.1 Δt_crit). At PFC's 0.8 Δt_crit a dense packing has
+// only ~5 steps per period of its stiffest contact modes, and leapfrog on a linear contact that
+// opens and closes gains energy on average over the collision phase (for a single impact the
+// phase-averaged e² − 1 is 4.5e-5 at 7 steps per contact duration, 1.4e-3 at 4 and 9e-3 at 3,
+// growing like a high power of Δt). That is the integrator, not a force-law error: the measured
+// drift over 10^4 steps is 4e-2 at 1.0×, 1e-3 at 0.5×, 1–2e-4 at 0.25× (there dominated by the
+// O((ω Δt)²) change of the shadow-energy offset as the energy spreads into the contact
+// vibrations) and 2–5e-5 at 0.125× (DISABLED_TimeStepScan reproduces this). 0.125× leaves a
+// 20× margin below the 1e-3 limit while any non-conservative force term (a damping or friction
+// leak, a wrong sign in the wall force, an asymmetric pair force) shows up at O(1) × the
+// fraction of energy it touches.
+constexpr double kDtFraction = 0.125;
+
+TEST(verificationEnergyConservation, WalledDensePacking) {
+  const EnergyRun r = run_energy(false, 21, kDtFraction);
+  EXPECT_GT(r.touching, 500u) << "packing is not dense";
+  EXPECT_LT(r.drift, 1e-3);
 }
-TEST(EnergyConservation, PeriodicScan) {
+
+TEST(verificationEnergyConservation, PeriodicDensePacking) {
+  const EnergyRun r = run_energy(true, 22, kDtFraction);
+  EXPECT_GT(r.touching, 500u) << "packing is not dense";
+  EXPECT_LT(r.drift, 1e-3);
+}
+
+// Diagnostic, not run by default: drift against the time step (numbers quoted above).
+TEST(verificationEnergyConservation, DISABLED_TimeStepScan) {
+  for (double f : {1.0, 0.5, 0.25, 0.125}) run_energy(false, 21, f);
   for (double f : {1.0, 0.5, 0.25, 0.125}) run_energy(true, 22, f);
 }
 

@@ -4,6 +4,8 @@
 // toward equilibrium (F and v of the same sign) and by (1 + α) while it moves away. Energy
 // balance over a quarter cycle: (1 − α) K A_k² / 2 = m v_max² / 2 = (1 + α) K A_{k+1}² / 2, so
 // successive extremes satisfy |A_{k+1}| / |A_k| = sqrt((1 − α) / (1 + α)) per half cycle.
+//
+// Suite names start with "verification" so that `ctest -R verification` selects them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -80,8 +82,8 @@ void run_damped_oscillator(double alpha, StiffnessConvention convention) {
   EXPECT_NEAR(std::log(total) / std::log(expected), static_cast<double>(half_cycles), 0.02 * half_cycles);
 }
 
-TEST(LocalDamping, Alpha01Constant) { run_damped_oscillator(0.1, StiffnessConvention::constant); }
-TEST(LocalDamping, Alpha02Constant) { run_damped_oscillator(0.2, StiffnessConvention::constant); }
-TEST(LocalDamping, Alpha07Pfc4) { run_damped_oscillator(0.7, StiffnessConvention::pfc4); }
+TEST(verificationLocalDamping, Alpha01Constant) { run_damped_oscillator(0.1, StiffnessConvention::constant); }
+TEST(verificationLocalDamping, Alpha02Constant) { run_damped_oscillator(0.2, StiffnessConvention::constant); }
+TEST(verificationLocalDamping, Alpha07Pfc4) { run_damped_oscillator(0.7, StiffnessConvention::pfc4); }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // radius ratio ≥ 3.25, walled and fully periodic, with random motion and many list rebuilds.
 // At every force evaluation, every pair with |d| < R_i + R_j must be a stored candidate and be
 // flagged touching (and no other pair may be), and the cell search must equal brute force exactly.
+//
+// Suite names start with "verification" so that `ctest -R verification` selects them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -147,9 +149,48 @@ void run_case(const Case& c) {
   EXPECT_GT(max_touching, 10u) << "too few contacts to be a test";
 }
 
-TEST(NeighborSearch, WalledRatio325) { run_case({0.4e-3, 1.3e-3, false, 11}); }
-TEST(NeighborSearch, WalledRatio65) { run_case({0.2e-3, 1.3e-3, false, 12}); }
-TEST(NeighborSearch, PeriodicRatio325) { run_case({0.4e-3, 1.3e-3, true, 13}); }
-TEST(NeighborSearch, PeriodicRatio65) { run_case({0.2e-3, 1.3e-3, true, 14}); }
+// Radius growth between cycles (expand_radii, the expand stage): two resting balls just outside
+// each other's Verlet cut-off are grown into a 0.09 mm overlap in one increment. The very next
+// force evaluation must see the contact, F_n = K_n U_n (closed form, pfc4: 2 E_c R).
+void run_growth(bool through_expand_radii) {
+  const dembreak::verification::SingleThread one_thread;
+  const double r = 1e-3, gap = 0.51e-3;  // auto skin 0.5 R = 0.5 mm: not a candidate pair
+  Simulation sim;
+  sim.contact_law.convention = StiffnessConvention::pfc4;
+  sim.contact_law.modulus = 1e8;
+  sim.domain.lo = Vec3{-1, -1, -1};
+  sim.domain.hi = Vec3{1, 1, 1};
+  ParticleInit p;
+  p.radius = r;
+  p.density = 2650.0;
+  p.position = Vec3{-(r + 0.5 * gap), 0, 0};
+  sim.particles.add(p);
+  p.position = Vec3{r + 0.5 * gap, 0, 0};
+  sim.particles.add(p);
+  sim.cycle(3);
+  ASSERT_EQ(sim.contacts.size(), 0u) << "set-up: the pair should be outside the Verlet cut-off";
+  const double factor = 1.3;  // R: 1 → 1.3 mm, overlap 2 × 0.3 − 0.51 = 0.09 mm
+  if (through_expand_radii) {
+    expand_radii(sim, factor, 1, 1);  // one increment, one cycle
+  } else {
+    scale_radii(sim, factor);
+    sim.cycle_once();
+  }
+  const double r1 = factor * r, u = 2.0 * r1 - (2.0 * r + gap);
+  const double fn_expected = 2.0 * sim.contact_law.modulus * r1 * u;
+  const double fn = sim.contacts.size() == 1 ? norm(sim.contacts.force_on_b[0]) : 0.0;
+  std::printf("  after growth: %zu candidate pairs, F_n %.6e N (expected %.6e N)\n", sim.contacts.size(), fn,
+              fn_expected);
+  // 1e-9: one force evaluation at rest, rounding only.
+  EXPECT_NEAR(fn, fn_expected, 1e-9 * fn_expected) << "grown contact missed by the stale Verlet list";
+}
+
+TEST(verificationNeighborSearch, RadiusGrowthSeenByNextCycleScaleRadii) { run_growth(false); }
+TEST(verificationNeighborSearch, RadiusGrowthSeenByNextCycleExpandRadii) { run_growth(true); }
+
+TEST(verificationNeighborSearch, WalledRatio325) { run_case({0.4e-3, 1.3e-3, false, 11}); }
+TEST(verificationNeighborSearch, WalledRatio65) { run_case({0.2e-3, 1.3e-3, false, 12}); }
+TEST(verificationNeighborSearch, PeriodicRatio325) { run_case({0.4e-3, 1.3e-3, true, 13}); }
+TEST(verificationNeighborSearch, PeriodicRatio65) { run_case({0.2e-3, 1.3e-3, true, 14}); }
 
 }  // namespace

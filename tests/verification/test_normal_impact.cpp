@@ -1,5 +1,7 @@
 // Two-ball normal impact, undamped and frictionless (physics.md §1.1, §3.3): the linear spring
 // gives a half-sine contact of duration t_c = π sqrt(m*/K_n) and coefficient of restitution 1.
+//
+// Suite names start with "verification" so that `ctest -R verification` selects them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -108,7 +110,7 @@ void check(const ImpactResult& r) {
               r.max_overlap / r.expected_max_overlap);
 }
 
-TEST(NormalImpact, Pfc4EqualBalls) {
+TEST(verificationNormalImpact, Pfc4EqualBalls) {
   ImpactCase c;
   c.law.convention = StiffnessConvention::pfc4;
   c.law.modulus = 1e8;
@@ -120,7 +122,7 @@ TEST(NormalImpact, Pfc4EqualBalls) {
   check(run_impact(c));
 }
 
-TEST(NormalImpact, Pfc4UnequalBallsOblique) {
+TEST(verificationNormalImpact, Pfc4UnequalBallsOblique) {
   ImpactCase c;
   c.law.convention = StiffnessConvention::pfc4;
   c.law.modulus = 7e9;
@@ -134,7 +136,7 @@ TEST(NormalImpact, Pfc4UnequalBallsOblique) {
   check(run_impact(c));
 }
 
-TEST(NormalImpact, ConstantStiffness) {
+TEST(verificationNormalImpact, ConstantStiffness) {
   ImpactCase c;
   c.law.convention = StiffnessConvention::constant;
   c.law.kn = 5e5;

@@ -1,5 +1,7 @@
 // Periodic cell (physics.md §0.3 with the minimum image): a touching pair straddling a periodic
 // boundary must feel exactly the force of the same pair in the interior, F = K_n U_n n.
+//
+// Suite names start with "verification" so that `ctest -R verification` selects them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -71,15 +73,15 @@ void check_straddle(const Vec3& dir, const Vec3& contact_point_interior, const V
   EXPECT_LT(norm(across.on_a + across.on_b), 1e-12 * norm(expected));  // action = reaction
 }
 
-TEST(PeriodicBoundary, StraddlesXFace) {
+TEST(verificationPeriodicBoundary, StraddlesXFace) {
   check_straddle(Vec3{1, 0, 0}, Vec3{5e-3, 5e-3, 5e-3}, Vec3{0.0, 5e-3, 5e-3});
 }
 
-TEST(PeriodicBoundary, StraddlesCornerDiagonally) {
+TEST(verificationPeriodicBoundary, StraddlesCornerDiagonally) {
   check_straddle(Vec3{1, -1, 1}, Vec3{5e-3, 5e-3, 5e-3}, Vec3{10e-3, 0.0, 10e-3});
 }
 
-TEST(PeriodicBoundary, BallOutsideCellIsWrapped) {
+TEST(verificationPeriodicBoundary, BallOutsideCellIsWrapped) {
   // B is placed one cell length beyond hi in y; the first rebuild wraps it back.
   check_straddle(Vec3{0, 1, 1}, Vec3{5e-3, 5e-3, 5e-3}, Vec3{3e-3, 10e-3, 0.0}, Vec3{0, 10e-3, 0});
 }

@@ -2,6 +2,8 @@
 // a shear force is turned as a rigid body, v_i = Ω × (x_i − c), ω_i = Ω. The relative contact
 // velocity is then zero, so the shear force must only turn with the pair: |F_s| unchanged,
 // F_s ⊥ n, and F_s = R(Ω t) F_s(0).
+//
+// Suite names start with "verification" so that `ctest -R verification` selects them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -134,9 +136,9 @@ void run_rigid_rotation(Axis axis) {
   }
 }
 
-TEST(RigidRotation, AboutContactNormal) { run_rigid_rotation(Axis::normal); }
-TEST(RigidRotation, NormalToContactShearInPlane) { run_rigid_rotation(Axis::perpendicular_in_plane); }
-TEST(RigidRotation, NormalToContactAlongShear) { run_rigid_rotation(Axis::along_shear); }
-TEST(RigidRotation, Oblique) { run_rigid_rotation(Axis::oblique); }
+TEST(verificationRigidRotation, AboutContactNormal) { run_rigid_rotation(Axis::normal); }
+TEST(verificationRigidRotation, NormalToContactShearInPlane) { run_rigid_rotation(Axis::perpendicular_in_plane); }
+TEST(verificationRigidRotation, NormalToContactAlongShear) { run_rigid_rotation(Axis::along_shear); }
+TEST(verificationRigidRotation, Oblique) { run_rigid_rotation(Axis::oblique); }
 
 }  // namespace

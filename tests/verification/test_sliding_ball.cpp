@@ -1,6 +1,8 @@
 // A ball launched without spin along a frictional wall under gravity (physics.md §1.1, §4.1):
 // while it slips, Coulomb friction μ m g decelerates it at μ g and spins it up at
 // 5 μ g / (2 R); slip ends when v = ω R, at the rolling speed 5/7 v0.
+//
+// Suite names start with "verification" so that `ctest -R verification` selects them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -115,8 +117,8 @@ void run_sliding(double mu, double v0, StiffnessConvention convention) {
   EXPECT_NEAR(sim.particles.position[0].z, r - u_static, 0.05 * u_static);
 }
 
-TEST(SlidingBall, Pfc4Mu05) { run_sliding(0.5, 0.1, StiffnessConvention::pfc4); }
-TEST(SlidingBall, Pfc4Mu02) { run_sliding(0.2, 0.05, StiffnessConvention::pfc4); }
-TEST(SlidingBall, Pfc5Mu10) { run_sliding(1.0, 0.2, StiffnessConvention::pfc5); }
+TEST(verificationSlidingBall, Pfc4Mu05) { run_sliding(0.5, 0.1, StiffnessConvention::pfc4); }
+TEST(verificationSlidingBall, Pfc4Mu02) { run_sliding(0.2, 0.05, StiffnessConvention::pfc4); }
+TEST(verificationSlidingBall, Pfc5Mu10) { run_sliding(1.0, 0.2, StiffnessConvention::pfc5); }
 
 }  // namespace
