@@ -503,17 +503,25 @@ double Simulation::strain_energy() const {
   const auto& r = particles.radius;
   const auto& sf = particles.stiffness_factor;
   double e = chunked_sum(contacts.size(), [&](std::size_t c) {
-    const auto& h = contacts.history[c];
-    if (!(h.state & bits(ContactState::touching))) return 0.0;
     const std::uint32_t i = contacts.a[c], j = contacts.b[c];
     Vec3 d = particles.position[j] - particles.position[i];
     domain.minimum_image(d);
     const double overlap = r[i] + r[j] - norm(d);
+    const auto& h = contacts.history[c];
+    if (overlap <= 0.0 && !(h.state & bits(ContactState::touching))) return 0.0;
     const ContactStiffness k = contact_law.pair(r[i], r[j], sf[i], sf[j]);
     double s = overlap > 0.0 ? 0.5 * k.kn * overlap * overlap : 0.0;
     if (k.ks > 0.0) s += 0.5 * norm2(h.shear_force) / k.ks;
     return s;
   });
+  for (const auto& wall : walls)
+    for (const auto& c : wall.contacts) {
+      const double overlap = r[c.slot] - wall.distance(particles.position[c.slot]);
+      if (overlap <= 0.0 && c.kn <= 0.0) continue;
+      const ContactStiffness k = contact_law.wall(r[c.slot], sf[c.slot]);
+      if (overlap > 0.0) e += 0.5 * k.kn * overlap * overlap;
+      if (k.ks > 0.0) e += 0.5 * norm2(c.history.shear_force) / k.ks;
+    }
   e += chunked_sum(contacts.size(), [&](std::size_t c) {
     if (contacts.bond[c] < 0) return 0.0;
     const ParallelBond& b = bonds.bonds[static_cast<std::size_t>(contacts.bond[c])];
@@ -522,14 +530,6 @@ double Simulation::strain_energy() const {
     return 0.5 * (b.fn * b.fn / (kn * b.area()) + norm2(b.fs) / (ks * b.area()) +
                   b.mt * b.mt / (ks * b.polar_inertia()) + norm2(b.mb) / (kn * b.inertia()));
   });
-  for (const auto& wall : walls)
-    for (const auto& c : wall.contacts) {
-      if (c.kn <= 0.0) continue;
-      const double overlap = r[c.slot] - wall.distance(particles.position[c.slot]);
-      const ContactStiffness k = contact_law.wall(r[c.slot], sf[c.slot]);
-      if (overlap > 0.0) e += 0.5 * k.kn * overlap * overlap;
-      if (k.ks > 0.0) e += 0.5 * norm2(c.history.shear_force) / k.ks;
-    }
   return e;
 }
 

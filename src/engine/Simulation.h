@@ -1,6 +1,7 @@
 #pragma once
 // The state of one DEM model and its explicit cycle (physics.md §3.3): neighbour update,
 // force–displacement laws, force gathering, law of motion, wall motion.
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -54,6 +55,9 @@ class Simulation {
 
   /// Forces a neighbour rebuild before the next cycle (after radii, walls or particles change).
   void request_rebuild() { rebuild_requested_ = true; }
+  /// Records that radii grew by up to `max_increase` since the last cycle, so the next cycle's
+  /// staleness test sees it (positions moved by hand need request_rebuild()).
+  void note_radius_growth(double max_increase) { max_move_since_rebuild_ += std::max(0.0, max_increase); }
   /// Rebuilds the candidate lists now if they are stale (for code that inspects them).
   void refresh_neighbors() {
     if (needs_rebuild()) rebuild(false);
@@ -69,7 +73,8 @@ class Simulation {
 
   double skin() const;
   double kinetic_energy() const;
-  /// Energy stored in the linear springs, Σ F_n²/2K_n + |F_s|²/2K_s.
+  /// Energy stored in the springs at the current positions: ½K_n U_n² of every overlapping pair,
+  /// |F_s|²/2K_s of the stored shear forces, and the bond springs (F̄²/2k̄Ā, M̄²/2k̄I).
   double strain_energy() const;
   /// R_unb of physics.md §5.5, from the forces of the last cycle.
   double unbalanced_force_ratio() const;

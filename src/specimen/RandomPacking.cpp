@@ -114,6 +114,9 @@ std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng) {
 }
 
 void scale_radii(Simulation& sim, double ratio) {
+  double rmax = 0.0;
+  for (double r : sim.particles.radius) rmax = std::max(rmax, r);
+  sim.note_radius_growth(rmax * (ratio - 1.0));
   for (std::size_t i = 0; i < sim.particles.size(); ++i) {
     sim.particles.radius[i] *= ratio;
     sim.particles.update_mass(i, sim.integration.density_scale);

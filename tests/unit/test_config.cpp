@@ -386,19 +386,10 @@ TEST(unitConfig, NonFiniteNumbersAreRejected) {
   const std::string e = error_of([&] { (void)root.number("nan_value", std::nullopt, Range::positive()); });
   EXPECT_CONTAINS(e, "scenario.toml:1:");
   EXPECT_CONTAINS(e, "nan_value");
-  // TOML 'inf' is a float: a positive range with an open top admits it. Known bug: every
-  // quantity with Range::positive()/non_negative() (contact_modulus, friction, radius_max,
-  // density_scale, ...) accepts inf; the run then fails far from the cause.
-  double v = 0.0;
-  try {
-    v = root.quantity("inf_value", Dimension::stress, std::nullopt, Range::positive());
-  } catch (const InputError& err) {
-    EXPECT_CONTAINS(std::string(err.what()), "inf_value");
-    return;
-  }
-  EXPECT_TRUE(std::isinf(v));
-  GTEST_SKIP() << "known bug: Config::quantity accepts TOML inf (src/io/Config.cpp:44 to_si returns it; "
-                  "Range::positive() admits +inf, src/io/Config.h:32)";
+  // TOML 'inf' is a float; no physical quantity of a scenario may be infinite.
+  const std::string e2 = error_of([&] { (void)root.quantity("inf_value", Dimension::stress, std::nullopt, Range::positive()); });
+  EXPECT_CONTAINS(e2, "inf_value");
+  EXPECT_CONTAINS(e2, "finite");
 }
 
 // ------------------------------------------------------------------------ apply_override ------
@@ -525,9 +516,6 @@ TEST(unitOverride, NonNumericLastIndexIsAnInputError) {
   } catch (const InputError& e) {
     EXPECT_CONTAINS(std::string(e.what()), "domain.hi");
     return;
-  } catch (const std::invalid_argument&) {
-    GTEST_SKIP() << "known bug: apply_override calls std::stoul on the last segment unguarded "
-                    "(src/io/Config.cpp:227); 'domain.hi.x=1' escapes as std::invalid_argument";
   }
   ADD_FAILURE() << "'domain.hi.x=1' was accepted";
 }
@@ -540,7 +528,5 @@ TEST(unitOverride, IndexWithTrailingJunkIsAnInputError) {
     EXPECT_CONTAINS(std::string(e.what()), "stages.1x");
     return;
   }
-  EXPECT_EQ(t["stages"][1]["steps"].value<std::int64_t>(), 5);
-  GTEST_SKIP() << "known bug: std::stoul accepts a numeric prefix (src/io/Config.cpp:205, :227); "
-                  "'stages.1x.steps=5' silently set stages.1.steps";
+  ADD_FAILURE() << "'stages.1x.steps=5' was accepted";
 }

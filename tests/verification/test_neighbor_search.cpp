@@ -152,6 +152,8 @@ void run_case(const Case& c) {
 // Radius growth between cycles (expand_radii, the expand stage): two resting balls just outside
 // each other's Verlet cut-off are grown into a 0.09 mm overlap in one increment. The very next
 // force evaluation must see the contact, F_n = K_n U_n (closed form, pfc4: 2 E_c R).
+//
+// (An earlier version saw growth made between cycles only one cycle late.)
 void run_growth(bool through_expand_radii) {
   const dembreak::verification::SingleThread one_thread;
   const double r = 1e-3, gap = 0.51e-3;  // auto skin 0.5 R = 0.5 mm: not a candidate pair

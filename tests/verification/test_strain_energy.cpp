@@ -1,5 +1,5 @@
-// Simulation::strain_energy() against its definition (Simulation.h: "Energy stored in the
-// linear springs, Σ F_n²/2K_n + |F_s|²/2K_s"), on the forces of the last cycle.
+// Simulation::strain_energy() against its definition (Simulation.h): ½K_n U_n² of every pair
+// overlapping at the current positions plus |F_s|²/2K_s of the stored shear forces.
 //
 // Suite names start with "verification" so that `ctest -R verification` selects them.
 #include <gtest/gtest.h>
@@ -14,41 +14,27 @@ namespace {
 
 using namespace dembreak;
 
-/// Σ F_n²/2K_n + |F_s|²/2K_s over the contacts touching at the last force evaluation.
-double spring_energy_from_forces(const Simulation& sim) {
+/// ½K_n U² over the pairs overlapping at the current positions (O(N²), independent of the
+/// neighbour list), plus the stored shear springs.
+double spring_energy_at_positions(const Simulation& sim) {
   double e = 0.0;
   const auto& r = sim.particles.radius;
-  for (std::size_t c = 0; c < sim.contacts.size(); ++c) {
-    const auto& h = sim.contacts.history[c];
-    if (!(h.state & bits(ContactState::touching))) continue;
-    const ContactStiffness k = sim.contact_law.pair(r[sim.contacts.a[c]], r[sim.contacts.b[c]], 1.0, 1.0);
-    const double fn = dot(sim.contacts.force_on_b[c], h.normal);
-    e += 0.5 * fn * fn / k.kn + 0.5 * norm2(h.shear_force) / k.ks;
-  }
-  for (const auto& w : sim.walls)
-    for (const auto& wc : w.contacts) {
-      if (wc.kn <= 0.0) continue;
-      const ContactStiffness k = sim.contact_law.wall(r[wc.slot], 1.0);
-      const double fn = dot(wc.force_on_ball, w.normal);
-      e += 0.5 * fn * fn / k.kn + 0.5 * norm2(wc.history.shear_force) / k.ks;
+  const auto& x = sim.particles.position;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = i + 1; j < x.size(); ++j) {
+      const double u = r[i] + r[j] - norm(x[j] - x[i]);
+      if (u > 0.0) e += 0.5 * sim.contact_law.pair(r[i], r[j], 1.0, 1.0).kn * u * u;
     }
+  for (std::size_t c = 0; c < sim.contacts.size(); ++c) {
+    const ContactStiffness k = sim.contact_law.pair(r[sim.contacts.a[c]], r[sim.contacts.b[c]], 1.0, 1.0);
+    e += 0.5 * norm2(sim.contacts.history[c].shear_force) / k.ks;
+  }
   return e;
 }
 
-TEST(verificationStrainEnergy, MatchesSpringForcesOfLastCycle) {
-  // BUG (src/engine/Simulation.cpp, Simulation::strain_energy): the contact set is taken from
-  // the last force evaluation (history.state / WallContact::kn, i.e. positions x(t)), but the
-  // normal overlap is recomputed from the current positions x(t+Δt), while the shear part uses
-  // the stored F_s of x(t). The result matches neither Σ F_n²/2K_n of the last cycle (the
-  // documented definition) nor the spring energy at the current positions (contacts that closed
-  // during the last position update are left out). Here, an approaching pair in compression:
-  // strain_energy() = ½ K_n U(t+Δt)² instead of F_n²/2K_n = ½ K_n U(t)². Forces and motion are
-  // unaffected; only the energy diagnostic is off by O(v Δt / U) per contact (2.9e-3 of the total
-  // energy in the dense packing of test_energy_conservation.cpp at the automatic time step).
-  // Measured here: strain_energy() / (F_n²/2K_n) = 2.03 two steps into the contact.
-  GTEST_SKIP() << "known bug: Simulation::strain_energy mixes x(t) contact states with x(t+dt) "
-                  "overlaps (see comment)";
-
+TEST(verificationStrainEnergy, MatchesSpringsAtCurrentPositions) {
+  // An approaching pair in compression, sampled between cycles: the energy must be that of the
+  // current overlap (an earlier version mixed the x(t) contact set with x(t+Δt) overlaps).
   const dembreak::verification::SingleThread one_thread;
   Simulation sim;
   sim.contact_law.convention = StiffnessConvention::pfc4;
@@ -71,9 +57,9 @@ TEST(verificationStrainEnergy, MatchesSpringForcesOfLastCycle) {
   while (sim.contacts.touching_count() == 0 || sim.step < 3) sim.cycle_once();
   sim.cycle(2);
   ASSERT_EQ(sim.contacts.touching_count(), 1u);
-  const double expected = spring_energy_from_forces(sim);
+  const double expected = spring_energy_at_positions(sim);
   const double actual = sim.strain_energy();
-  std::printf("  strain_energy() %.9e J, Σ F_n²/2K_n %.9e J (ratio %.6f)\n", actual, expected, actual / expected);
+  std::printf("  strain_energy() %.9e J, ½ K_n U² %.9e J (ratio %.6f)\n", actual, expected, actual / expected);
   // 1e-12: both are the same few floating-point operations on one contact if consistent.
   EXPECT_NEAR(actual, expected, 1e-12 * expected);
 }
