@@ -41,14 +41,15 @@ void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint3
   }
   stash_.clear();
 
-  // Non-owner incidence: each particle's contacts in increasing contact index, which fixes the
-  // summation order of its force independently of the thread count.
+  // Cross-block incidence of the non-owner ball, in increasing contact index.
   incidence_offset.assign(particle_count + 1, 0);
-  for (std::size_t c = 0; c < n; ++c) ++incidence_offset[std::max(a[c], b[c]) + 1];
+  for (std::size_t c = 0; c < n; ++c)
+    if (crosses_blocks(a[c], b[c])) ++incidence_offset[std::max(a[c], b[c]) + 1];
   for (std::size_t p = 0; p < particle_count; ++p) incidence_offset[p + 1] += incidence_offset[p];
-  incidence.resize(n);
+  incidence.resize(incidence_offset[particle_count]);
   std::vector<std::uint32_t> fill(incidence_offset.begin(), incidence_offset.end() - 1);
   for (std::size_t c = 0; c < n; ++c) {
+    if (!crosses_blocks(a[c], b[c])) continue;
     const bool other_is_b = b[c] > a[c];
     incidence[fill[std::max(a[c], b[c])]++] = static_cast<std::uint32_t>((c << 1) | (other_is_b ? 1u : 0u));
   }

@@ -36,17 +36,24 @@ class ContactStore {
   std::vector<std::uint32_t> a, b;
   std::vector<ContactHistory> history;
   std::vector<std::int32_t> bond;  ///< index into BondStore::bonds of an intact bond, or −1
-  // The force loop runs over particles: the contacts of "owner" slot p (the lower slot of the
-  // pair) are [owner_offset[p], owner_offset[p+1]) and their owner-side force is summed in
-  // place. The other side's share is written here and gathered per particle in a fixed order,
-  // so no atomics are needed and the sums do not depend on the thread count.
-  std::vector<Vec3> force_on_b;    ///< F, the force A exerts on B
-  std::vector<Vec3> torque_other;  ///< moment on the non-owner ball (the higher slot)
+  // The force loop runs over blocks of `force_block` consecutive slots (spatially compact after
+  // Morton sorting), one thread per block. A block visits its owner slots p in order: the
+  // contacts of p (the pair's lower slot) are [owner_offset[p], owner_offset[p+1]). A contact
+  // whose other ball is in the same block adds to that ball directly; one that crosses blocks
+  // writes the other ball's moment to `torque_other` and is gathered afterwards through the
+  // incidence lists. Every sum has a fixed order, independent of the thread count, and no
+  // atomics are needed.
+  static constexpr std::uint32_t force_block = 2048;
+  std::vector<Vec3> force_on_b;    ///< F, the force A exerts on B (every contact, for diagnostics)
+  std::vector<Vec3> torque_other;  ///< moment on the non-owner ball (cross-block contacts only)
   std::vector<std::uint32_t> owner_offset;
 
-  /// Non-owner incidence (CSR): entries [offset[p], offset[p+1]) are (contact << 1) | is_b.
+  /// Cross-block incidence of non-owner balls (CSR): entries [offset[p], offset[p+1]) are
+  /// (contact << 1) | is_b.
   std::vector<std::uint32_t> incidence_offset;
   std::vector<std::uint32_t> incidence;
+
+  static bool crosses_blocks(std::uint32_t i, std::uint32_t j) { return i / force_block != j / force_block; }
 
   std::size_t size() const { return a.size(); }
 

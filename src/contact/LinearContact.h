@@ -89,12 +89,17 @@ struct LinearContact {
 inline Vec3 rotate_into_plane(const Vec3& v, const Vec3& n_old, const Vec3& n_new, const Vec3& spin_dt) {
   const double mag2 = norm2(v);
   if (mag2 == 0.0) return v;
-  const Vec3 a = cross(n_old, n_new);
-  Vec3 f = v + cross(a, v);
+  // (n_old × n_new) × v = n_new (n_old·v) − n_old (n_new·v) = −n_old (n_new·v), as v ⊥ n_old.
+  Vec3 f = v - dot(n_new, v) * n_old;
   f += cross(spin_dt, f);
   f -= dot(f, n_new) * n_new;
   const double f2 = norm2(f);
-  return f2 > 0.0 ? f * std::sqrt(mag2 / f2) : f;
+  if (!(f2 > 0.0)) return f;
+  // sqrt(mag2/f2) = 1 + e/2 − 3e²/8 + … with e = (mag2 − f2)/f2; one step's rotation makes
+  // |e| ~ (Δθ)² ≲ 1e-8, so the quadratic form is exact to rounding and saves a sqrt.
+  const double e = (mag2 - f2) / f2;
+  if (std::abs(e) < 1e-6) return f * (1.0 + e * (0.5 - 0.375 * e));
+  return f * std::sqrt(mag2 / f2);
 }
 
 /// Shear update shared by ball–ball and ball–wall contacts (physics.md §1.1 steps 1–3).

@@ -185,8 +185,16 @@ void Simulation::compute_ball_forces() {
   auto& pending = pending_breaks_;
   pending.clear();
 
-#pragma omp parallel for schedule(static) if (np > parallel_min_items / 4)
-  for (std::size_t p = 0; p < np; ++p) {
+  constexpr std::size_t block = ContactStore::force_block;
+  const std::size_t blocks = (np + block - 1) / block;
+#pragma omp parallel for schedule(dynamic, 1) if (blocks > 1)
+  for (std::size_t blk = 0; blk < blocks; ++blk) {
+  const std::size_t lo = blk * block, hi = std::min(np, lo + block);
+  for (std::size_t q = lo; q < hi; ++q) {
+    force[q] = Vec3{};
+    torque[q] = Vec3{};
+  }
+  for (std::size_t p = lo; p < hi; ++p) {
     Vec3 f_own{}, t_own{};
     for (std::uint32_t c = owner[p]; c < owner[p + 1]; ++c) {
       const std::uint32_t i = ca[c], j = cb[c];
@@ -252,19 +260,25 @@ void Simulation::compute_ball_forces() {
       }
       out_f[c] = f;
       // Moments about the centres: (x_c − x_B) × F + M̄ on B and (x_c − x_A) × (−F) − M̄ on A.
+      // Branch-free: whether the owner is A or B depends on id order, which is random in space.
       const Vec3 nxfs = cross(n, shear_total);
-      if (i == p) {
-        f_own -= f;
-        t_own -= arm_a * nxfs + moment_b;
-        out_t[c] = moment_b - arm_b * nxfs;
+      const bool owner_is_a = i == p;
+      const double sign = owner_is_a ? -1.0 : 1.0;
+      const double arm_own = owner_is_a ? arm_a : arm_b, arm_other = owner_is_a ? arm_b : arm_a;
+      f_own += sign * f;
+      t_own += sign * moment_b - arm_own * nxfs;
+      const Vec3 t_other = -sign * moment_b - arm_other * nxfs;
+      const std::uint32_t q = owner_is_a ? j : i;
+      if (q < hi) {
+        force[q] -= sign * f;
+        torque[q] += t_other;
       } else {
-        f_own += f;
-        t_own += moment_b - arm_b * nxfs;
-        out_t[c] = -(arm_a * nxfs + moment_b);
+        out_t[c] = t_other;
       }
     }
-    force[p] = f_own;
-    torque[p] = t_own;
+    force[p] += f_own;
+    torque[p] += t_own;
+  }
   }
   if (!pending.empty()) {
     // Threads append in any order; the log is ordered by the pair's ids.

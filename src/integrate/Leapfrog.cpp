@@ -27,12 +27,16 @@ double leapfrog_step(ParticleStore& p, const IntegrationSettings& s, double dt, 
   for (std::size_t i = 0; i < n; ++i) {
     if (!has_flag(flags[i], ParticleFlag::fixed_velocity)) {
       // v(t+Δt/2) = v(t−Δt/2) + (F + F_d) Δt / m; ω likewise with M and I (§3.3).
-      for (int k = 0; k < 3; ++k) {
-        const double fk = f[i][k] + local_damping_force(f[i][k], v[i][k], alpha);
-        v[i][k] += fk * im[i] * dt;
-        const double tk = t[i][k] + local_damping_force(t[i][k], w[i][k], alpha);
-        w[i][k] += tk * ii[i] * dt;
-      }
+      const double cv = im[i] * dt, cw = ii[i] * dt;
+      const Vec3 fi = f[i], ti = t[i];
+      Vec3& vi = v[i];
+      Vec3& wi = w[i];
+      vi.x += (fi.x + local_damping_force(fi.x, vi.x, alpha)) * cv;
+      vi.y += (fi.y + local_damping_force(fi.y, vi.y, alpha)) * cv;
+      vi.z += (fi.z + local_damping_force(fi.z, vi.z, alpha)) * cv;
+      wi.x += (ti.x + local_damping_force(ti.x, wi.x, alpha)) * cw;
+      wi.y += (ti.y + local_damping_force(ti.y, wi.y, alpha)) * cw;
+      wi.z += (ti.z + local_damping_force(ti.z, wi.z, alpha)) * cw;
     }
     x[i] += v[i] * dt;
     if (track) max_move = std::max(max_move, norm(x[i] - xr[i]) + std::max(0.0, r[i] - rr[i]));
