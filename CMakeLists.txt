@@ -35,6 +35,7 @@ add_library(dembreak_lib
   src/integrate/Leapfrog.cpp
   src/engine/Simulation.cpp
   src/specimen/RandomPacking.cpp
+  src/specimen/DensePacking.cpp
   src/io/Units.cpp
   src/io/Config.cpp
   src/io/AtomicFile.cpp

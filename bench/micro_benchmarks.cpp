@@ -5,7 +5,7 @@
 #include "core/Random.h"
 #include "engine/Simulation.h"
 #include "neighbor/NeighborGrid.h"
-#include "specimen/RandomPacking.h"
+#include "specimen/DensePacking.h"
 
 using namespace dembreak;
 
@@ -13,24 +13,7 @@ namespace {
 Simulation& dense_packing() {
   static Simulation sim = [] {
     Simulation s;
-    s.domain.hi = {0.03, 0.03, 0.03};
-    for (int k = 0; k < 3; ++k) {
-      Vec3 n{};
-      n[k] = 1.0;
-      s.walls.emplace_back("lo", s.domain.lo, n);
-      s.walls.emplace_back("hi", s.domain.hi, -n);
-    }
-    s.contact_law.modulus = 7e9;
-    PackSettings p;
-    p.hi = s.domain.hi;
-    p.radius_min = 0.4e-3;
-    p.radius_max = 1.3e-3;
-    p.radius_scale = 0.5;
-    p.target_porosity = 0.36;
-    Random rng(7);
-    pack_random(s, p, rng);
-    expand_radii(s, 2.0, 2000, 20);
-    s.cycle(500);
+    build_dense_packing(s, 10'000, 7);
     return s;
   }();
   return sim;

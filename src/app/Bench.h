@@ -3,9 +3,8 @@
 // shared with the peer codes (../shared/peers) under the peers' physical setup.
 #include <cstdint>
 #include <filesystem>
-#include <optional>
-
 #include <nlohmann/json.hpp>
+#include <optional>
 
 namespace dembreak {
 

@@ -1,8 +1,8 @@
 #include "app/Progress.h"
 
-#include <cstdio>
-
 #include <fmt/format.h>
+
+#include <cstdio>
 
 namespace dembreak {
 
@@ -23,9 +23,10 @@ void Progress::update(std::uint64_t step_in_stage, double sim_time, double unbal
     const double remaining = elapsed * (static_cast<double>(planned_) / static_cast<double>(step_in_stage) - 1.0);
     eta = fmt::format("{:.0f} s", remaining > 0 ? remaining : 0.0);
   }
-  std::fprintf(stderr, "\r\033[K%s", fmt::format("[{}] step {}{} t={:.4g} s R_unb={:.3g} ETA {}", label_,
-                                                  step_in_stage, planned_ ? fmt::format("/{}", planned_) : "",
-                                                  sim_time, unbalanced_ratio, eta).c_str());
+  std::fprintf(stderr, "\r\033[K%s",
+               fmt::format("[{}] step {}{} t={:.4g} s R_unb={:.3g} ETA {}", label_, step_in_stage,
+                           planned_ ? fmt::format("/{}", planned_) : "", sim_time, unbalanced_ratio, eta)
+                   .c_str());
   std::fflush(stderr);
 }
 

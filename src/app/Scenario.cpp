@@ -1,10 +1,10 @@
 #include "app/Scenario.h"
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "app/HistoryWriter.h"
 #include "app/Progress.h"
@@ -16,22 +16,11 @@ namespace dembreak {
 
 namespace {
 
-void add_box_walls(Simulation& sim) {
-  static const char* names[3][2] = {{"xmin", "xmax"}, {"ymin", "ymax"}, {"zmin", "zmax"}};
-  for (int k = 0; k < 3; ++k) {
-    if (sim.domain.periodic[k]) continue;
-    Vec3 n{};
-    n[k] = 1.0;
-    sim.walls.emplace_back(names[k][0], sim.domain.lo, n);
-    sim.walls.emplace_back(names[k][1], sim.domain.hi, -n);
-  }
-}
-
 void parse_material(Config cfg, Simulation& sim, MaterialDefaults& defaults) {
   auto& law = sim.contact_law;
   defaults.density = cfg.quantity("density", Dimension::density, 2650.0, Range::positive());
   const std::string conv = cfg.choice("stiffness_convention", "pfc4", {"pfc4", "pfc5", "constant"});
-  law.convention = conv == "pfc4" ? StiffnessConvention::pfc4
+  law.convention = conv == "pfc4"   ? StiffnessConvention::pfc4
                    : conv == "pfc5" ? StiffnessConvention::pfc5
                                     : StiffnessConvention::constant;
   if (law.convention == StiffnessConvention::constant) {
@@ -95,7 +84,7 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
                                  "xyz"[k], sim.domain.hi[k], sim.domain.lo[k]));
     sim.domain.periodic = d.bool3("periodic", {false, false, false});
     sim.domain.initial_length = sim.domain.length();
-    if (d.boolean("box_walls", true)) add_box_walls(sim);
+    if (d.boolean("box_walls", true)) sim.add_box_walls();
     d.finish();
   }
   MaterialDefaults material;
@@ -159,8 +148,8 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
     table = toml::parse_file(file.string());
   } catch (const toml::parse_error& e) {
     const auto& src = e.source();
-    throw InputError(fmt::format("{}:{}:{}: malformed TOML: {}", file.string(), src.begin.line, src.begin.column,
-                                 e.description()));
+    throw InputError(
+        fmt::format("{}:{}:{}: malformed TOML: {}", file.string(), src.begin.line, src.begin.column, e.description()));
   }
   for (const auto& o : overrides) apply_override(table, o);
   return parse_scenario(std::move(table), file.string());
@@ -170,7 +159,8 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
   std::filesystem::create_directories(options.out_dir);
   {
     std::ostringstream resolved;
-    resolved << "# resolved scenario: every default filled in (defaults in SI units, given values as written)\n" << sc.table << '\n';
+    resolved << "# resolved scenario: every default filled in (defaults in SI units, given values as written)\n"
+             << sc.table << '\n';
     write_file_atomically(options.out_dir / "scenario.resolved.toml", resolved.str());
   }
   Simulation& sim = sc.prototype;

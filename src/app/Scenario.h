@@ -2,14 +2,14 @@
 // A scenario: global settings plus a list of stages run in order. Parsing validates every key
 // (name, type, range, unknown keys) before anything runs; the parsed table, with all defaults
 // filled in, is the resolved scenario written next to the results.
+#include <toml++/toml.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
-#include <toml++/toml.h>
 
 #include "core/Random.h"
 #include "engine/Simulation.h"

@@ -1,15 +1,15 @@
 #include "app/Stages.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
-#include <fmt/format.h>
-
 #include "app/HistoryWriter.h"
 #include "app/Progress.h"
-#include "core/Error.h"
 #include "bond/BondInstaller.h"
 #include "core/Distribution.h"
+#include "core/Error.h"
 #include "specimen/RandomPacking.h"
 
 namespace dembreak {
@@ -207,7 +207,8 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
     auto s = std::make_unique<ExpandStage>();
     s->factor = cfg.number("factor", 2.0, {1.0, 10.0, true, false});
     s->cycles = static_cast<std::uint64_t>(cfg.integer("cycles", 2000, 1, max_steps));
-    s->increments = static_cast<std::uint64_t>(cfg.integer("increments", static_cast<std::int64_t>(s->cycles), 1, max_steps));
+    s->increments =
+        static_cast<std::uint64_t>(cfg.integer("increments", static_cast<std::int64_t>(s->cycles), 1, max_steps));
     s->settle_cycles = static_cast<std::uint64_t>(cfg.integer("settle_cycles", 0, 0, max_steps));
     stage = std::move(s);
   } else if (type == "bond") {
@@ -219,21 +220,22 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
     b.kn_over_ks = cfg.number("pb_kn_over_ks", 5.0, Range::positive());
     b.moment_factor = cfg.number("moment_factor", 1.0, Range::closed(0.0, 1.0));
     b.friction_angle_deg = cfg.quantity("friction_angle", Dimension::angle, 0.0, {0.0, 90.0, false, true});
-    b.tensile_strength = read_distribution(cfg, "tensile_strength", Dimension::stress, std::nullopt, Range::non_negative());
+    b.tensile_strength =
+        read_distribution(cfg, "tensile_strength", Dimension::stress, std::nullopt, Range::non_negative());
     b.cohesion = read_distribution(cfg, "shear_strength", Dimension::stress, std::nullopt, Range::non_negative());
     if (cfg.is_table("radius_multiplier")) {
-      b.radius_multiplier = read_distribution(cfg, "radius_multiplier", Dimension::dimensionless, std::nullopt,
-                                              {0.0, 1.0, false, false});
+      b.radius_multiplier =
+          read_distribution(cfg, "radius_multiplier", Dimension::dimensionless, std::nullopt, {0.0, 1.0, false, false});
       const auto& m = b.radius_multiplier;
-      const bool ok = m.kind == Distribution::Kind::uniform ? (m.a >= 0.0 && m.b <= 1.0)
+      const bool ok = m.kind == Distribution::Kind::uniform    ? (m.a >= 0.0 && m.b <= 1.0)
                       : m.kind == Distribution::Kind::constant ? (m.a > 0.0 && m.a <= 1.0)
                                                                : false;
       if (!ok)
         cfg.fail("radius_multiplier",
                  "must be a constant in (0, 1] or {distribution = \"uniform\", min, max} with 0 <= min < max <= 1");
     } else if (cfg.has("radius_multiplier")) {
-      b.radius_multiplier = Distribution::constant(
-          cfg.number("radius_multiplier", std::nullopt, {0.0, 1.0, true, false}));
+      b.radius_multiplier =
+          Distribution::constant(cfg.number("radius_multiplier", std::nullopt, {0.0, 1.0, true, false}));
     } else {
       // Default [Paper]: λ̄ uniform on (0, 1] (physics.md §2.1).
       cfg.insert_default("radius_multiplier", toml::table{{"distribution", "uniform"}, {"min", 0.0}, {"max", 1.0}});
@@ -269,6 +271,5 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
   cfg.finish();
   return stage;
 }
-
 
 }  // namespace dembreak

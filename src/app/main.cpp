@@ -1,12 +1,11 @@
 // dembreak command line: run a scenario, benchmark the engine.
+#include <fmt/format.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
-
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
 
 #include "app/Bench.h"
 #include "app/Scenario.h"
@@ -28,9 +27,9 @@ void set_threads(int threads) {
 }
 
 void print_summary(const nlohmann::json& s) {
-  std::printf("particles %s, contacts %s, steps %s, simulated time %.4g s, R_unb %.3g\n",
-              s["particles"].dump().c_str(), s["contacts"].dump().c_str(), s["steps"].dump().c_str(),
-              s["time_s"].get<double>(), s["unbalanced_ratio"].get<double>());
+  std::printf("particles %s, contacts %s, steps %s, simulated time %.4g s, R_unb %.3g\n", s["particles"].dump().c_str(),
+              s["contacts"].dump().c_str(), s["steps"].dump().c_str(), s["time_s"].get<double>(),
+              s["unbalanced_ratio"].get<double>());
   for (const auto& [name, w] : s["walls"].items())
     std::printf("  wall %-6s stress %10.4f MPa  contacts %s\n", name.c_str(), w["stress_Pa"].get<double>() / 1e6,
                 w["contacts"].dump().c_str());
@@ -105,6 +104,10 @@ int main(int argc, char** argv) {
             r["steps"].get<std::uint64_t>(), r["threads"].get<int>(), r["seconds"].get<double>(),
             r["particle_steps_per_s"].get<double>(), r["contact_steps_per_s"].get<double>(),
             r["ns_per_contact_step_per_thread"].get<double>(), r["neighbor_rebuilds"].get<std::uint64_t>());
+        std::cout << "profile (s):";
+        for (const auto& [phase, sec] : r["profile_seconds"].items())
+          std::cout << fmt::format(" {} {:.3f}", phase, sec.get<double>());
+        std::cout << '\n';
       }
       return 0;
     }

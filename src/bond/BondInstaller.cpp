@@ -51,7 +51,7 @@ BondInstallReport install_bonds(Simulation& sim, const BondSettings& s, Random& 
     b.id_b = p.id[e.j];
     b.radius_multiplier = s.radius_multiplier.draw(rng);
     b.radius = b.radius_multiplier * std::min(p.radius[e.i], p.radius[e.j]);  // R̄ = λ̄ min(R_A, R_B)
-    b.kn = s.cement_modulus / (p.radius[e.i] + p.radius[e.j]);                 // k̄_n = Ē_c/(R_A + R_B)
+    b.kn = s.cement_modulus / (p.radius[e.i] + p.radius[e.j]);                // k̄_n = Ē_c/(R_A + R_B)
     b.ks = b.kn / s.kn_over_ks;
     b.tensile_strength = s.tensile_strength.draw(rng);
     b.cohesion = s.cohesion.draw(rng);

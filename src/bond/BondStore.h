@@ -15,7 +15,7 @@ struct BondBreak {
   double time = 0.0;
   std::uint32_t stage = 0;  ///< index into Simulation::stage_names
   BondState mode = BondState::broken_tension;
-  Vec3 point{};             ///< contact point x_c at failure
+  Vec3 point{};  ///< contact point x_c at failure
   std::uint64_t id_a = 0, id_b = 0;
   double radius_multiplier = 0.0;
   double sigma_max = 0.0, tau_max = 0.0;

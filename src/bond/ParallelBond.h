@@ -30,9 +30,9 @@ struct ParallelBond {
   Vec3 normal{};
   BondState state = BondState::intact;
 
-  double area() const { return std::numbers::pi * radius * radius; }          // Ā = π R̄²
-  double inertia() const { return 0.25 * area() * radius * radius; }          // Ī = π R̄⁴/4
-  double polar_inertia() const { return 2.0 * inertia(); }                    // J̄ = 2 Ī
+  double area() const { return std::numbers::pi * radius * radius; }  // Ā = π R̄²
+  double inertia() const { return 0.25 * area() * radius * radius; }  // Ī = π R̄⁴/4
+  double polar_inertia() const { return 2.0 * inertia(); }            // J̄ = 2 Ī
 };
 
 /// Maximum stresses of physics.md §2.4 (σ̄ tension positive).

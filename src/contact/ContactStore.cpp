@@ -7,11 +7,9 @@ namespace dembreak {
 void ContactStore::stash_history(std::span<const std::uint64_t> id) {
   stash_.clear();
   for (std::size_t c = 0; c < a.size(); ++c) {
-    if (history[c].state & bits(ContactState::touching))
-      stash_.emplace_back(pair_key(id[a[c]], id[b[c]]), history[c]);
+    if (history[c].state & bits(ContactState::touching)) stash_.emplace_back(pair_key(id[a[c]], id[b[c]]), history[c]);
   }
-  std::sort(stash_.begin(), stash_.end(),
-            [](const auto& l, const auto& r) { return l.first < r.first; });
+  std::sort(stash_.begin(), stash_.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
 }
 
 void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint32_t>>&& pairs,
@@ -35,8 +33,8 @@ void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint3
     b[c] = j;
     if (stash_.empty()) continue;
     const std::uint64_t key = pair_key(id[i], id[j]);
-    auto it = std::lower_bound(stash_.begin(), stash_.end(), key,
-                               [](const auto& e, std::uint64_t k) { return e.first < k; });
+    auto it =
+        std::lower_bound(stash_.begin(), stash_.end(), key, [](const auto& e, std::uint64_t k) { return e.first < k; });
     if (it != stash_.end() && it->first == key) history[c] = it->second;
   }
   stash_.clear();

@@ -61,8 +61,8 @@ class ContactStore {
   void stash_history(std::span<const std::uint64_t> id);
   /// Installs new candidate pairs (grouped by their lower slot, ascending, as the neighbour
   /// search returns them); restores the stashed history of pairs that persist.
-  void install_pairs(std::vector<std::pair<std::uint32_t, std::uint32_t>>&& pairs,
-                     std::span<const std::uint64_t> id, std::size_t particle_count);
+  void install_pairs(std::vector<std::pair<std::uint32_t, std::uint32_t>>&& pairs, std::span<const std::uint64_t> id,
+                     std::size_t particle_count);
 
   /// Number of touching contacts (linear part active).
   std::size_t touching_count() const;

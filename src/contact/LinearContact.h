@@ -104,9 +104,8 @@ inline Vec3 rotate_into_plane(const Vec3& v, const Vec3& n_old, const Vec3& n_ne
 
 /// Shear update shared by ball–ball and ball–wall contacts (physics.md §1.1 steps 1–3).
 /// `shear` is the stored F_s (force on B), updated in place; returns true if the contact slides.
-inline bool update_shear_force(Vec3& shear, const Vec3& n_old, const Vec3& n, bool was_touching,
-                               const Vec3& spin_dt, const Vec3& shear_displacement, double ks,
-                               double friction_limit) {
+inline bool update_shear_force(Vec3& shear, const Vec3& n_old, const Vec3& n, bool was_touching, const Vec3& spin_dt,
+                               const Vec3& shear_displacement, double ks, double friction_limit) {
   if (was_touching) {
     shear = rotate_into_plane(shear, n_old, n, spin_dt);
   } else {

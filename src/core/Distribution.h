@@ -17,15 +17,19 @@ struct Distribution {
 
   double mean() const {
     switch (kind) {
-      case Kind::uniform: return 0.5 * (a + b);
-      default: return a;
+      case Kind::uniform:
+        return 0.5 * (a + b);
+      default:
+        return a;
     }
   }
 
   double draw(Random& rng) const {
     switch (kind) {
-      case Kind::constant: return a;
-      case Kind::uniform: return a + (b - a) * rng.uniform_open_closed();  // on (a, b]
+      case Kind::constant:
+        return a;
+      case Kind::uniform:
+        return a + (b - a) * rng.uniform_open_closed();  // on (a, b]
       case Kind::normal: {
         // Box–Muller; truncated at zero by redrawing negative values.
         for (;;) {

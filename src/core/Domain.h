@@ -23,8 +23,10 @@ struct Domain {
     for (int k = 0; k < 3; ++k) {
       if (!periodic[k]) continue;
       const double len = hi[k] - lo[k];
-      if (d[k] > 0.5 * len) d[k] -= len;
-      else if (d[k] < -0.5 * len) d[k] += len;
+      if (d[k] > 0.5 * len)
+        d[k] -= len;
+      else if (d[k] < -0.5 * len)
+        d[k] += len;
     }
   }
 

@@ -16,9 +16,7 @@ enum class ParticleFlag : std::uint8_t {
 constexpr std::uint8_t operator|(ParticleFlag a, ParticleFlag b) {
   return static_cast<std::uint8_t>(static_cast<std::uint8_t>(a) | static_cast<std::uint8_t>(b));
 }
-constexpr bool has_flag(std::uint8_t flags, ParticleFlag f) {
-  return (flags & static_cast<std::uint8_t>(f)) != 0;
-}
+constexpr bool has_flag(std::uint8_t flags, ParticleFlag f) { return (flags & static_cast<std::uint8_t>(f)) != 0; }
 
 struct ParticleInit {
   Vec3 position;

@@ -1,10 +1,11 @@
 #include "engine/Simulation.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
-
-#include <fmt/format.h>
 
 #include "core/Error.h"
 #include "core/Parallel.h"
@@ -99,7 +100,8 @@ void Simulation::install_neighbors() {
       appended = true;
     }
     if (appended)
-      std::stable_sort(pairs.begin(), pairs.end(), [](const SlotPair& l, const SlotPair& r) { return l.first < r.first; });
+      std::stable_sort(pairs.begin(), pairs.end(),
+                       [](const SlotPair& l, const SlotPair& r) { return l.first < r.first; });
   }
   contacts.install_pairs(std::move(pairs), particles.id, n);
   if (!bond_keys.empty()) {
@@ -189,96 +191,96 @@ void Simulation::compute_ball_forces() {
   const std::size_t blocks = (np + block - 1) / block;
 #pragma omp parallel for schedule(dynamic, 1) if (blocks > 1)
   for (std::size_t blk = 0; blk < blocks; ++blk) {
-  const std::size_t lo = blk * block, hi = std::min(np, lo + block);
-  for (std::size_t q = lo; q < hi; ++q) {
-    force[q] = Vec3{};
-    torque[q] = Vec3{};
-  }
-  for (std::size_t p = lo; p < hi; ++p) {
-    Vec3 f_own{}, t_own{};
-    for (std::uint32_t c = owner[p]; c < owner[p + 1]; ++c) {
-      const std::uint32_t i = ca[c], j = cb[c];
-      Vec3 d = x[j] - x[i];
-      if (periodic) dom.minimum_image(d);
-      const double sum_r = r[i] + r[j];
-      const double dist2 = norm2(d);
-      ContactHistory& hc = hist[c];
-      const std::int32_t bi = bond_of[c];
-      if (dist2 >= sum_r * sum_r && bi < 0) {
-        // Contact open: F_n = 0 and the shear force is reset (physics.md §1.1). Outputs of a
-        // contact that was already open are zero; skip rewriting them.
-        if (hc.state == 0) continue;
-        hc.state = 0;
-        hc.shear_force = Vec3{};
-        out_f[c] = Vec3{};
-        out_t[c] = Vec3{};
-        continue;
-      }
-      // Kinematics of physics.md §0.3 (A = i, B = j by id, n from A to B).
-      const double dist = std::sqrt(dist2);
-      const Vec3 n = d * (1.0 / dist);
-      const double overlap = sum_r - dist;
-      const double arm_a = r[i] - 0.5 * overlap, arm_b = r[j] - 0.5 * overlap;
-      Vec3 vrel = (v[j] + cross(w[j], -arm_b * n)) - (v[i] + cross(w[i], arm_a * n));
-      if (periodic) vrel += hadamard(grad, d);
-      const double vn = dot(vrel, n);
-      const Vec3 vs = vrel - vn * n;
-      const Vec3 spin_dt = (0.5 * dot(w[i] + w[j], n) * h) * n;
-      Vec3 f{}, shear_total{}, moment_b{};
-      if (overlap > 0.0) {
-        const ContactStiffness k = law.pair(r[i], r[j], sf[i], sf[j]);
-        const double fn = k.kn * overlap;
-        const bool was_touching = (hc.state & bits(ContactState::touching)) != 0;
-        const bool slides = update_shear_force(hc.shear_force, hc.normal, n, was_touching, spin_dt, vs * h, k.ks,
-                                               std::min(mu[i], mu[j]) * fn);
-        hc.normal = n;
-        hc.state = bits(ContactState::touching) | (slides ? bits(ContactState::sliding) : 0);
-        f = fn * n + hc.shear_force;
-        shear_total = hc.shear_force;
-      } else if (hc.state != 0) {
-        hc.state = 0;
-        hc.shear_force = Vec3{};
-      }
-      if (bi >= 0) {
-        ParallelBond& b = bond_data[bi];
-        BondStresses st;
-        const BondState result =
-            update_parallel_bond(b, n, spin_dt, vn * h, vs * h, (w[j] - w[i]) * h, moment_factor, st);
-        if (result == BondState::intact) {
-          f += b.fn * n + b.fs;
-          shear_total += b.fs;
-          moment_b = b.mt * n + b.mb;
-        } else {
-          // Fails on the updated state and exerts nothing in this cycle (physics.md §3.6).
-          b.state = result;
-          bond_of[c] = -1;
-          BondBreak e{step_now, time_now, stage_now, result, x[i] + arm_a * n, b.id_a, b.id_b, b.radius_multiplier,
-                      st.sigma_max, st.tau_max};
+    const std::size_t lo = blk * block, hi = std::min(np, lo + block);
+    for (std::size_t q = lo; q < hi; ++q) {
+      force[q] = Vec3{};
+      torque[q] = Vec3{};
+    }
+    for (std::size_t p = lo; p < hi; ++p) {
+      Vec3 f_own{}, t_own{};
+      for (std::uint32_t c = owner[p]; c < owner[p + 1]; ++c) {
+        const std::uint32_t i = ca[c], j = cb[c];
+        Vec3 d = x[j] - x[i];
+        if (periodic) dom.minimum_image(d);
+        const double sum_r = r[i] + r[j];
+        const double dist2 = norm2(d);
+        ContactHistory& hc = hist[c];
+        const std::int32_t bi = bond_of[c];
+        if (dist2 >= sum_r * sum_r && bi < 0) {
+          // Contact open: F_n = 0 and the shear force is reset (physics.md §1.1). Outputs of a
+          // contact that was already open are zero; skip rewriting them.
+          if (hc.state == 0) continue;
+          hc.state = 0;
+          hc.shear_force = Vec3{};
+          out_f[c] = Vec3{};
+          out_t[c] = Vec3{};
+          continue;
+        }
+        // Kinematics of physics.md §0.3 (A = i, B = j by id, n from A to B).
+        const double dist = std::sqrt(dist2);
+        const Vec3 n = d * (1.0 / dist);
+        const double overlap = sum_r - dist;
+        const double arm_a = r[i] - 0.5 * overlap, arm_b = r[j] - 0.5 * overlap;
+        Vec3 vrel = (v[j] + cross(w[j], -arm_b * n)) - (v[i] + cross(w[i], arm_a * n));
+        if (periodic) vrel += hadamard(grad, d);
+        const double vn = dot(vrel, n);
+        const Vec3 vs = vrel - vn * n;
+        const Vec3 spin_dt = (0.5 * dot(w[i] + w[j], n) * h) * n;
+        Vec3 f{}, shear_total{}, moment_b{};
+        if (overlap > 0.0) {
+          const ContactStiffness k = law.pair(r[i], r[j], sf[i], sf[j]);
+          const double fn = k.kn * overlap;
+          const bool was_touching = (hc.state & bits(ContactState::touching)) != 0;
+          const bool slides = update_shear_force(hc.shear_force, hc.normal, n, was_touching, spin_dt, vs * h, k.ks,
+                                                 std::min(mu[i], mu[j]) * fn);
+          hc.normal = n;
+          hc.state = bits(ContactState::touching) | (slides ? bits(ContactState::sliding) : 0);
+          f = fn * n + hc.shear_force;
+          shear_total = hc.shear_force;
+        } else if (hc.state != 0) {
+          hc.state = 0;
+          hc.shear_force = Vec3{};
+        }
+        if (bi >= 0) {
+          ParallelBond& b = bond_data[bi];
+          BondStresses st;
+          const BondState result =
+              update_parallel_bond(b, n, spin_dt, vn * h, vs * h, (w[j] - w[i]) * h, moment_factor, st);
+          if (result == BondState::intact) {
+            f += b.fn * n + b.fs;
+            shear_total += b.fs;
+            moment_b = b.mt * n + b.mb;
+          } else {
+            // Fails on the updated state and exerts nothing in this cycle (physics.md §3.6).
+            b.state = result;
+            bond_of[c] = -1;
+            BondBreak e{step_now, time_now, stage_now,           result,       x[i] + arm_a * n,
+                        b.id_a,   b.id_b,   b.radius_multiplier, st.sigma_max, st.tau_max};
 #pragma omp critical(dembreak_bond_breaks)
-          pending.push_back(e);
+            pending.push_back(e);
+          }
+        }
+        out_f[c] = f;
+        // Moments about the centres: (x_c − x_B) × F + M̄ on B and (x_c − x_A) × (−F) − M̄ on A.
+        // Branch-free: whether the owner is A or B depends on id order, which is random in space.
+        const Vec3 nxfs = cross(n, shear_total);
+        const bool owner_is_a = i == p;
+        const double sign = owner_is_a ? -1.0 : 1.0;
+        const double arm_own = owner_is_a ? arm_a : arm_b, arm_other = owner_is_a ? arm_b : arm_a;
+        f_own += sign * f;
+        t_own += sign * moment_b - arm_own * nxfs;
+        const Vec3 t_other = -sign * moment_b - arm_other * nxfs;
+        const std::uint32_t q = owner_is_a ? j : i;
+        if (q < hi) {
+          force[q] -= sign * f;
+          torque[q] += t_other;
+        } else {
+          out_t[c] = t_other;
         }
       }
-      out_f[c] = f;
-      // Moments about the centres: (x_c − x_B) × F + M̄ on B and (x_c − x_A) × (−F) − M̄ on A.
-      // Branch-free: whether the owner is A or B depends on id order, which is random in space.
-      const Vec3 nxfs = cross(n, shear_total);
-      const bool owner_is_a = i == p;
-      const double sign = owner_is_a ? -1.0 : 1.0;
-      const double arm_own = owner_is_a ? arm_a : arm_b, arm_other = owner_is_a ? arm_b : arm_a;
-      f_own += sign * f;
-      t_own += sign * moment_b - arm_own * nxfs;
-      const Vec3 t_other = -sign * moment_b - arm_other * nxfs;
-      const std::uint32_t q = owner_is_a ? j : i;
-      if (q < hi) {
-        force[q] -= sign * f;
-        torque[q] += t_other;
-      } else {
-        out_t[c] = t_other;
-      }
+      force[p] += f_own;
+      torque[p] += t_own;
     }
-    force[p] += f_own;
-    torque[p] += t_own;
-  }
   }
   if (!pending.empty()) {
     // Threads append in any order; the log is ordered by the pair's ids.
@@ -365,7 +367,7 @@ void Simulation::gather_forces() {
   const double* m = particles.mass.data();
   std::size_t total = 0;
   for (const auto& wall : walls) total += wall.contacts.size();
-  // One wall at a time (a ball can touch two walls); a ball appears once per wall.
+    // One wall at a time (a ball can touch two walls); a ball appears once per wall.
 #pragma omp parallel if (total > parallel_min_items)
   for (const auto& wall : walls) {
     const WallContact* cs = wall.contacts.data();
@@ -387,8 +389,10 @@ void Simulation::gather_forces() {
     Vec3 fp = f[p] + m[p] * g, tp = t[p];
     for (std::uint32_t e = off[p]; e < off[p + 1]; ++e) {
       const std::uint32_t c = inc[e] >> 1;
-      if (inc[e] & 1u) fp += cf[c];
-      else fp -= cf[c];
+      if (inc[e] & 1u)
+        fp += cf[c];
+      else
+        fp -= cf[c];
       tp += ct[c];
     }
     f[p] = fp;
@@ -418,20 +422,34 @@ void Simulation::advance_boundaries() {
 }
 
 void Simulation::cycle_once() {
+  using clock = std::chrono::steady_clock;
+  auto lap = [](clock::time_point& t0, double& acc) {
+    const auto t1 = clock::now();
+    acc += std::chrono::duration<double>(t1 - t0).count();
+    t0 = t1;
+  };
+  auto t = clock::now();
   if (dt <= 0.0) update_time_step();
   if (needs_rebuild()) {
     const bool resort = neighbor.sort_interval > 0 && step - last_sort_step_ >= neighbor.sort_interval;
     rebuild(resort || counters.rebuilds == 0);
   }
+  lap(t, counters.neighbor_s);
   compute_ball_forces();
+  lap(t, counters.ball_forces_s);
   compute_wall_forces();
+  lap(t, counters.wall_forces_s);
   gather_forces();
+  lap(t, counters.gather_s);
   max_move_since_rebuild_ = leapfrog_step(particles, integration, dt, ref_position_, ref_radius_);
   advance_boundaries();
   ++step;
   time += dt;
-  if (integration.timestep_interval > 0 && step % static_cast<std::uint64_t>(integration.timestep_interval) == 0)
+  lap(t, counters.integrate_s);
+  if (integration.timestep_interval > 0 && step % static_cast<std::uint64_t>(integration.timestep_interval) == 0) {
     update_time_step();
+    lap(t, counters.timestep_s);
+  }
 }
 
 std::uint64_t Simulation::cycle(std::uint64_t n, const std::function<bool()>& every, std::uint64_t every_interval) {
@@ -495,10 +513,10 @@ void Simulation::update_time_step() {
   const double limit = integration.safety_factor * critical_time_step();
   if (integration.fixed_timestep > 0.0) {
     if (integration.fixed_timestep > limit)
-      throw InputError(fmt::format(
-          "integration.timestep = {:.4g} s is above the stable limit {:.4g} s (safety factor {} × critical "
-          "time step at step {}); lower it, or omit it for the automatic time step",
-          integration.fixed_timestep, limit, integration.safety_factor, step));
+      throw InputError(
+          fmt::format("integration.timestep = {:.4g} s is above the stable limit {:.4g} s (safety factor {} × critical "
+                      "time step at step {}); lower it, or omit it for the automatic time step",
+                      integration.fixed_timestep, limit, integration.safety_factor, step));
     dt = integration.fixed_timestep;
   } else {
     if (!std::isfinite(limit)) throw SimulationError("no particles: cannot estimate a time step");
@@ -556,9 +574,8 @@ double Simulation::unbalanced_force_ratio() const {
   for (std::size_t i = 0; i < p.size(); ++i) free_balls += has_flag(p.flags[i], ParticleFlag::fixed_velocity) ? 0 : 1;
   // Force-carrying contacts: touching or bonded, with nonzero force (physics.md §5.5).
   double sum_c = chunked_sum(contacts.size(), [&](std::size_t c) { return norm(contacts.force_on_b[c]); });
-  double carrying = chunked_sum(contacts.size(), [&](std::size_t c) {
-    return norm2(contacts.force_on_b[c]) > 0.0 ? 1.0 : 0.0;
-  });
+  double carrying =
+      chunked_sum(contacts.size(), [&](std::size_t c) { return norm2(contacts.force_on_b[c]) > 0.0 ? 1.0 : 0.0; });
   for (const auto& wall : walls)
     for (const auto& c : wall.contacts)
       if (c.kn > 0.0) {
@@ -582,6 +599,17 @@ std::vector<std::uint32_t> Simulation::slot_of_id() const {
   std::vector<std::uint32_t> slot(particles.next_id(), std::numeric_limits<std::uint32_t>::max());
   for (std::uint32_t i = 0; i < particles.size(); ++i) slot[particles.id[i]] = i;
   return slot;
+}
+
+void Simulation::add_box_walls() {
+  static const char* names[3][2] = {{"xmin", "xmax"}, {"ymin", "ymax"}, {"zmin", "zmax"}};
+  for (int k = 0; k < 3; ++k) {
+    if (domain.periodic[k]) continue;
+    Vec3 n{};
+    n[k] = 1.0;
+    walls.emplace_back(names[k][0], domain.lo, n);
+    walls.emplace_back(names[k][1], domain.hi, -n);
+  }
 }
 
 std::size_t Simulation::wall_index(const std::string& name) const {

@@ -19,13 +19,16 @@
 namespace dembreak {
 
 struct NeighborSettings {
-  double skin = 0.0;               ///< Verlet skin; 0 = automatic (0.5 R_min)
+  double skin = 0.0;                   ///< Verlet skin; 0 = automatic (0.5 R_min)
   std::uint64_t sort_interval = 2000;  ///< steps between spatial re-sorts (0 = never)
 };
 
 struct CycleCounters {
   std::uint64_t rebuilds = 0;
   std::uint64_t sorts = 0;
+  // Wall-clock seconds spent in each phase of the cycle (for `bench`'s profile).
+  double neighbor_s = 0.0, ball_forces_s = 0.0, wall_forces_s = 0.0, gather_s = 0.0, integrate_s = 0.0,
+         timestep_s = 0.0;
 };
 
 class Simulation {
@@ -49,8 +52,7 @@ class Simulation {
 
   /// Runs n cycles. `every` (if given) is called after each cycle whose step is a multiple of
   /// `every_interval`; returning false stops early. Returns the cycles run.
-  std::uint64_t cycle(std::uint64_t n, const std::function<bool()>& every = {},
-                      std::uint64_t every_interval = 100);
+  std::uint64_t cycle(std::uint64_t n, const std::function<bool()>& every = {}, std::uint64_t every_interval = 100);
   void cycle_once();
 
   /// Forces a neighbour rebuild before the next cycle (after radii, walls or particles change).
@@ -78,9 +80,11 @@ class Simulation {
   double strain_energy() const;
   /// R_unb of physics.md §5.5, from the forces of the last cycle.
   double unbalanced_force_ratio() const;
-  std::size_t touching_contacts() const;  ///< touching or bonded ball–ball pairs plus ball–wall contacts
+  std::size_t touching_contacts() const;    ///< touching or bonded ball–ball pairs plus ball–wall contacts
   double wall_stress(std::size_t w) const;  ///< compression positive (physics.md §4.3)
   double wall_area(std::size_t w) const;
+  /// Six planar walls xmin … zmax on the domain faces of the non-periodic axes, normals inward.
+  void add_box_walls();
   std::size_t wall_index(const std::string& name) const;  ///< throws InputError if unknown
   /// Slot of each particle id (or UINT32_MAX), for code that addresses balls by id.
   std::vector<std::uint32_t> slot_of_id() const;

@@ -1,8 +1,8 @@
 #include "integrate/Leapfrog.h"
 
-#include "core/Parallel.h"
-
 #include <algorithm>
+
+#include "core/Parallel.h"
 
 namespace dembreak {
 

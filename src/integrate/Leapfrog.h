@@ -10,12 +10,12 @@
 namespace dembreak {
 
 struct IntegrationSettings {
-  double local_damping = 0.7;  ///< α of physics.md §3.2 (PFC default)
-  Vec3 gravity{};              ///< g; the study uses none
-  double density_scale = 1.0;  ///< uniform inertial density factor f (physics.md §3.5)
-  double safety_factor = 0.8;  ///< s of physics.md §3.4
-  double fixed_timestep = 0.0; ///< 0 = automatic Δt = s·Δt_crit
-  int timestep_interval = 100; ///< cycles between critical time-step estimates
+  double local_damping = 0.7;   ///< α of physics.md §3.2 (PFC default)
+  Vec3 gravity{};               ///< g; the study uses none
+  double density_scale = 1.0;   ///< uniform inertial density factor f (physics.md §3.5)
+  double safety_factor = 0.8;   ///< s of physics.md §3.4
+  double fixed_timestep = 0.0;  ///< 0 = automatic Δt = s·Δt_crit
+  int timestep_interval = 100;  ///< cycles between critical time-step estimates
 };
 
 /// Local damping force component, F_d = −α |F| sign(v) (physics.md §3.2), sign(0) = 0.

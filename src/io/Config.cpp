@@ -1,9 +1,9 @@
 #include "io/Config.h"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "core/Error.h"
 
@@ -196,8 +196,7 @@ std::size_t parse_index(const std::string& path, const std::string& part) {
 
 void apply_override(toml::table& root, const std::string& assignment) {
   const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError(fmt::format("--set '{}': expected key=value", assignment));
+  if (eq == std::string::npos || eq == 0) throw InputError(fmt::format("--set '{}': expected key=value", assignment));
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   toml::node* cur = &root;
@@ -215,7 +214,8 @@ void apply_override(toml::table& root, const std::string& assignment) {
       cur = t->get(part);
     } else if (auto* a = cur->as_array()) {
       const std::size_t idx = parse_index(path, part);
-      if (idx >= a->size()) throw InputError(fmt::format("--set {}: index {} is past the end ({} elements)", path, idx, a->size()));
+      if (idx >= a->size())
+        throw InputError(fmt::format("--set {}: index {} is past the end ({} elements)", path, idx, a->size()));
       cur = a->get(idx);
     } else {
       throw InputError(fmt::format("--set {}: '{}' holds a value, not a table or array", path,

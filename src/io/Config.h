@@ -2,6 +2,8 @@
 // Typed, validated access to one TOML table of a scenario. Every read names the full dotted key
 // and its file position in errors; missing keys get their default written back, so the table
 // becomes the resolved scenario; `finish()` rejects keys nobody read.
+#include <toml++/toml.h>
+
 #include <array>
 #include <cstdint>
 #include <initializer_list>
@@ -12,8 +14,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "core/Vec3.h"
 #include "io/Units.h"
@@ -29,9 +29,7 @@ struct Range {
   static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
   static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
   static Range closed(double a, double b) { return {a, b, false, false}; }
-  bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
+  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
   std::string describe() const;
 };
 

@@ -1,9 +1,9 @@
 #include "io/PackingFile.h"
 
+#include <fmt/format.h>
+
 #include <fstream>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "core/Error.h"
 
@@ -19,8 +19,7 @@ PackingFile read_packing(const std::filesystem::path& path) {
     throw InputError(fmt::format("{}:1: expected the header '# Lx Ly Lz N'", path.string()));
   {
     std::istringstream hs(line.substr(1));
-    if (!(hs >> p.length.x >> p.length.y >> p.length.z >> n) || p.length.x <= 0 || p.length.y <= 0 ||
-        p.length.z <= 0)
+    if (!(hs >> p.length.x >> p.length.y >> p.length.z >> n) || p.length.x <= 0 || p.length.y <= 0 || p.length.z <= 0)
       throw InputError(fmt::format("{}:1: expected the header '# Lx Ly Lz N' with positive lengths", path.string()));
   }
   p.position.reserve(n);

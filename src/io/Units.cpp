@@ -1,11 +1,11 @@
 #include "io/Units.h"
 
+#include <fmt/format.h>
+
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <numbers>
-
-#include <fmt/format.h>
 
 namespace dembreak {
 
@@ -17,43 +17,55 @@ struct Unit {
 };
 constexpr double deg = 1.0;  // angles are kept in degrees
 constexpr std::array<Unit, 40> units{{
-    {"m", Dimension::length, 1.0},         {"cm", Dimension::length, 1e-2},
-    {"mm", Dimension::length, 1e-3},       {"um", Dimension::length, 1e-6},
-    {"µm", Dimension::length, 1e-6},       {"km", Dimension::length, 1e3},
-    {"Pa", Dimension::stress, 1.0},        {"kPa", Dimension::stress, 1e3},
-    {"MPa", Dimension::stress, 1e6},       {"GPa", Dimension::stress, 1e9},
-    {"N", Dimension::force, 1.0},          {"kN", Dimension::force, 1e3},
-    {"MN", Dimension::force, 1e6},         {"s", Dimension::time, 1.0},
-    {"ms", Dimension::time, 1e-3},         {"us", Dimension::time, 1e-6},
-    {"µs", Dimension::time, 1e-6},         {"ns", Dimension::time, 1e-9},
-    {"m/s", Dimension::velocity, 1.0},     {"cm/s", Dimension::velocity, 1e-2},
-    {"mm/s", Dimension::velocity, 1e-3},   {"um/s", Dimension::velocity, 1e-6},
+    {"m", Dimension::length, 1.0},          {"cm", Dimension::length, 1e-2},
+    {"mm", Dimension::length, 1e-3},        {"um", Dimension::length, 1e-6},
+    {"µm", Dimension::length, 1e-6},        {"km", Dimension::length, 1e3},
+    {"Pa", Dimension::stress, 1.0},         {"kPa", Dimension::stress, 1e3},
+    {"MPa", Dimension::stress, 1e6},        {"GPa", Dimension::stress, 1e9},
+    {"N", Dimension::force, 1.0},           {"kN", Dimension::force, 1e3},
+    {"MN", Dimension::force, 1e6},          {"s", Dimension::time, 1.0},
+    {"ms", Dimension::time, 1e-3},          {"us", Dimension::time, 1e-6},
+    {"µs", Dimension::time, 1e-6},          {"ns", Dimension::time, 1e-9},
+    {"m/s", Dimension::velocity, 1.0},      {"cm/s", Dimension::velocity, 1e-2},
+    {"mm/s", Dimension::velocity, 1e-3},    {"um/s", Dimension::velocity, 1e-6},
     {"m/s2", Dimension::acceleration, 1.0}, {"m/s^2", Dimension::acceleration, 1.0},
-    {"kg/m3", Dimension::density, 1.0},    {"kg/m^3", Dimension::density, 1.0},
-    {"g/cm3", Dimension::density, 1e3},    {"g/cm^3", Dimension::density, 1e3},
-    {"N/m", Dimension::stiffness, 1.0},    {"kN/m", Dimension::stiffness, 1e3},
-    {"MN/m", Dimension::stiffness, 1e6},   {"GN/m", Dimension::stiffness, 1e9},
-    {"1/s", Dimension::rate, 1.0},         {"/s", Dimension::rate, 1.0},
-    {"deg", Dimension::angle, deg},        {"rad", Dimension::angle, 180.0 / std::numbers::pi},
-    {"kg", Dimension::mass, 1.0},          {"g", Dimension::mass, 1e-3},
-    {"%", Dimension::dimensionless, 1e-2}, {"1/min", Dimension::rate, 1.0 / 60.0},
+    {"kg/m3", Dimension::density, 1.0},     {"kg/m^3", Dimension::density, 1.0},
+    {"g/cm3", Dimension::density, 1e3},     {"g/cm^3", Dimension::density, 1e3},
+    {"N/m", Dimension::stiffness, 1.0},     {"kN/m", Dimension::stiffness, 1e3},
+    {"MN/m", Dimension::stiffness, 1e6},    {"GN/m", Dimension::stiffness, 1e9},
+    {"1/s", Dimension::rate, 1.0},          {"/s", Dimension::rate, 1.0},
+    {"deg", Dimension::angle, deg},         {"rad", Dimension::angle, 180.0 / std::numbers::pi},
+    {"kg", Dimension::mass, 1.0},           {"g", Dimension::mass, 1e-3},
+    {"%", Dimension::dimensionless, 1e-2},  {"1/min", Dimension::rate, 1.0 / 60.0},
 }};
 }  // namespace
 
 std::string_view dimension_name(Dimension d) {
   switch (d) {
-    case Dimension::dimensionless: return "dimensionless";
-    case Dimension::length: return "length (m, cm, mm, um)";
-    case Dimension::stress: return "stress (Pa, kPa, MPa, GPa)";
-    case Dimension::force: return "force (N, kN, MN)";
-    case Dimension::time: return "time (s, ms, us, ns)";
-    case Dimension::velocity: return "velocity (m/s, cm/s, mm/s, um/s)";
-    case Dimension::acceleration: return "acceleration (m/s2)";
-    case Dimension::density: return "density (kg/m3, g/cm3)";
-    case Dimension::stiffness: return "stiffness (N/m, kN/m, MN/m, GN/m)";
-    case Dimension::rate: return "rate (1/s)";
-    case Dimension::angle: return "angle (deg, rad)";
-    case Dimension::mass: return "mass (kg, g)";
+    case Dimension::dimensionless:
+      return "dimensionless";
+    case Dimension::length:
+      return "length (m, cm, mm, um)";
+    case Dimension::stress:
+      return "stress (Pa, kPa, MPa, GPa)";
+    case Dimension::force:
+      return "force (N, kN, MN)";
+    case Dimension::time:
+      return "time (s, ms, us, ns)";
+    case Dimension::velocity:
+      return "velocity (m/s, cm/s, mm/s, um/s)";
+    case Dimension::acceleration:
+      return "acceleration (m/s2)";
+    case Dimension::density:
+      return "density (kg/m3, g/cm3)";
+    case Dimension::stiffness:
+      return "stiffness (N/m, kN/m, MN/m, GN/m)";
+    case Dimension::rate:
+      return "rate (1/s)";
+    case Dimension::angle:
+      return "angle (deg, rad)";
+    case Dimension::mass:
+      return "mass (kg, g)";
   }
   return "?";
 }

@@ -26,16 +26,13 @@ struct Grid {
     }
     return c;
   }
-  std::size_t index(int cx, int cy, int cz) const {
-    return (static_cast<std::size_t>(cz) * n[1] + cy) * n[0] + cx;
-  }
+  std::size_t index(int cx, int cy, int cz) const { return (static_cast<std::size_t>(cz) * n[1] + cy) * n[0] + cx; }
   std::size_t total() const { return static_cast<std::size_t>(n[0]) * n[1] * n[2]; }
 };
 
 Grid make_grid(std::span<const Vec3> position, const Domain& domain, double h) {
   Grid g;
-  Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-          std::numeric_limits<double>::max()};
+  Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
   Vec3 hi = -lo;
   for (const Vec3& p : position)
     for (int k = 0; k < 3; ++k) {
@@ -50,9 +47,9 @@ Grid make_grid(std::span<const Vec3> position, const Domain& domain, double h) {
       const double len = domain.hi[k] - domain.lo[k];
       const int n = static_cast<int>(std::floor(len / h));
       if (n < 3)
-        throw InputError("periodic cell length " + std::to_string(len) + " m on axis " +
-                         std::string(1, "xyz"[k]) + " is shorter than 3 × (2 R_max + skin) = " +
-                         std::to_string(3 * h) + " m; enlarge the cell or reduce the skin");
+        throw InputError("periodic cell length " + std::to_string(len) + " m on axis " + std::string(1, "xyz"[k]) +
+                         " is shorter than 3 × (2 R_max + skin) = " + std::to_string(3 * h) +
+                         " m; enlarge the cell or reduce the skin");
       g.n[k] = std::min(n, static_cast<int>(max_cells_per_axis));
       g.origin[k] = domain.lo[k];
       g.inv_h[k] = g.n[k] / len;
@@ -102,16 +99,22 @@ std::vector<SlotPair> find_candidate_pairs(std::span<const Vec3> position, std::
     const int cz = static_cast<int>(ci / (static_cast<std::size_t>(g.n[0]) * g.n[1]));
     for (int dz = -1; dz <= 1; ++dz) {
       int z = cz + dz;
-      if (g.periodic[2]) z = (z + g.n[2]) % g.n[2];
-      else if (z < 0 || z >= g.n[2]) continue;
+      if (g.periodic[2])
+        z = (z + g.n[2]) % g.n[2];
+      else if (z < 0 || z >= g.n[2])
+        continue;
       for (int dy = -1; dy <= 1; ++dy) {
         int y = cy + dy;
-        if (g.periodic[1]) y = (y + g.n[1]) % g.n[1];
-        else if (y < 0 || y >= g.n[1]) continue;
+        if (g.periodic[1])
+          y = (y + g.n[1]) % g.n[1];
+        else if (y < 0 || y >= g.n[1])
+          continue;
         for (int dx = -1; dx <= 1; ++dx) {
           int x = cx + dx;
-          if (g.periodic[0]) x = (x + g.n[0]) % g.n[0];
-          else if (x < 0 || x >= g.n[0]) continue;
+          if (g.periodic[0])
+            x = (x + g.n[0]) % g.n[0];
+          else if (x < 0 || x >= g.n[0])
+            continue;
           const std::size_t c = g.index(x, y, z);
           for (std::uint32_t s = cell_start[c]; s < cell_start[c + 1]; ++s) {
             const std::uint32_t j = sorted[s];
@@ -143,7 +146,8 @@ std::vector<SlotPair> find_candidate_pairs(std::span<const Vec3> position, std::
   for (std::size_t c = 0; c < chunks; ++c) start[c + 1] = start[c] + part[c].size();
   std::vector<SlotPair> pairs(start[chunks]);
 #pragma omp parallel for schedule(static)
-  for (std::size_t c = 0; c < chunks; ++c) std::copy(part[c].begin(), part[c].end(), pairs.begin() + static_cast<std::ptrdiff_t>(start[c]));
+  for (std::size_t c = 0; c < chunks; ++c)
+    std::copy(part[c].begin(), part[c].end(), pairs.begin() + static_cast<std::ptrdiff_t>(start[c]));
   return pairs;
 }
 
@@ -182,8 +186,7 @@ std::vector<std::uint32_t> morton_order(std::span<const Vec3> position, double c
   std::vector<std::uint64_t> code(np);
   for (std::size_t i = 0; i < np; ++i) {
     std::uint64_t c[3];
-    for (int k = 0; k < 3; ++k)
-      c[k] = static_cast<std::uint64_t>(std::min((position[i][k] - lo[k]) / cell, 2097151.0));
+    for (int k = 0; k < 3; ++k) c[k] = static_cast<std::uint64_t>(std::min((position[i][k] - lo[k]) / cell, 2097151.0));
     code[i] = spread_bits(c[0]) | spread_bits(c[1]) << 1 | spread_bits(c[2]) << 2;
   }
   std::iota(order.begin(), order.end(), 0u);

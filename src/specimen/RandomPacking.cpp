@@ -1,11 +1,11 @@
 #include "specimen/RandomPacking.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <unordered_map>
-
-#include <fmt/format.h>
 
 #include "core/Error.h"
 
@@ -73,8 +73,10 @@ std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng) {
             bool skip = false;
             for (int a = 0; a < 3; ++a) {
               if (c[a] < 0 || c[a] >= n[a]) {
-                if (!periodic[a]) skip = true;
-                else c[a] = (c[a] + n[a]) % n[a];
+                if (!periodic[a])
+                  skip = true;
+                else
+                  c[a] = (c[a] + n[a]) % n[a];
               }
             }
             if (skip) continue;
@@ -84,7 +86,10 @@ std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng) {
               Vec3 d = placed[j] - x;
               sim.domain.minimum_image(d);
               const double sum = placed_r[j] + r;
-              if (norm2(d) < sum * sum) { ok = false; break; }
+              if (norm2(d) < sum * sum) {
+                ok = false;
+                break;
+              }
             }
           }
     }

@@ -11,11 +11,11 @@
 namespace dembreak {
 
 struct PackSettings {
-  Vec3 lo{}, hi{};            ///< region the spheres must lie in (whole spheres on walled axes)
-  double radius_min = 0.0;    ///< full-size radius range, drawn uniformly [m]
+  Vec3 lo{}, hi{};          ///< region the spheres must lie in (whole spheres on walled axes)
+  double radius_min = 0.0;  ///< full-size radius range, drawn uniformly [m]
   double radius_max = 0.0;
-  double radius_scale = 1.0;  ///< insert at radius_scale × R (0.5 = the study's half size)
-  std::uint64_t count = 0;    ///< number of balls; 0 = from target_porosity
+  double radius_scale = 1.0;     ///< insert at radius_scale × R (0.5 = the study's half size)
+  std::uint64_t count = 0;       ///< number of balls; 0 = from target_porosity
   double target_porosity = 0.0;  ///< porosity of the full-size balls in the region
   double density = 2650.0;
   double friction = 0.0;

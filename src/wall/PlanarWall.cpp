@@ -6,8 +6,7 @@
 
 namespace dembreak {
 
-PlanarWall::PlanarWall(std::string name_, Vec3 point_, Vec3 normal_)
-    : name(std::move(name_)), point(point_) {
+PlanarWall::PlanarWall(std::string name_, Vec3 point_, Vec3 normal_) : name(std::move(name_)), point(point_) {
   const double len = norm(normal_);
   if (!(len > 0.0)) throw InputError("wall '" + name + "': normal must be a non-zero vector");
   normal = normal_ / len;

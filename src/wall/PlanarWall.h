@@ -23,9 +23,9 @@ class PlanarWall {
  public:
   std::string name;
   Vec3 point{};
-  Vec3 normal{0, 0, 1};     ///< unit, into the specimen
-  double velocity = 0.0;    ///< along `normal` (positive moves into the specimen) [m/s]
-  double friction = 0.0;    ///< μ_w; contact uses min(μ_ball, μ_w); frictionless by default
+  Vec3 normal{0, 0, 1};   ///< unit, into the specimen
+  double velocity = 0.0;  ///< along `normal` (positive moves into the specimen) [m/s]
+  double friction = 0.0;  ///< μ_w; contact uses min(μ_ball, μ_w); frictionless by default
   /// Rectangle half-extents along two in-plane axes; empty = infinite plane.
   std::optional<std::array<double, 2>> half_extent;
   /// Area for the wall stress; if empty and part of a box, the box computes it (§4.3).
@@ -35,9 +35,9 @@ class PlanarWall {
   std::vector<WallContact> contacts;
 
   // Results of the last force evaluation.
-  Vec3 force{};              ///< total force exerted on the wall by the balls
-  double normal_force = 0.0; ///< Σ F_n ≥ 0 (compression positive)
-  double stiffness = 0.0;    ///< Σ K_n over touching contacts
+  Vec3 force{};               ///< total force exerted on the wall by the balls
+  double normal_force = 0.0;  ///< Σ F_n ≥ 0 (compression positive)
+  double stiffness = 0.0;     ///< Σ K_n over touching contacts
   std::size_t touching = 0;
   double displacement_since_rebuild = 0.0;
 

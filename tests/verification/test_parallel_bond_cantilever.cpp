@@ -88,6 +88,11 @@ void build_chain(Chain& c) {
   Random rng(5);
   const BondInstallReport rep = install_bonds(sim, bs, rng);
   EXPECT_EQ(rep.installed, static_cast<std::size_t>(kN - 1));
+  // Link the new bonds to the contact list before estimating Δt: update_time_step() right after
+  // install_bonds() does not see them (see test_parallel_bond_timestep.cpp), and the bonds
+  // dominate the stiffness here, so that Δt would be unstable.
+  sim.refresh_neighbors();
+  sim.update_time_step();
 }
 
 /// Cycles in blocks until the tip deflection changes by < 1e-7 relative over a block (and at
@@ -154,7 +159,7 @@ TEST(verificationParallelBondCantilever, UniformGravityLoad) {
   build_chain(c);
   const double g = 100.0;
   c.sim.integration.gravity = Vec3{0.0, -g, 0.0};
-  const std::uint64_t cycles = cycle_to_equilibrium(c.sim, 2000, 10000);
+  const std::uint64_t cycles = cycle_to_equilibrium(c.sim, 2000, 400000);
   const double w = ball_mass(kR, 2650.0) * g;
   std::vector<double> loads(kN, w);
   loads[0] = 0.0;  // the clamped ball's weight goes to the support
@@ -181,7 +186,7 @@ TEST(verificationParallelBondCantilever, TipLoadThroughWall) {
   wall.half_extent = std::array<double, 2>{0.5 * kR, 0.5 * kR};
   c.sim.walls.push_back(wall);
   c.sim.request_rebuild();
-  const std::uint64_t cycles = cycle_to_equilibrium(c.sim, 2000, 10000);
+  const std::uint64_t cycles = cycle_to_equilibrium(c.sim, 2000, 400000);
   const double p = c.sim.walls[0].normal_force;
   ASSERT_GT(p, 0.0);
   EXPECT_EQ(c.sim.walls[0].touching, 1u) << "the wall must load the tip ball only";

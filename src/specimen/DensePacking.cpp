@@ -1,0 +1,47 @@
+#include "specimen/DensePacking.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "core/Random.h"
+#include "specimen/RandomPacking.h"
+
+namespace dembreak {
+
+/// Dense confined packing: radii U(0.4, 1.3) mm, ρ = 2650, E_c = 7 GPa (pfc4), μ = 0.5, inserted
+/// at half size in a walled cube sized for porosity 0.38, then expanded and settled.
+void build_dense_packing(Simulation& sim, std::uint64_t particles, std::uint64_t seed) {
+  constexpr double rmin = 0.4e-3, rmax = 1.3e-3, porosity = 0.38;
+  const double mean_volume =
+      (4.0 / 3.0) * std::numbers::pi * (std::pow(rmax, 4) - std::pow(rmin, 4)) / (4.0 * (rmax - rmin));
+  const double side = std::cbrt(static_cast<double>(particles) * mean_volume / (1.0 - porosity));
+  sim.domain.lo = {0, 0, 0};
+  sim.domain.hi = {side, side, side};
+  sim.add_box_walls();
+  sim.contact_law.convention = StiffnessConvention::pfc4;
+  sim.contact_law.modulus = 7e9;
+  sim.contact_law.kn_over_ks = 5.0;
+  sim.integration.local_damping = 0.7;
+  PackSettings p;
+  p.lo = sim.domain.lo;
+  p.hi = sim.domain.hi;
+  p.radius_min = rmin;
+  p.radius_max = rmax;
+  p.radius_scale = 0.5;
+  p.count = particles;
+  p.density = 2650.0;
+  p.friction = 0.0;
+  Random rng(seed);
+  pack_random(sim, p, rng);
+  expand_radii(sim, 2.0, 3000, 3000);
+  sim.cycle(1000);
+  for (std::size_t i = 0; i < sim.particles.size(); ++i) sim.particles.friction[i] = 0.5;
+  sim.cycle(1000);
+  // Rattlers keep their speed under local damping (no force, no damping); calm them so the timed
+  // window measures a packing at rest, as the peers' jammed start state is.
+  for (auto& v : sim.particles.velocity) v = Vec3{};
+  for (auto& w : sim.particles.angular_velocity) w = Vec3{};
+}
+
+
+}  // namespace dembreak

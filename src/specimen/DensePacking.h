@@ -1,0 +1,13 @@
+#pragma once
+// The benchmark specimen: a dense, walled, frictional random packing at rest.
+#include <cstdint>
+
+#include "engine/Simulation.h"
+
+namespace dembreak {
+
+/// Dense confined packing: radii U(0.4, 1.3) mm, ρ = 2650, E_c = 7 GPa (pfc4), μ = 0.5, inserted
+/// at half size in a walled cube sized for porosity 0.38, then expanded and settled.
+void build_dense_packing(Simulation& sim, std::uint64_t particles, std::uint64_t seed);
+
+}  // namespace dembreak
