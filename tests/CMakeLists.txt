@@ -6,7 +6,8 @@ function(dembreak_test_exe name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE dembreak_lib GTest::gtest GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${DEMBREAK_WARNINGS})
-  gtest_discover_tests(${name} PROPERTIES TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+  # ctest runs tests side by side on 2 cores: sleeping OpenMP waits keep that from thrashing.
+  gtest_discover_tests(${name} PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 file(GLOB UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -57,8 +58,12 @@ nlohmann::json bond_summary(const Simulation& sim) {
     entry[e.mode == BondState::broken_tension ? "tension" : "shear"] =
         entry[e.mode == BondState::broken_tension ? "tension" : "shear"].get<std::size_t>() + 1;
   }
+  const auto removed =
+      static_cast<std::size_t>(std::count_if(sim.bonds.bonds.begin(), sim.bonds.bonds.end(),
+                                             [](const ParallelBond& b) { return b.state == BondState::removed; }));
   return {{"installed", sim.bonds.bonds.size()},
           {"intact", sim.bonds.intact_count()},
+          {"removed", removed},
           {"broken_tension", tension},
           {"broken_shear", shear},
           {"broken_by_stage", by_stage}};

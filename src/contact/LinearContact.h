@@ -95,10 +95,10 @@ inline Vec3 rotate_into_plane(const Vec3& v, const Vec3& n_old, const Vec3& n_ne
   f -= dot(f, n_new) * n_new;
   const double f2 = norm2(f);
   if (!(f2 > 0.0)) return f;
-  // sqrt(mag2/f2) = 1 + e/2 − 3e²/8 + … with e = (mag2 − f2)/f2; one step's rotation makes
+  // sqrt(mag2/f2) = sqrt(1 + e) = 1 + e/2 − e²/8 + … with e = (mag2 − f2)/f2; one step's rotation makes
   // |e| ~ (Δθ)² ≲ 1e-8, so the quadratic form is exact to rounding and saves a sqrt.
   const double e = (mag2 - f2) / f2;
-  if (std::abs(e) < 1e-6) return f * (1.0 + e * (0.5 - 0.375 * e));
+  if (std::abs(e) < 1e-6) return f * (1.0 + e * (0.5 - 0.125 * e));
   return f * std::sqrt(mag2 / f2);
 }
 

@@ -153,6 +153,13 @@ void Simulation::rebuild(bool resort) {
 
 void Simulation::remove_particles(std::span<const std::uint8_t> remove) {
   stash_histories();
+  if (!bonds.bonds.empty()) {
+    std::vector<std::uint8_t> gone(particles.next_id(), 0);
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      if (remove[i]) gone[particles.id[i]] = 1;
+    for (auto& b : bonds.bonds)
+      if (b.state == BondState::intact && (gone[b.id_a] || gone[b.id_b])) b.state = BondState::removed;
+  }
   particles.remove_if(remove);
   install_neighbors();
 }

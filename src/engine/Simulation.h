@@ -64,7 +64,8 @@ class Simulation {
   void refresh_neighbors() {
     if (needs_rebuild()) rebuild(false);
   }
-  /// Deletes the particles with remove[slot] != 0 with their contacts.
+  /// Deletes the particles with remove[slot] != 0 with their contacts; their intact bonds become
+  /// `removed` (not broken: no crack event).
   void remove_particles(std::span<const std::uint8_t> remove);
   void set_density_scale(double f);
 
@@ -88,8 +89,9 @@ class Simulation {
   std::size_t wall_index(const std::string& name) const;  ///< throws InputError if unknown
   /// Slot of each particle id (or UINT32_MAX), for code that addresses balls by id.
   std::vector<std::uint32_t> slot_of_id() const;
-  /// Links intact bonds to the current contact list (call after adding bonds).
-  void attach_bonds() { rebuild_requested_ = true; }
+  /// Links intact bonds to the contact list now (call after adding bonds), so that the next
+  /// time-step estimate already sees their springs.
+  void attach_bonds() { rebuild(false); }
 
  private:
   bool rebuild_requested_ = true;

@@ -217,7 +217,7 @@ by_stage = {}
 for r in rows:
     by_stage.setdefault(r["stage"], {"tension": 0, "shear": 0})[r["mode"]] += 1
 ok = (t == s["broken_tension"] and sh == s["broken_shear"] and t + sh > 0
-      and by_stage == s["broken_by_stage"] and s["intact"] + t + sh == s["installed"])
+      and by_stage == s["broken_by_stage"] and s["intact"] + s["removed"] + t + sh == s["installed"])
 sys.exit(0 if ok else 1)
 PY
 }

@@ -10,8 +10,9 @@
 // δ_j = V_j/(k̄_s Ā), and ball i deflects by
 //   w_i = Σ_{j≤i} [ Δφ_j (x_i − x_c,j) + δ_j ]          (small deflection, linear).
 // The bond state itself must carry |F̄_s,j| = V_j and |M̄_b,j| = M_j (statics, stiffness-free).
-// Tolerance 1e-4 relative: geometric nonlinearity is O(slope²) ≈ 1e-8 here, and the damped run
-// is cycled until the tip deflection has converged to better than 1e-6.
+// Tolerance 1e-6 relative: geometric nonlinearity is O(slope²) ≈ 1e-8 here (tip slope ≤ 1e-4),
+// and the damped run is cycled until the tip deflection changes by < 1e-7 per 2000 cycles
+// (measured agreement: a few 1e-9).
 //
 // Continuum answer. The chain is a Timoshenko beam of length ℓ = (N−1) L with EI = k̄_n Ī L
 // and GA = k̄_s Ā L (one joint per length L):
@@ -144,9 +145,9 @@ void check_chain(const Chain& c, const std::vector<double>& loads, const char* l
               "(ratio %.4f, allowed [%.4f, %.4f]); bond |Fs| vs statics %.1e, |Mb| %.1e; tip slope ~%.1e\n",
               label, w_tip, expected[kN - 1], worst, continuum, w_tip / continuum, cont_lo, cont_hi, worst_v, worst_m,
               slope);
-  EXPECT_LT(worst, 1e-4);
-  EXPECT_LT(worst_v, 1e-4);
-  EXPECT_LT(worst_m, 1e-4);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(worst_v, 1e-6);
+  EXPECT_LT(worst_m, 1e-6);
   EXPECT_GE(w_tip / continuum, cont_lo);
   EXPECT_LE(w_tip / continuum, cont_hi);
 }

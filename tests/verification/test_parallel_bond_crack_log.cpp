@@ -50,11 +50,11 @@ CrackRun run_crack(std::uint64_t seed) {
   ps.radius_min = 0.5e-3;
   ps.radius_max = 0.8e-3;
   ps.radius_scale = 0.5;
-  ps.count = 180;
+  ps.count = 260;  // full-size solid fraction 0.6: jammed by the walls after expansion
   ps.friction = 0.0;
   pack_random(sim, ps, rng);
-  expand_radii(sim, 2.0, 1000, 10);
-  sim.cycle(300);
+  expand_radii(sim, 2.0, 2000, 20);
+  sim.cycle(2000);
   BondSettings bs;
   bs.fraction = 0.3;
   bs.cement_modulus = 20e9;
@@ -94,6 +94,9 @@ TEST(verificationParallelBondCrackLog, IdenticalAcrossRuns) {
   ASSERT_GT(a.installed, 50u);
   EXPECT_NEAR(static_cast<double>(a.installed), 0.3 * static_cast<double>(a.eligible), 0.5 + 1e-9);
   ASSERT_GT(a.breaks.size(), 10u) << "the loading should break many bonds";
+  EXPECT_LT(a.breaks.size(), a.installed) << "some bonds should survive";
+  EXPECT_GT(tension, 0u);
+  EXPECT_GT(shear, 0u);
   ASSERT_EQ(a.breaks.size(), b.breaks.size());
   std::size_t differing = 0;
   for (std::size_t k = 0; k < a.breaks.size(); ++k) {
@@ -120,7 +123,9 @@ TEST(verificationParallelBondCrackLog, IdenticalAcrossRuns) {
     if (k == 0) continue;
     const BondBreak& p = a.breaks[k - 1];
     EXPECT_LE(p.step, e.step);
-    if (p.step == e.step) EXPECT_LT(pair_key(p.id_a, p.id_b), pair_key(e.id_a, e.id_b));
+    if (p.step == e.step) {
+      EXPECT_LT(pair_key(p.id_a, p.id_b), pair_key(e.id_a, e.id_b));
+    }
   }
   std::sort(keys.begin(), keys.end());
   EXPECT_EQ(std::adjacent_find(keys.begin(), keys.end()), keys.end()) << "a bond broke twice";
@@ -146,6 +151,16 @@ TEST(verificationParallelBondCrackLog, IdenticalAcrossRuns) {
       EXPECT_GE(e.tau_max, bond->cohesion - bond->tensile_strength * bond->tan_friction);
     }
   }
+}
+
+// Not vacuous: another seed gives another specimen and another log.
+TEST(verificationParallelBondCrackLog, DependsOnSeed) {
+  const CrackRun a = run_crack(41), b = run_crack(42);
+  bool same = a.breaks.size() == b.breaks.size();
+  for (std::size_t k = 0; same && k < a.breaks.size(); ++k)
+    same = a.breaks[k].step == b.breaks[k].step && a.breaks[k].id_a == b.breaks[k].id_a &&
+           a.breaks[k].id_b == b.breaks[k].id_b && a.breaks[k].mode == b.breaks[k].mode;
+  EXPECT_FALSE(same);
 }
 
 }  // namespace

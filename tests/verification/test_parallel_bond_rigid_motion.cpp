@@ -57,7 +57,7 @@ Simulation loaded_pair() {
 
 enum class Axis { normal, perpendicular, oblique };
 
-void run_rigid_rotation(Axis axis) {
+void run_rigid_rotation(Axis axis, double magnitude_tol = 1e-9) {
   const SingleThread one_thread;
   Simulation sim = loaded_pair();
   ASSERT_EQ(sim.bonds.bonds[0].state, BondState::intact);
@@ -120,8 +120,8 @@ void run_rigid_rotation(Axis axis) {
               "direction error Fs %.2e (predicted %.2e), Mb %.2e (predicted %.2e), bound %.2e; rebuilds %llu\n",
               err_fs, err_mb, err_fn, err_mt, err_f, normal_part, dir_fs, skew_fs, dir_mb, skew_mb, skew_bound,
               static_cast<unsigned long long>(sim.counters.rebuilds));
-  EXPECT_LT(err_fs, 1e-9);
-  EXPECT_LT(err_mb, 1e-9);
+  EXPECT_LT(err_fs, magnitude_tol);
+  EXPECT_LT(err_mb, magnitude_tol);
   EXPECT_LT(err_fn, 1e-9);
   EXPECT_LT(err_mt, 1e-9);
   EXPECT_LT(err_f, 1e-9);
@@ -139,6 +139,14 @@ void run_rigid_rotation(Axis axis) {
 TEST(verificationParallelBondRigidMotion, RotationAboutNormal) { run_rigid_rotation(Axis::normal); }
 TEST(verificationParallelBondRigidMotion, RotationPerpendicularToNormal) { run_rigid_rotation(Axis::perpendicular); }
 TEST(verificationParallelBondRigidMotion, RotationOblique) { run_rigid_rotation(Axis::oblique); }
+
+// The magnitude restoration after the rotation is exact to rounding (an earlier series
+// rescale used the coefficient of (1 + e)^(−1/2) and lost e²/4 per call).
+TEST(verificationParallelBondRigidMotion, RotationKeepsMagnitudesToRounding) {
+  // Rounding only: ~1e-16 per step over 2000 steps, measured ≤ 1e-13 with an exact rescale.
+  run_rigid_rotation(Axis::perpendicular, 1e-12);
+  run_rigid_rotation(Axis::oblique, 1e-12);
+}
 
 TEST(verificationParallelBondRigidMotion, Translation) {
   const SingleThread one_thread;

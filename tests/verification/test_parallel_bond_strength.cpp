@@ -307,6 +307,48 @@ TEST(verificationParallelBondStrength, SingleBallRotationThickBondFailsInTension
   run_single_ball_rotation(0.5, BondState::broken_tension);
 }
 
+// The same tension test across a periodic boundary: the pair straddles the x face of the cell, so
+// the branch vector comes from the minimum image, for the installer and for the force loop.
+TEST(verificationParallelBondStrength, PureTensionAcrossPeriodicBoundary) {
+  const SingleThread one_thread;
+  const double lambda = 0.8, sigma_c = 5e6, len = 10e-3, gap = 1e-9;
+  Simulation sim;
+  sim.contact_law.convention = StiffnessConvention::pfc4;
+  sim.contact_law.modulus = 7e9;
+  sim.integration.local_damping = 0.0;
+  sim.integration.fixed_timestep = 1e-8;
+  sim.domain.lo = Vec3{0, 0, 0};
+  sim.domain.hi = Vec3{len, len, len};
+  sim.domain.periodic = {true, true, true};
+  ParticleInit p;
+  p.radius = kR;
+  p.density = 2650.0;
+  p.flags = static_cast<std::uint8_t>(ParticleFlag::fixed_velocity);
+  p.position = Vec3{len - 0.9e-3, 5e-3, 5e-3};
+  sim.particles.add(p);
+  p.position = Vec3{len - 0.9e-3, 5e-3, 5e-3} + (2.0 * kR + gap) * kNormal;  // x beyond the cell
+  sim.particles.add(p);
+  BondSettings bs = constant_bond(kCement, kKappa, lambda, sigma_c, kHuge);
+  bs.gap_tolerance = 2.0 * gap;
+  Random rng(2);
+  ASSERT_EQ(install_bonds(sim, bs, rng).installed, 1u);
+  ASSERT_LT(position_of(sim, 1).x, 0.5 * len) << "B should have been wrapped into the cell";
+  const auto bc = BondConstants::of(kR, kR, lambda, kCement, kKappa);
+  const double v = sigma_c / bc.kn / (kStepsToFail * 1e-8);
+  velocity_of(sim, 1) = v * kNormal;
+  ParallelBond last{};
+  int cycles = 0;
+  while (sim.bonds.bonds[0].state == BondState::intact && cycles < 10000) {
+    last = sim.bonds.bonds[0];
+    sim.cycle_once();
+    ++cycles;
+  }
+  ASSERT_EQ(sim.bonds.breaks.size(), 1u);
+  EXPECT_EQ(sim.bonds.breaks[0].mode, BondState::broken_tension);
+  check_load("periodic tension -Fn [N]", -last.fn, -sim.bonds.bonds[0].fn, sigma_c * bc.area);
+  EXPECT_NEAR(cycles, std::ceil(kStepsToFail), 1.0);
+}
+
 // Tension is tested before shear (physics.md §2.4): a step that exceeds both strengths fails in
 // tension. Tension and shear loads grow together so that both are exceeded in the same step.
 TEST(verificationParallelBondStrength, TensionTestedBeforeShear) {

@@ -58,20 +58,8 @@ double expected_dt() {
   return 0.8 * std::min(std::sqrt(m / kt), std::sqrt(inertia / kr));
 }
 
-// BUG (src/engine/Simulation.h attach_bonds() / Simulation.cpp critical_time_step()):
-// install_bonds() ends with attach_bonds(), which only *requests* a neighbour rebuild; the new
-// bonds are linked to contacts (contacts.bond[c]) at the next rebuild, inside the next cycle.
-// critical_time_step() counts only contacts with contacts.bond[c] >= 0, so update_time_step()
-// called right after install_bonds() — as src/app/Stages.cpp:75-76 and src/app/Bench.cpp:116-117
-// do — ignores every new bond and keeps the unbonded Δt (here 7.12e-7 s instead of 3.17e-7 s,
-// 2.2× too large) until the next periodic estimate (timestep_interval = 100 cycles). For this
-// chain that is unstable: the kinetic energy grows by orders of magnitude within those 100
-// cycles. (The same staleness makes strain_energy() and touching_contacts() miss new bonds until
-// the next cycle.) Fix: link the bonds eagerly in attach_bonds() (e.g. call rebuild there, or have
-// install_bonds() refresh the neighbours after adding them), or rebuild before estimating Δt.
+// The time step estimated right after install_bonds() must already include the new bonds.
 TEST(verificationParallelBondTimeStep, UpdateRightAfterInstallSeesNewBonds) {
-  GTEST_SKIP() << "known bug: update_time_step() right after install_bonds() ignores the new bonds "
-                  "(attach_bonds() links them only at the next rebuild); see the comment above";
   const SingleThread one_thread;
   Simulation sim;
   build_chain(sim);
