@@ -59,18 +59,32 @@ inline double bond_shear_strength(const ParallelBond& b, double sigma_normal) {
   return b.cohesion - s * b.tan_friction;
 }
 
+/// Failure test of physics.md §2.4 without square roots or divisions (the update runs on every
+/// bonded contact every step): σ̄_max ≥ σ̄_c and τ̄_max ≥ τ̄_c are multiplied through by Ā (and R̄),
+/// using Ā/Ī = 4/R̄² and R̄/J̄ = 2/(Ā R̄), and compared squared where both sides are ≥ 0.
+inline BondState bond_failure(const ParallelBond& b, double moment_factor) {
+  const double a = b.area(), r = b.radius;
+  // Tension: β|M̄_b| 4/R̄ ≥ σ̄_c Ā + F̄_n   ⇔  (4β)²|M̄_b|² ≥ (σ̄_c Ā + F̄_n)² R̄² when the right side is > 0.
+  const double t_rhs = b.tensile_strength * a + b.fn;
+  const double t_lhs = 4.0 * moment_factor;
+  if (t_rhs <= 0.0 || t_lhs * t_lhs * norm2(b.mb) >= t_rhs * t_rhs * r * r) return BondState::broken_tension;
+  // Shear: |F̄_s| R̄ ≥ τ̄_c Ā R̄ − 2β|M̄_t|, with τ̄_c Ā = c̄ Ā − min(−F̄_n, σ̄_c Ā) tan φ̄.
+  const double tau_a = b.cohesion * a - std::min(-b.fn, b.tensile_strength * a) * b.tan_friction;
+  const double s_rhs = tau_a * r - 2.0 * moment_factor * std::abs(b.mt);
+  if (s_rhs <= 0.0 || norm2(b.fs) * r * r >= s_rhs * s_rhs) return BondState::broken_shear;
+  return BondState::intact;
+}
+
 /// Incremental update of an intact bond (§2.3) followed by the failure test (§2.4). Returns the
-/// new state; a bond that fails here exerts nothing in this cycle (§3.6).
+/// new state; a bond that fails here exerts nothing in this cycle (§3.6). `stresses` is filled
+/// only when the bond fails (for the crack log).
 /// `dun` = ΔU_n (> 0 separating), `dus` = ΔU_s, `dtheta` = (ω_B − ω_A) Δt.
 inline BondState update_parallel_bond(ParallelBond& b, const Vec3& n, const Vec3& spin_dt, double dun, const Vec3& dus,
                                       const Vec3& dtheta, double moment_factor, BondStresses& stresses) {
-  const bool first = norm2(b.normal) == 0.0;
-  if (!first) {
-    b.fs = rotate_into_plane(b.fs, b.normal, n, spin_dt);
-    b.mb = rotate_into_plane(b.mb, b.normal, n, spin_dt);
-  }
+  b.fs = rotate_into_plane(b.fs, b.normal, n, spin_dt);
+  b.mb = rotate_into_plane(b.mb, b.normal, n, spin_dt);
   b.normal = n;
-  const double a = b.area(), i = b.inertia(), j = b.polar_inertia();
+  const double a = b.area(), i = 0.25 * a * b.radius * b.radius, j = 2.0 * i;
   const double kn = b.kn * b.stiffness_scale, ks = b.ks * b.stiffness_scale;
   const double dtheta_n = dot(dtheta, n);
   const Vec3 dtheta_s = dtheta - dtheta_n * n;
@@ -78,10 +92,9 @@ inline BondState update_parallel_bond(ParallelBond& b, const Vec3& n, const Vec3
   b.fs -= (ks * a) * dus;
   b.mt -= ks * j * dtheta_n;
   b.mb -= (kn * i) * dtheta_s;
-  stresses = bond_stresses(b, moment_factor);
-  if (stresses.sigma_max >= b.tensile_strength) return BondState::broken_tension;
-  if (stresses.tau_max >= bond_shear_strength(b, stresses.sigma_normal)) return BondState::broken_shear;
-  return BondState::intact;
+  const BondState state = bond_failure(b, moment_factor);
+  if (state != BondState::intact) stresses = bond_stresses(b, moment_factor);
+  return state;
 }
 
 }  // namespace dembreak

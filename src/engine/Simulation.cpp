@@ -111,6 +111,17 @@ void Simulation::install_neighbors() {
       auto it = std::lower_bound(bond_keys.begin(), bond_keys.end(), std::make_pair(key, std::uint32_t{0}));
       if (it != bond_keys.end() && it->first == key) contacts.bond[c] = static_cast<std::int32_t>(it->second);
     }
+    // Store the intact bonds in contact order, so the force loop reads them sequentially.
+    std::vector<ParallelBond> ordered;
+    ordered.reserve(bonds.bonds.size());
+    for (std::size_t c = 0; c < contacts.size(); ++c) {
+      if (contacts.bond[c] < 0) continue;
+      ordered.push_back(bonds.bonds[static_cast<std::size_t>(contacts.bond[c])]);
+      contacts.bond[c] = static_cast<std::int32_t>(ordered.size() - 1);
+    }
+    for (const ParallelBond& b : bonds.bonds)
+      if (b.state != BondState::intact) ordered.push_back(b);
+    bonds.bonds.swap(ordered);
   }
 
   wall_stash_.resize(walls.size());

@@ -22,8 +22,9 @@ double leapfrog_step(ParticleStore& p, const IntegrationSettings& s, double dt, 
   const bool track = ref_position.size() == n && ref_radius.size() == n;
   const Vec3* xr = ref_position.data();
   const double* rr = ref_radius.data();
-  double max_move = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_move) if (n > parallel_min_items)
+  // max |x − x_ref| + max (R − R_ref) bounds max (|x − x_ref| + R − R_ref) and needs one sqrt.
+  double max_move2 = 0.0, max_growth = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_move2, max_growth) if (n > parallel_min_items)
   for (std::size_t i = 0; i < n; ++i) {
     if (!has_flag(flags[i], ParticleFlag::fixed_velocity)) {
       // v(t+Δt/2) = v(t−Δt/2) + (F + F_d) Δt / m; ω likewise with M and I (§3.3).
@@ -39,9 +40,12 @@ double leapfrog_step(ParticleStore& p, const IntegrationSettings& s, double dt, 
       wi.z += (ti.z + local_damping_force(ti.z, wi.z, alpha)) * cw;
     }
     x[i] += v[i] * dt;
-    if (track) max_move = std::max(max_move, norm(x[i] - xr[i]) + std::max(0.0, r[i] - rr[i]));
+    if (track) {
+      max_move2 = std::max(max_move2, norm2(x[i] - xr[i]));
+      max_growth = std::max(max_growth, r[i] - rr[i]);
+    }
   }
-  return max_move;
+  return std::sqrt(max_move2) + max_growth;
 }
 
 }  // namespace dembreak

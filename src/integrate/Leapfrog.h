@@ -25,8 +25,8 @@ inline double local_damping_force(double f, double v, double alpha) {
 }
 
 /// Advances every free particle by one step; `force`/`torque` must hold the resultants at t
-/// (contacts and body forces); positions move by v(t+Δt/2)·Δt. Returns the largest
-/// |x − x_ref| + max(0, R − R_ref), the neighbour list's staleness (fused here to save a pass).
+/// (contacts and body forces); positions move by v(t+Δt/2)·Δt. Returns max |x − x_ref| +
+/// max (R − R_ref), an upper bound of the neighbour list's staleness (fused here to save a pass).
 double leapfrog_step(ParticleStore& p, const IntegrationSettings& s, double dt, std::span<const Vec3> ref_position,
                      std::span<const double> ref_radius);
 
