@@ -20,14 +20,15 @@ struct Domain {
   /// Minimum-image branch vector for a periodic cell (positions stay within one cell length
   /// of each other between rebuilds, so one correction per axis suffices).
   void minimum_image(Vec3& d) const {
-    for (int k = 0; k < 3; ++k) {
-      if (!periodic[k]) continue;
-      const double len = hi[k] - lo[k];
-      if (d[k] > 0.5 * len)
-        d[k] -= len;
-      else if (d[k] < -0.5 * len)
-        d[k] += len;
-    }
+    if (periodic[0]) wrap(d.x, hi.x - lo.x);
+    if (periodic[1]) wrap(d.y, hi.y - lo.y);
+    if (periodic[2]) wrap(d.z, hi.z - lo.z);
+  }
+  static void wrap(double& v, double len) {
+    if (v > 0.5 * len)
+      v -= len;
+    else if (v < -0.5 * len)
+      v += len;
   }
 
   /// Current true strain rate dL/dt / L of each axis (zero on non-periodic axes).

@@ -422,19 +422,27 @@ void Simulation::advance_boundaries() {
   for (auto& wall : walls) wall.advance(dt);
   if (!domain.any_periodic()) return;
   // Affine remap of a strained periodic cell about its centre; velocities stay peculiar.
-  Vec3 scale{1, 1, 1};
+  Vec3 scale{1, 1, 1}, centre{};
   double max_strain = 0.0;
   for (int k = 0; k < 3; ++k) {
     if (!domain.periodic[k] || domain.compression_rate[k] == 0.0) continue;
     const double len = domain.hi[k] - domain.lo[k];
     const double new_len = len - domain.compression_rate[k] * domain.initial_length[k] * dt;
-    const double centre = 0.5 * (domain.lo[k] + domain.hi[k]);
-    domain.lo[k] = centre - 0.5 * new_len;
-    domain.hi[k] = centre + 0.5 * new_len;
+    centre[k] = 0.5 * (domain.lo[k] + domain.hi[k]);
+    domain.lo[k] = centre[k] - 0.5 * new_len;
+    domain.hi[k] = centre[k] + 0.5 * new_len;
     scale[k] = new_len / len;
     max_strain = std::max(max_strain, std::abs(1.0 - scale[k]));
-    for (auto& x : particles.position) x[k] = centre + (x[k] - centre) * scale[k];
-    for (auto& x : ref_position_) x[k] = centre + (x[k] - centre) * scale[k];
+  }
+  if (max_strain == 0.0) return;
+  Vec3* x = particles.position.data();
+  Vec3* xr = ref_position_.data();
+  const std::size_t n = particles.size();
+  const bool ref = ref_position_.size() == n;
+#pragma omp parallel for schedule(static) if (n > parallel_min_items)
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = centre + hadamard(x[i] - centre, scale);
+    if (ref) xr[i] = centre + hadamard(xr[i] - centre, scale);
   }
   affine_strain_since_rebuild_ += max_strain;
 }
