@@ -37,6 +37,7 @@ struct LinearContact {
   /// Series factor for two stiffness multipliers: equals the series combination of two equal
   /// springs scaled by s_A and s_B, normalised so that s_A = s_B = s gives s.
   static double series_factor(double sa, double sb) {
+    if (sa == sb) return sa;  // the common case (no crushing, no drilling): no division
     const double sum = sa + sb;
     return sum > 0.0 ? 2.0 * sa * sb / sum : 0.0;
   }
@@ -60,7 +61,7 @@ struct LinearContact {
       case StiffnessConvention::constant:
         return {kn * series_factor(sa, sb), ks * series_factor(sa, sb)};
     }
-    return {k, k / kn_over_ks};
+    return {k, k * (1.0 / kn_over_ks)};  // the reciprocal is loop-invariant in the force loop
   }
 
   ContactStiffness wall(double r, double s) const {
@@ -79,7 +80,7 @@ struct LinearContact {
       case StiffnessConvention::constant:
         return {kn * s, ks * s};
     }
-    return {k, k / kn_over_ks};
+    return {k, k * (1.0 / kn_over_ks)};  // the reciprocal is loop-invariant in the force loop
   }
 };
 
