@@ -55,8 +55,8 @@ nlohmann::json bond_summary(const Simulation& sim) {
   for (const BondBreak& e : sim.bonds.breaks) {
     auto& entry = by_stage[sim.stage_names.at(e.stage)];
     if (entry.is_null()) entry = {{"tension", 0}, {"shear", 0}};
-    entry[e.mode == BondState::broken_tension ? "tension" : "shear"] =
-        entry[e.mode == BondState::broken_tension ? "tension" : "shear"].get<std::size_t>() + 1;
+    auto& count = entry[e.mode == BondState::broken_tension ? "tension" : "shear"];
+    count = count.get<std::size_t>() + 1;
   }
   const auto removed =
       static_cast<std::size_t>(std::count_if(sim.bonds.bonds.begin(), sim.bonds.bonds.end(),
