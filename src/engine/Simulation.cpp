@@ -175,7 +175,8 @@ void Simulation::remove_particles(std::span<const std::uint8_t> remove) {
   install_neighbors();
 }
 
-void Simulation::compute_ball_forces() {
+template <bool Periodic, bool Bonded>
+void Simulation::compute_ball_forces_impl() {
   const std::size_t np = particles.size();
   const Vec3* x = particles.position.data();
   const Vec3* v = particles.velocity.data();
@@ -193,7 +194,6 @@ void Simulation::compute_ball_forces() {
   Vec3* out_t = contacts.torque_other.data();
   const LinearContact law = contact_law;
   const Domain dom = domain;
-  const bool periodic = domain.any_periodic();
   const Vec3 grad = domain.velocity_gradient();
   const double h = dt;
   std::int32_t* bond_of = contacts.bond.data();
@@ -219,11 +219,11 @@ void Simulation::compute_ball_forces() {
       for (std::uint32_t c = owner[p]; c < owner[p + 1]; ++c) {
         const std::uint32_t i = ca[c], j = cb[c];
         Vec3 d = x[j] - x[i];
-        if (periodic) dom.minimum_image(d);
+        if constexpr (Periodic) dom.minimum_image(d);
         const double sum_r = r[i] + r[j];
         const double dist2 = norm2(d);
         ContactHistory& hc = hist[c];
-        const std::int32_t bi = bond_of[c];
+        const std::int32_t bi = Bonded ? bond_of[c] : -1;
         if (dist2 >= sum_r * sum_r && bi < 0) {
           // Contact open: F_n = 0 and the shear force is reset (physics.md §1.1). Outputs of a
           // contact that was already open are zero; skip rewriting them.
@@ -240,7 +240,7 @@ void Simulation::compute_ball_forces() {
         const double overlap = sum_r - dist;
         const double arm_a = r[i] - 0.5 * overlap, arm_b = r[j] - 0.5 * overlap;
         Vec3 vrel = (v[j] + cross(w[j], -arm_b * n)) - (v[i] + cross(w[i], arm_a * n));
-        if (periodic) vrel += hadamard(grad, d);
+        if constexpr (Periodic) vrel += hadamard(grad, d);
         const double vn = dot(vrel, n);
         const Vec3 vs = vrel - vn * n;
         const Vec3 spin_dt = (0.5 * dot(w[i] + w[j], n) * h) * n;
@@ -259,7 +259,7 @@ void Simulation::compute_ball_forces() {
           hc.state = 0;
           hc.shear_force = Vec3{};
         }
-        if (bi >= 0) {
+        if (Bonded && bi >= 0) {
           ParallelBond& b = bond_data[bi];
           BondStresses st;
           const BondState result =
@@ -306,6 +306,22 @@ void Simulation::compute_ball_forces() {
       return pair_key(lhs.id_a, lhs.id_b) < pair_key(rhs.id_a, rhs.id_b);
     });
     bonds.breaks.insert(bonds.breaks.end(), pending.begin(), pending.end());
+  }
+}
+
+void Simulation::compute_ball_forces() {
+  // One instantiation per case, so that unbonded and non-periodic models pay for neither.
+  const bool periodic = domain.any_periodic(), bonded = !bonds.bonds.empty();
+  if (periodic) {
+    if (bonded)
+      compute_ball_forces_impl<true, true>();
+    else
+      compute_ball_forces_impl<true, false>();
+  } else {
+    if (bonded)
+      compute_ball_forces_impl<false, true>();
+    else
+      compute_ball_forces_impl<false, false>();
   }
 }
 

@@ -110,6 +110,8 @@ class Simulation {
   void install_neighbors();
   void rebuild(bool resort);
   void compute_ball_forces();
+  template <bool Periodic, bool Bonded>
+  void compute_ball_forces_impl();
   void compute_wall_forces();
   void gather_forces();
   void advance_boundaries();
