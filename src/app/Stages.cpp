@@ -14,7 +14,8 @@
 
 namespace dembreak {
 
-std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ratio, std::uint64_t history_interval) {
+std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ratio) {
+  const std::uint64_t history_interval = ctx.history_interval;
   Simulation& sim = ctx.sim;
   const std::uint64_t start = sim.step;
   double ratio = 0.0;
@@ -59,9 +60,9 @@ class ExpandStage final : public Stage {
     ctx.progress.begin_stage(ctx.stage_name, cycles + settle_cycles);
     for (std::uint64_t k = 0; k < n; ++k) {
       scale_radii(sim, ratio);
-      run_cycles(ctx, (k + 1) * cycles / n - k * cycles / n, 0.0, ctx.history_interval);
+      run_cycles(ctx, (k + 1) * cycles / n - k * cycles / n, 0.0);
     }
-    run_cycles(ctx, settle_cycles, 0.0, ctx.history_interval);
+    run_cycles(ctx, settle_cycles, 0.0);
     ctx.progress.end_stage();
     return {{"factor", factor}, {"unbalanced_ratio", sim.unbalanced_force_ratio()}};
   }
@@ -113,7 +114,7 @@ class CycleStage final : public Stage {
   std::string type() const override { return "cycle"; }
   nlohmann::json run(StageContext& ctx) override {
     ctx.progress.begin_stage(ctx.stage_name, steps);
-    const std::uint64_t done = run_cycles(ctx, steps, until_ratio, ctx.history_interval);
+    const std::uint64_t done = run_cycles(ctx, steps, until_ratio);
     ctx.progress.end_stage();
     const double ratio = ctx.sim.unbalanced_force_ratio();
     nlohmann::json j{{"cycles", done}, {"unbalanced_ratio", ratio}};
@@ -146,7 +147,7 @@ class MoveWallStage final : public Stage {
     sim.walls[w].velocity = velocity;
     const Vec3 start = sim.walls[w].point;
     ctx.progress.begin_stage(ctx.stage_name, steps);
-    const std::uint64_t done = run_cycles(ctx, steps, 0.0, ctx.history_interval);
+    const std::uint64_t done = run_cycles(ctx, steps, 0.0);
     ctx.progress.end_stage();
     sim.walls[w].velocity = 0.0;
     return {{"cycles", done},
@@ -165,7 +166,7 @@ class StrainCellStage final : public Stage {
     sim.domain.initial_length = sim.domain.length();
     sim.domain.compression_rate = compression_rate;
     ctx.progress.begin_stage(ctx.stage_name, steps);
-    const std::uint64_t done = run_cycles(ctx, steps, 0.0, ctx.history_interval);
+    const std::uint64_t done = run_cycles(ctx, steps, 0.0);
     ctx.progress.end_stage();
     sim.domain.compression_rate = Vec3{};
     const Vec3 len = sim.domain.length();

@@ -16,6 +16,6 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
 
 /// Cycles `steps` (or until R_unb < until_ratio), recording history and progress.
 /// Returns the cycles run.
-std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ratio, std::uint64_t history_interval);
+std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ratio);
 
 }  // namespace dembreak
