@@ -12,11 +12,11 @@ HistoryWriter::HistoryWriter(const std::filesystem::path& path, const Simulation
   o << '\n';
 }
 
-void HistoryWriter::record(const Simulation& sim, const std::string& stage) {
+void HistoryWriter::record(const Simulation& sim, const std::string& stage, double unbalanced_ratio) {
   if (!out_) return;
   auto& o = out_->stream();
   o << fmt::format("{},{:.10e},{},{:.10e},{:.10e},{},{:.6e}", sim.step, sim.time, stage, sim.kinetic_energy(),
-                   sim.unbalanced_force_ratio(), sim.touching_contacts(), sim.dt);
+                   unbalanced_ratio, sim.touching_contacts(), sim.dt);
   for (std::size_t w = 0; w < sim.walls.size(); ++w) o << fmt::format(",{:.10e}", sim.wall_stress(w));
   o << '\n';
 }

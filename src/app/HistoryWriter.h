@@ -14,7 +14,8 @@ class HistoryWriter {
  public:
   HistoryWriter() = default;
   HistoryWriter(const std::filesystem::path& path, const Simulation& sim);
-  void record(const Simulation& sim, const std::string& stage);
+  /// `unbalanced_ratio` is passed in: the caller has just computed it.
+  void record(const Simulation& sim, const std::string& stage, double unbalanced_ratio);
   void commit();
 
  private:

@@ -102,14 +102,12 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
     s.density_scale = cfg.number("density_scale", 1.0, Range::positive());
     s.gravity = cfg.vec3("gravity", Dimension::acceleration, Vec3{});
     s.timestep_interval = static_cast<int>(cfg.integer("timestep_interval", 100, 1, 1'000'000));
+    // "auto" (the default) or a positive time.
     const toml::node* ts = sc.table["integration"]["timestep"].node();
-    if (ts && ts->is_string() && *ts->value<std::string>() == "auto") {
-      cfg.string("timestep", "auto");
-    } else if (ts) {
+    if (ts && !(ts->is_string() && *ts->value<std::string>() == "auto"))
       s.fixed_timestep = cfg.quantity("timestep", Dimension::time, std::nullopt, Range::positive());
-    } else {
+    else
       cfg.string("timestep", "auto");
-    }
     cfg.finish();
   }
   {

@@ -27,7 +27,7 @@ std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ra
     const bool check = until_ratio > 0.0 && done % check_interval == 0;
     if (record || check || ctx.progress.enabled()) {
       if (record || check) ratio = sim.unbalanced_force_ratio();
-      if (record) ctx.history.record(sim, ctx.stage_name);
+      if (record) ctx.history.record(sim, ctx.stage_name, ratio);
       ctx.progress.update(done, sim.time, ratio);
       if (check && ratio < until_ratio) break;
     }
