@@ -31,19 +31,23 @@ add_library(dembreak_lib
   src/bond/BondStore.cpp
   src/bond/BondInstaller.cpp
   src/neighbor/NeighborGrid.cpp
-  src/wall/PlanarWall.cpp
+  src/wall/Wall.cpp
   src/integrate/Leapfrog.cpp
   src/engine/Simulation.cpp
+  src/engine/SimulationState.cpp
   src/specimen/RandomPacking.cpp
   src/specimen/DensePacking.cpp
   src/io/Units.cpp
   src/io/Config.cpp
   src/io/AtomicFile.cpp
   src/io/PackingFile.cpp
+  src/io/Checkpoint.cpp
   src/app/Scenario.cpp
   src/app/Stages.cpp
   src/app/HistoryWriter.cpp
   src/app/Progress.cpp
+  src/app/Interrupt.cpp
+  src/app/GenesisStages.cpp
   src/app/Bench.cpp
 )
 target_include_directories(dembreak_lib PUBLIC src)

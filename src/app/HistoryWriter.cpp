@@ -2,27 +2,32 @@
 
 #include <fmt/format.h>
 
+#include "io/AtomicFile.h"
+
 namespace dembreak {
 
-HistoryWriter::HistoryWriter(const std::filesystem::path& path, const Simulation& sim)
-    : out_(std::make_unique<AtomicStream>(path)) {
-  auto& o = out_->stream();
-  o << "step,time,stage,kinetic_energy,unbalanced_ratio,contacts,dt";
-  for (const auto& w : sim.walls) o << ",stress_" << w.name;
-  o << '\n';
+HistoryWriter::HistoryWriter(std::filesystem::path path, const Simulation& sim) : path_(std::move(path)) {
+  text_ = "step,time,stage,kinetic_energy,unbalanced_ratio,contacts,dt";
+  for (const auto& w : sim.walls) text_ += ",stress_" + w.name;
+  text_ += '\n';
 }
 
 void HistoryWriter::record(const Simulation& sim, const std::string& stage, double unbalanced_ratio) {
-  if (!out_) return;
-  auto& o = out_->stream();
-  o << fmt::format("{},{:.10e},{},{:.10e},{:.10e},{},{:.6e}", sim.step, sim.time, stage, sim.kinetic_energy(),
-                   unbalanced_ratio, sim.touching_contacts(), sim.dt);
-  for (std::size_t w = 0; w < sim.walls.size(); ++w) o << fmt::format(",{:.10e}", sim.wall_stress(w));
-  o << '\n';
+  if (path_.empty()) return;
+  fmt::format_to(std::back_inserter(text_), "{},{:.10e},{},{:.10e},{:.10e},{},{:.6e}", sim.step, sim.time, stage,
+                 sim.kinetic_energy(), unbalanced_ratio, sim.touching_contacts(), sim.dt);
+  for (std::size_t w = 0; w < sim.walls.size(); ++w) fmt::format_to(std::back_inserter(text_), ",{:.10e}", sim.wall_stress(w));
+  text_ += '\n';
 }
 
-void HistoryWriter::commit() {
-  if (out_) out_->commit();
+void HistoryWriter::flush_partial() const {
+  if (!path_.empty()) write_file_atomically(path_.string() + ".part", text_);
+}
+
+void HistoryWriter::commit() const {
+  if (path_.empty()) return;
+  write_file_atomically(path_, text_);
+  std::filesystem::remove(path_.string() + ".part");
 }
 
 }  // namespace dembreak

@@ -1,25 +1,32 @@
 #pragma once
 // history.csv: step, time, stage, kinetic_energy, unbalanced_ratio, contacts, dt, then one
-// stress column per wall (compression positive, Pa).
+// stress column per wall (compression positive, Pa). Rows are kept in memory; while the run is
+// going (checkpoints, failures) they are written to history.csv.part, and history.csv appears
+// only when the run has finished.
 #include <filesystem>
-#include <memory>
 #include <string>
 
 #include "engine/Simulation.h"
-#include "io/AtomicFile.h"
 
 namespace dembreak {
 
 class HistoryWriter {
  public:
   HistoryWriter() = default;
-  HistoryWriter(const std::filesystem::path& path, const Simulation& sim);
+  HistoryWriter(std::filesystem::path path, const Simulation& sim);
   /// `unbalanced_ratio` is passed in: the caller has just computed it.
   void record(const Simulation& sim, const std::string& stage, double unbalanced_ratio);
-  void commit();
+  /// Writes the rows so far to "<path>.part" (atomically).
+  void flush_partial() const;
+  /// Writes the finished file and removes the ".part" one.
+  void commit() const;
+  const std::string& text() const { return text_; }
+  /// Continues from the rows of an earlier run (resume from a checkpoint).
+  void restore(std::string text) { text_ = std::move(text); }
 
  private:
-  std::unique_ptr<AtomicStream> out_;
+  std::filesystem::path path_;
+  std::string text_;
 };
 
 }  // namespace dembreak

@@ -5,13 +5,16 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "app/HistoryWriter.h"
+#include "app/Interrupt.h"
 #include "app/Progress.h"
 #include "app/Stages.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
+#include "io/Checkpoint.h"
 
 namespace dembreak {
 
@@ -69,6 +72,54 @@ nlohmann::json bond_summary(const Simulation& sim) {
           {"broken_by_stage", by_stage}};
 }
 
+/// Refuses facing planes that have crossed (the specimen side of one lies behind the other).
+void check_walls_apart(Config& root, const Simulation& sim) {
+  for (std::size_t i = 0; i < sim.walls.size(); ++i)
+    for (std::size_t j = i + 1; j < sim.walls.size(); ++j) {
+      const Wall &a = sim.walls[i], &b = sim.walls[j];
+      if (!a.is_plane() || !b.is_plane() || dot(a.normal, b.normal) > -1.0 + 1e-9) continue;
+      const double gap = dot(b.point - a.point, a.normal);
+      if (gap <= 0.0)
+        root.fail("walls", fmt::format("walls '{}' and '{}' face each other {:.6g} m apart the wrong way: they "
+                                       "overlap; move their points so the specimen lies between them",
+                                       a.name, b.name, gap));
+    }
+}
+
+void parse_walls(Config& root, Simulation& sim) {
+  for (Config w : root.array_of_tables("walls")) {
+    const std::string name = w.string("name", std::nullopt);
+    for (const auto& other : sim.walls)
+      if (other.name == name) w.fail("name", fmt::format("a wall named '{}' already exists", name));
+    const std::string shape = w.choice("type", "plane", {"plane", "cylinder"});
+    Wall wall;
+    if (shape == "plane") {
+      wall = Wall(name, w.vec3("point", Dimension::length, std::nullopt),
+                  w.vec3("normal", Dimension::dimensionless, std::nullopt));
+      if (w.has("half_extent")) {
+        const Vec3 e = w.vec3("half_extent", Dimension::length, std::nullopt);
+        if (!(e.x > 0 && e.y > 0)) w.fail("half_extent", "the first two half-extents must be positive");
+        wall.half_extent = std::array<double, 2>{e.x, e.y};
+      }
+    } else {
+      const Vec3 axis = w.vec3("axis", Dimension::dimensionless, Vec3{0, 0, 1});
+      if (!(norm(axis) > 0.0)) w.fail("axis", "must be a non-zero vector");
+      wall = Wall::cylinder(name, w.vec3("point", Dimension::length, Vec3{}), axis,
+                            w.quantity("radius", Dimension::length, std::nullopt, Range::positive()),
+                            w.boolean("inside", true));
+      if (w.has("half_length"))
+        wall.half_extent =
+            std::array<double, 2>{w.quantity("half_length", Dimension::length, std::nullopt, Range::positive()), 0.0};
+    }
+    wall.velocity = w.quantity("velocity", Dimension::velocity, 0.0);
+    wall.friction = w.number("friction", 0.0, Range::non_negative());
+    if (w.has("area")) wall.area = w.quantity("area", Dimension::dimensionless, std::nullopt, Range::positive());
+    w.finish();
+    sim.walls.push_back(std::move(wall));
+  }
+  check_walls_apart(root, sim);
+}
+
 }  // namespace
 
 Scenario parse_scenario(toml::table table, const std::string& file_label) {
@@ -79,7 +130,21 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
   Simulation& sim = sc.prototype;
 
   sc.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0));
-  {
+  MaterialDefaults material;
+  if (root.has("specimen")) {
+    // The model comes from a checkpoint: its particles, contacts, bonds, walls, material and
+    // settings; [integration] and [neighbor] may still override settings.
+    sc.specimen = root.string("specimen", std::nullopt);
+    for (const char* key : {"domain", "material", "walls"})
+      if (root.has(key))
+        root.fail(key, fmt::format("comes from the specimen '{}'; remove [{}] or drop `specimen`", sc.specimen, key));
+    RunPosition ignored;
+    try {
+      read_checkpoint(sc.specimen, sim, ignored);
+    } catch (const InputError& e) {
+      root.fail("specimen", e.what());
+    }
+  } else {
     Config d = root.table("domain");
     sim.domain.lo = d.vec3("lo", Dimension::length, Vec3{});
     sim.domain.hi = d.vec3("hi", Dimension::length, std::nullopt);
@@ -91,12 +156,15 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
     sim.domain.initial_length = sim.domain.length();
     if (d.boolean("box_walls", true)) sim.add_box_walls();
     d.finish();
+    parse_material(root.table("material"), sim, material);
+    parse_walls(root, sim);
   }
-  MaterialDefaults material;
-  parse_material(root.table("material"), sim, material);
-  {
+  const bool from_specimen = !sc.specimen.empty();
+  if (!from_specimen || root.has("integration")) {
+    // With a specimen, a given [integration] replaces its settings (absent keys take defaults).
     Config cfg = root.table("integration");
     auto& s = sim.integration;
+    const double density_scale_before = s.density_scale;
     s.local_damping = cfg.number("local_damping", 0.7, {0.0, 1.0, false, true});
     s.safety_factor = cfg.number("safety_factor", 0.8, {0.0, 1.0, true, false});
     s.density_scale = cfg.number("density_scale", 1.0, Range::positive());
@@ -106,11 +174,14 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
     const toml::node* ts = sc.table["integration"]["timestep"].node();
     if (ts && !(ts->is_string() && *ts->value<std::string>() == "auto"))
       s.fixed_timestep = cfg.quantity("timestep", Dimension::time, std::nullopt, Range::positive());
-    else
+    else {
       cfg.string("timestep", "auto");
+      s.fixed_timestep = 0.0;
+    }
     cfg.finish();
+    if (from_specimen && s.density_scale != density_scale_before) sim.set_density_scale(s.density_scale);
   }
-  {
+  if (!from_specimen || root.has("neighbor")) {
     Config cfg = root.table("neighbor");
     sim.neighbor.skin = cfg.quantity("skin", Dimension::length, 0.0, Range::non_negative());
     sim.neighbor.sort_interval = static_cast<std::uint64_t>(cfg.integer("sort_interval", 2000, 0));
@@ -119,23 +190,8 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
   {
     Config cfg = root.table("output");
     sc.history_interval = static_cast<std::uint64_t>(cfg.integer("history_interval", 100, 0));
+    sc.checkpoint_interval = static_cast<std::uint64_t>(cfg.integer("checkpoint_interval", 0, 0));
     cfg.finish();
-  }
-  for (Config w : root.array_of_tables("walls")) {
-    PlanarWall wall(w.string("name", std::nullopt), w.vec3("point", Dimension::length, std::nullopt),
-                    w.vec3("normal", Dimension::dimensionless, std::nullopt));
-    for (const auto& other : sim.walls)
-      if (other.name == wall.name) w.fail("name", fmt::format("a wall named '{}' already exists", wall.name));
-    wall.velocity = w.quantity("velocity", Dimension::velocity, 0.0);
-    wall.friction = w.number("friction", 0.0, Range::non_negative());
-    if (w.has("half_extent")) {
-      const Vec3 e = w.vec3("half_extent", Dimension::length, std::nullopt);
-      if (!(e.x > 0 && e.y > 0)) w.fail("half_extent", "the first two half-extents must be positive");
-      wall.half_extent = std::array<double, 2>{e.x, e.y};
-    }
-    if (w.has("area")) wall.area = w.quantity("area", Dimension::dimensionless, std::nullopt, Range::positive());
-    w.finish();
-    sim.walls.push_back(std::move(wall));
   }
   auto stage_tables = root.array_of_tables("stages");
   if (stage_tables.empty()) root.fail("stages", "a scenario needs at least one [[stages]] table");
@@ -158,6 +214,78 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
   return parse_scenario(std::move(table), file.string());
 }
 
+namespace {
+
+std::string stage_signature(const Scenario& sc) {
+  std::string sig;
+  for (const auto& st : sc.stages) sig += st->type() + ":" + st->name + ";";
+  return sig;
+}
+
+/// Volume enclosed by the walls (box of planes, or cylinder with platens), with periodic axes
+/// taking the cell length; 0 if the container is not closed.
+double container_volume(const Simulation& sim) {
+  for (std::size_t w = 0; w < sim.walls.size(); ++w) {
+    const Wall& c = sim.walls[w];
+    if (!c.is_plane() && c.inside) return sim.wall_area(w) * 0.5 * c.radius;  // (2πRH)·R/2 = πR²H
+  }
+  double v = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    double lo = sim.domain.lo[k], hi = sim.domain.hi[k];
+    if (!sim.domain.periodic[k]) {
+      bool has_lo = false, has_hi = false;
+      for (const auto& w : sim.walls) {
+        if (!w.is_plane()) continue;
+        if (w.normal[k] > 1.0 - 1e-12) lo = w.point[k], has_lo = true;
+        if (w.normal[k] < -1.0 + 1e-12) hi = w.point[k], has_hi = true;
+      }
+      if (!has_lo || !has_hi) return 0.0;
+    }
+    v *= hi - lo;
+  }
+  return v;
+}
+
+nlohmann::json specimen_summary(const Simulation& sim, const nlohmann::json& stages) {
+  const auto& p = sim.particles;
+  double solid = 0.0;
+  for (const double r : p.radius) solid += (4.0 / 3.0) * std::numbers::pi * r * r * r;
+  const double volume = container_volume(sim);
+  std::size_t ball_ball = 0, ball_wall = 0;
+  for (std::size_t c = 0; c < sim.contacts.size(); ++c)
+    ball_ball += (sim.contacts.history[c].state & bits(ContactState::touching)) || sim.contacts.bond[c] >= 0;
+  for (const auto& w : sim.walls) ball_wall += w.touching;
+  std::size_t floaters = 0;
+  for (const auto& st : stages)
+    if (st.contains("floaters_removed")) floaters += st["floaters_removed"].get<std::size_t>();
+  nlohmann::json axes = nlohmann::json::object();
+  const char* axis_names[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t w = 0; w < sim.walls.size(); ++w)
+      if (sim.walls[w].is_plane() && std::abs(sim.walls[w].normal[k]) > 1.0 - 1e-12) {
+        sum += sim.wall_stress(w);
+        ++n;
+      }
+    if (n > 0) axes[axis_names[k]] = sum / n;
+  }
+  for (std::size_t w = 0; w < sim.walls.size(); ++w)
+    if (!sim.walls[w].is_plane()) axes[sim.walls[w].name] = sim.wall_stress(w);
+  const double np = static_cast<double>(p.size());
+  nlohmann::json j{{"particles", p.size()},
+                   {"porosity", volume > 0.0 ? nlohmann::json(1.0 - solid / volume) : nlohmann::json(nullptr)},
+                   {"container_volume_m3", volume},
+                   {"coordination_number", np > 0 ? (2.0 * static_cast<double>(ball_ball) + static_cast<double>(ball_wall)) / np : 0.0},
+                   {"coordination_number_ball_ball", np > 0 ? 2.0 * static_cast<double>(ball_ball) / np : 0.0},
+                   {"floaters_removed", floaters},
+                   {"bonds_installed", sim.bonds.bonds.size()},
+                   {"wall_stress_by_axis_Pa", axes}};
+  return j;
+}
+
+}  // namespace
+
 nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
   std::filesystem::create_directories(options.out_dir);
   {
@@ -171,13 +299,68 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
   HistoryWriter history(options.out_dir / "history.csv", sim);
   Progress progress(options.progress);
   nlohmann::json stages = nlohmann::json::array();
-  for (std::size_t k = 0; k < sc.stages.size(); ++k) {
+  const std::string signature = stage_signature(sc);
+  RunPosition resume_at;
+  if (!options.resume.empty()) {
+    read_checkpoint(options.resume, sim, resume_at);
+    if (resume_at.stage_signature != signature)
+      throw InputError(fmt::format("--resume {}: the checkpoint was written by a scenario with stages [{}], this one "
+                                   "has [{}]; resume with the scenario that wrote it",
+                                   options.resume.string(), resume_at.stage_signature, signature));
+    std::istringstream(resume_at.rng_state) >> rng.engine();
+    stages = nlohmann::json::parse(resume_at.reports_json);
+    history.restore(resume_at.history_csv);
+  }
+  install_interrupt_handlers();
+  for (std::size_t k = resume_at.next_stage; k < sc.stages.size(); ++k) {
     Stage& stage = *sc.stages[k];
-    sim.stage_names.push_back(stage.name);
-    sim.stage_index = static_cast<std::uint32_t>(sim.stage_names.size() - 1);
-    StageContext ctx{sim, rng, history, progress, stage.name, k, sc.stages.size(), sc.history_interval};
+    const bool resumed = !options.resume.empty() && k == resume_at.next_stage && (resume_at.stage_cycles > 0 || resume_at.stage_aux[0] > 0);
+    if (!resumed) {
+      sim.stage_names.push_back(stage.name);
+      sim.stage_index = static_cast<std::uint32_t>(sim.stage_names.size() - 1);
+    }
+    StageContext ctx{sim, rng, history, progress, stage.name, k, sc.stages.size(), sc.history_interval,
+                     options.out_dir, 0, {}, resumed, sc.checkpoint_interval, {}};
+    if (resumed) {
+      ctx.stage_cycles = resume_at.stage_cycles;
+      ctx.stage_aux = resume_at.stage_aux;
+    }
     const std::uint64_t step0 = sim.step;
-    nlohmann::json report = stage.run(ctx);
+    ctx.save_checkpoint = [&](const std::filesystem::path& path, const nlohmann::json* finished) {
+      RunPosition pos;
+      pos.stage_signature = signature;
+      std::ostringstream engine_state;
+      engine_state << rng.engine();
+      pos.rng_state = engine_state.str();
+      nlohmann::json reports = stages;
+      if (finished) {
+        nlohmann::json r = *finished;
+        r["name"] = stage.name;
+        r["type"] = stage.type();
+        r["steps"] = sim.step - step0;
+        reports.push_back(std::move(r));
+        pos.next_stage = k + 1;
+      } else {
+        pos.next_stage = k;
+        pos.stage_cycles = ctx.stage_cycles;
+        pos.stage_aux = ctx.stage_aux;
+      }
+      pos.reports_json = reports.dump();
+      pos.history_csv = history.text();
+      write_checkpoint(path, sim, pos);
+      history.flush_partial();
+    };
+    nlohmann::json report;
+    try {
+      report = stage.run(ctx);
+    } catch (const SimulationError& e) {
+      const std::filesystem::path kept = options.out_dir / "failed.ckpt";
+      ctx.save_checkpoint(kept, nullptr);
+      throw SimulationError(fmt::format("{} (state kept in {})", e.what(), kept.string()));
+    } catch (const InputError&) {
+      history.flush_partial();
+      throw;
+    }
     report["name"] = stage.name;
     report["type"] = stage.type();
     report["steps"] = sim.step - step0;
@@ -189,10 +372,15 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
   nlohmann::json walls = nlohmann::json::object();
   for (std::size_t w = 0; w < sim.walls.size(); ++w) {
     const auto& wall = sim.walls[w];
-    walls[wall.name] = {{"stress_Pa", sim.wall_stress(w)},
-                        {"force_N", {wall.force.x, wall.force.y, wall.force.z}},
-                        {"position_m", {wall.point.x, wall.point.y, wall.point.z}},
-                        {"contacts", wall.touching}};
+    nlohmann::json entry{{"stress_Pa", sim.wall_stress(w)},
+                         {"force_N", {wall.force.x, wall.force.y, wall.force.z}},
+                         {"contacts", wall.touching}};
+    if (wall.is_plane())
+      entry["position_m"] = {wall.point.x, wall.point.y, wall.point.z};
+    else
+      entry["radius_m"] = wall.radius;
+    if (wall.servo.active) entry["servo_target_Pa"] = wall.servo.ramp_end;
+    walls[wall.name] = std::move(entry);
   }
   nlohmann::json summary{
       {"dembreak_version", "0.1.0"},
@@ -210,6 +398,7 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       {"spatial_sorts", sim.counters.sorts},
       {"walls", walls},
       {"bonds", bond_summary(sim)},
+      {"specimen", specimen_summary(sim, stages)},
       {"stages", stages},
   };
   write_file_atomically(options.out_dir / "summary.json", summary.dump(2) + "\n");

@@ -4,8 +4,10 @@
 // filled in, is the resolved scenario written next to the results.
 #include <toml++/toml.h>
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -29,6 +31,18 @@ struct StageContext {
   std::size_t stage_index = 0;
   std::size_t stage_count = 0;
   std::uint64_t history_interval = 100;
+  std::filesystem::path out_dir;
+  /// Cycles run by this stage so far, including those before a resume.
+  std::uint64_t stage_cycles = 0;
+  /// Stage-specific progress kept in checkpoints (e.g. the floater pass), so a resumed stage
+  /// continues where it stopped.
+  std::array<std::uint64_t, 3> stage_aux{};
+  bool resumed = false;
+  /// Cycles between automatic checkpoints to out_dir/checkpoint.ckpt (0 = none).
+  std::uint64_t checkpoint_interval = 0;
+  /// Writes a checkpoint of the run to a path. With `finished_report`, the current stage is
+  /// recorded as done (with that report) and a resume starts at the next stage.
+  std::function<void(const std::filesystem::path&, const nlohmann::json* finished_report)> save_checkpoint;
 };
 
 class Stage {
@@ -44,6 +58,8 @@ struct Scenario {
   toml::table table;  ///< resolved
   std::uint64_t seed = 1;
   std::uint64_t history_interval = 100;
+  std::uint64_t checkpoint_interval = 0;
+  std::string specimen;  ///< checkpoint the model starts from (empty: from nothing)
   Simulation prototype;  ///< settings and walls; no particles yet
   std::vector<std::unique_ptr<Stage>> stages;
 };
@@ -55,6 +71,13 @@ Scenario parse_scenario(toml::table table, const std::string& file_label);
 struct RunOptions {
   std::filesystem::path out_dir;
   bool progress = false;
+  std::filesystem::path resume;  ///< checkpoint of this scenario to continue from
+};
+
+/// Thrown out of run_scenario when SIGINT/SIGTERM stopped the run after writing a checkpoint.
+struct RunInterrupted {
+  int signal = 0;
+  std::filesystem::path checkpoint;
 };
 
 /// Runs every stage; writes summary.json, history.csv and scenario.resolved.toml to out_dir.

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "app/HistoryWriter.h"
+#include "app/Interrupt.h"
 #include "app/Progress.h"
 #include "bond/BondInstaller.h"
 #include "core/Distribution.h"
@@ -19,18 +20,25 @@ std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ra
   Simulation& sim = ctx.sim;
   const std::uint64_t start = sim.step;
   double ratio = 0.0;
-  constexpr std::uint64_t check_interval = 100;  // R_unb is checked every 100 cycles (§5.5)
   for (std::uint64_t k = 0; k < steps; ++k) {
     sim.cycle_once();
-    const std::uint64_t done = sim.step - start;
+    ++ctx.stage_cycles;
     const bool record = history_interval > 0 && sim.step % history_interval == 0;
-    const bool check = until_ratio > 0.0 && done % check_interval == 0;
+    // R_unb is checked every 100 cycles of the stage (physics.md §5.5), counted across resumes.
+    const bool check = until_ratio > 0.0 && ctx.stage_cycles % ratio_check_interval == 0;
     if (record || check || ctx.progress.enabled()) {
       if (record || check) ratio = sim.unbalanced_force_ratio();
       if (record) ctx.history.record(sim, ctx.stage_name, ratio);
-      ctx.progress.update(done, sim.time, ratio);
-      if (check && ratio < until_ratio) break;
+      ctx.progress.update(ctx.stage_cycles, sim.time, ratio);
     }
+    if (check && ratio < until_ratio) break;
+    if (const int sig = interrupt_requested()) {
+      const std::filesystem::path file = ctx.out_dir / "interrupted.ckpt";
+      ctx.save_checkpoint(file, nullptr);
+      throw RunInterrupted{sig, file};
+    }
+    if (ctx.checkpoint_interval > 0 && sim.step % ctx.checkpoint_interval == 0)
+      ctx.save_checkpoint(ctx.out_dir / "checkpoint.ckpt", nullptr);
   }
   return sim.step - start;
 }
@@ -58,11 +66,15 @@ class ExpandStage final : public Stage {
     const std::uint64_t n = std::clamp<std::uint64_t>(increments, 1, cycles);
     const double ratio = std::pow(factor, 1.0 / static_cast<double>(n));
     ctx.progress.begin_stage(ctx.stage_name, cycles + settle_cycles);
+    // Increment k grows the radii at cycle k·cycles/n of the stage; a resumed stage skips the
+    // increments it has already applied.
     for (std::uint64_t k = 0; k < n; ++k) {
-      scale_radii(sim, ratio);
-      run_cycles(ctx, (k + 1) * cycles / n - k * cycles / n, 0.0);
+      const std::uint64_t begin = k * cycles / n, end = (k + 1) * cycles / n;
+      if (ctx.stage_cycles >= end) continue;
+      if (ctx.stage_cycles <= begin) scale_radii(sim, ratio);
+      run_cycles(ctx, end - std::max(begin, ctx.stage_cycles), 0.0);
     }
-    run_cycles(ctx, settle_cycles, 0.0);
+    run_cycles(ctx, cycles + settle_cycles - std::max(cycles, ctx.stage_cycles), 0.0);
     ctx.progress.end_stage();
     return {{"factor", factor}, {"unbalanced_ratio", sim.unbalanced_force_ratio()}};
   }
@@ -114,10 +126,10 @@ class CycleStage final : public Stage {
   std::string type() const override { return "cycle"; }
   nlohmann::json run(StageContext& ctx) override {
     ctx.progress.begin_stage(ctx.stage_name, steps);
-    const std::uint64_t done = run_cycles(ctx, steps, until_ratio);
+    run_cycles(ctx, steps - std::min(steps, ctx.stage_cycles), until_ratio);
     ctx.progress.end_stage();
     const double ratio = ctx.sim.unbalanced_force_ratio();
-    nlohmann::json j{{"cycles", done}, {"unbalanced_ratio", ratio}};
+    nlohmann::json j{{"cycles", ctx.stage_cycles}, {"unbalanced_ratio", ratio}};
     if (until_ratio > 0.0) j["reached_ratio"] = ratio < until_ratio;
     return j;
   }
@@ -144,10 +156,11 @@ class MoveWallStage final : public Stage {
             "'{}' {:.4g} m away; reduce velocity or steps",
             name, wall, velocity, steps, travel / 1.05, sim.walls[o].name, gap));
     }
+    sim.walls[w].servo.active = false;
     sim.walls[w].velocity = velocity;
     const Vec3 start = sim.walls[w].point;
     ctx.progress.begin_stage(ctx.stage_name, steps);
-    const std::uint64_t done = run_cycles(ctx, steps, 0.0);
+    const std::uint64_t done = run_cycles(ctx, steps - std::min(steps, ctx.stage_cycles), 0.0);
     ctx.progress.end_stage();
     sim.walls[w].velocity = 0.0;
     return {{"cycles", done},
@@ -163,10 +176,10 @@ class StrainCellStage final : public Stage {
   std::string type() const override { return "strain_cell"; }
   nlohmann::json run(StageContext& ctx) override {
     Simulation& sim = ctx.sim;
-    sim.domain.initial_length = sim.domain.length();
+    if (!ctx.resumed) sim.domain.initial_length = sim.domain.length();
     sim.domain.compression_rate = compression_rate;
     ctx.progress.begin_stage(ctx.stage_name, steps);
-    const std::uint64_t done = run_cycles(ctx, steps, 0.0);
+    const std::uint64_t done = run_cycles(ctx, steps - std::min(steps, ctx.stage_cycles), 0.0);
     ctx.progress.end_stage();
     sim.domain.compression_rate = Vec3{};
     const Vec3 len = sim.domain.length();
@@ -178,11 +191,13 @@ class StrainCellStage final : public Stage {
 
 std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const MaterialDefaults& material,
                                   std::size_t index) {
-  const std::string type =
-      cfg.choice("type", std::nullopt, {"pack", "expand", "bond", "cycle", "move_wall", "strain_cell"});
-  std::unique_ptr<Stage> stage;
+  const std::string type = cfg.choice("type", std::nullopt,
+                                      {"pack", "expand", "bond", "cycle", "move_wall", "strain_cell", "servo",
+                                       "remove_floaters", "friction", "save"});
+  std::unique_ptr<Stage> stage = make_genesis_stage(type, cfg, sim);
   constexpr std::int64_t max_steps = std::int64_t{1} << 40;
-  if (type == "pack") {
+  if (stage) {
+  } else if (type == "pack") {
     auto s = std::make_unique<PackStage>();
     auto& p = s->settings;
     p.lo = cfg.vec3("region_lo", Dimension::length, sim.domain.lo);

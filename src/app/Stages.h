@@ -14,6 +14,22 @@ struct MaterialDefaults {
 std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const MaterialDefaults& material,
                                   std::size_t index);
 
+/// R_unb is checked every this many cycles of a stage (physics.md §5.5).
+inline constexpr std::uint64_t ratio_check_interval = 100;
+
+struct EquilibriumCriteria {
+  double tolerance = 0.005;  ///< servo walls within tolerance × σ_req (physics.md §4.4)
+  double until_ratio = 0.01; ///< R_unb below it (physics.md §5.5)
+  std::uint64_t max_cycles = 200'000;
+};
+/// Cycles until every servo ramp has finished, every servo wall meets its target and
+/// R_unb < until_ratio, checked every 100 stage cycles; cycles counted from stage cycle
+/// `origin`. Throws SimulationError with the reached stresses after max_cycles.
+std::uint64_t equilibrate(StageContext& ctx, const EquilibriumCriteria& eq, std::uint64_t origin);
+EquilibriumCriteria read_equilibrium(Config& cfg, std::uint64_t default_max_cycles);
+/// servo, remove_floaters, friction, save; nullptr for other types.
+std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, const Simulation& sim);
+
 /// Cycles `steps` (or until R_unb < until_ratio), recording history and progress.
 /// Returns the cycles run.
 std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ratio);

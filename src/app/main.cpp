@@ -58,6 +58,9 @@ int main(int argc, char** argv) {
   run->add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
   run->add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   run->add_flag("--quiet", quiet, "no progress line");
+  std::string resume;
+  run->add_option("--resume", resume, "continue this scenario from a checkpoint it wrote (save stage, "
+                                      "checkpoint_interval, or SIGINT/SIGTERM)");
 
   auto* bench = app.add_subcommand("bench", "measure particle-steps per second");
   BenchOptions bo;
@@ -86,8 +89,16 @@ int main(int argc, char** argv) {
       RunOptions ro;
       ro.out_dir = out_dir;
       ro.progress = !quiet && isatty(STDERR_FILENO);
-      const nlohmann::json summary = run_scenario(sc, ro);
-      if (!quiet) print_summary(summary);
+      ro.resume = resume;
+      try {
+        const nlohmann::json summary = run_scenario(sc, ro);
+        if (!quiet) print_summary(summary);
+      } catch (const RunInterrupted& stop) {
+        std::fprintf(stderr, "\ndembreak: stopped by signal %d; checkpoint written to %s\n  continue with: dembreak run %s --out %s --resume %s\n",
+                     stop.signal, stop.checkpoint.c_str(), scenario_file.c_str(), out_dir.c_str(),
+                     stop.checkpoint.c_str());
+        return 128 + stop.signal;
+      }
       return 0;
     }
     if (*bench) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <limits>
 
 #include "core/Error.h"
@@ -61,7 +62,7 @@ void Simulation::stash_histories() {
   for (std::size_t w = 0; w < walls.size(); ++w) {
     auto& stash = wall_stash_[w];
     for (const auto& c : walls[w].contacts)
-      if (c.history.state & bits(ContactState::touching)) stash.emplace_back(particles.id[c.slot], c.history);
+      if (c.history.state & bits(ContactState::touching)) stash.emplace_back(particles.id[c.slot], c);
     std::sort(stash.begin(), stash.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
   }
 }
@@ -79,6 +80,7 @@ void Simulation::install_neighbors() {
   const double s = skin();
   skin_at_rebuild_ = s;
   rmax_at_rebuild_ = n ? *std::max_element(particles.radius.begin(), particles.radius.end()) : 0.0;
+  rmin_at_rebuild_ = n ? *std::min_element(particles.radius.begin(), particles.radius.end()) : 0.0;
   std::vector<SlotPair> pairs = find_candidate_pairs(particles.position, particles.radius, domain, s);
   const auto bond_keys = bonds.intact_keys();
   if (!bond_keys.empty()) {
@@ -135,7 +137,10 @@ void Simulation::install_neighbors() {
         c.slot = i;
         auto it = std::lower_bound(stash.begin(), stash.end(), particles.id[i],
                                    [](const auto& e, std::uint64_t k) { return e.first < k; });
-        if (it != stash.end() && it->first == particles.id[i]) c.history = it->second;
+        if (it != stash.end() && it->first == particles.id[i]) {
+          c = it->second;
+          c.slot = i;
+        }
         wall.contacts.push_back(c);
       }
     }
@@ -338,8 +343,8 @@ void Simulation::compute_wall_forces() {
   for (const auto& wall : walls) total += wall.contacts.size();
 #pragma omp parallel if (total > parallel_min_items)
   for (auto& wall : walls) {
-    const Vec3 n = wall.normal;
-    const Vec3 vwall = wall.velocity * n;
+    const Wall& geometry = wall;
+    const double v_wall = wall.velocity;
     const double mu_w = wall.friction;
     WallContact* cs = wall.contacts.data();
     const std::size_t nc = wall.contacts.size();
@@ -347,35 +352,39 @@ void Simulation::compute_wall_forces() {
     for (std::size_t c = 0; c < nc; ++c) {
       WallContact& wc = cs[c];
       const std::uint32_t i = wc.slot;
-      const double overlap = r[i] - wall.distance(x[i]);
-      if (overlap <= 0.0 || !wall.within_extent(x[i])) {
+      const double overlap = r[i] - geometry.distance(x[i]);
+      if (overlap <= 0.0 || !geometry.within_extent(x[i])) {
         wc.history.state = 0;
         wc.history.shear_force = Vec3{};
         wc.force_on_ball = Vec3{};
         wc.torque_on_ball = Vec3{};
         wc.kn = 0.0;
+        wc.fn = 0.0;
         continue;
       }
-      // The wall plays the role of A; n is the wall normal, into the ball (physics.md §0.3).
+      // The wall plays the role of A; n points from the wall into the ball (physics.md §0.3,
+      // §4.1, §4.2), and the wall surface moves at v_w n.
+      const Vec3 n = geometry.contact_normal(x[i]);
       const double arm = r[i] - 0.5 * overlap;
-      const Vec3 vrel = v[i] + cross(w[i], -arm * n) - vwall;
+      const Vec3 vrel = v[i] + cross(w[i], -arm * n) - v_wall * n;
       const Vec3 vs = vrel - dot(vrel, n) * n;
       const ContactStiffness k = law.wall(r[i], sf[i]);
       const double fn = k.kn * overlap;
       const Vec3 spin_dt = (0.5 * dot(w[i], n) * h) * n;
       const bool was_touching = (wc.history.state & bits(ContactState::touching)) != 0;
-      const bool slides = update_shear_force(wc.history.shear_force, n, n, was_touching, spin_dt, vs * h, k.ks,
+      const Vec3 n_old = was_touching ? wc.normal : n;
+      const bool slides = update_shear_force(wc.history.shear_force, n_old, n, was_touching, spin_dt, vs * h, k.ks,
                                              std::min(mu[i], mu_w) * fn);
-      wc.history.normal = n;
+      wc.normal = n;
       wc.history.state = bits(ContactState::touching) | (slides ? bits(ContactState::sliding) : 0);
       wc.force_on_ball = fn * n + wc.history.shear_force;
       wc.torque_on_ball = -arm * cross(n, wc.history.shear_force);
       wc.kn = k.kn;
+      wc.fn = fn;
     }
   }
   for (auto& wall : walls) {
     // Wall resultants in a fixed order.
-    const Vec3 n = wall.normal;
     const WallContact* cs = wall.contacts.data();
     const std::size_t nc = wall.contacts.size();
     Vec3 total_force{};
@@ -383,7 +392,7 @@ void Simulation::compute_wall_forces() {
     std::size_t touching = 0;
     for (std::size_t c = 0; c < nc; ++c) {
       total_force -= cs[c].force_on_ball;
-      fn_sum += dot(cs[c].force_on_ball, n);
+      fn_sum += cs[c].fn;
       k_sum += cs[c].kn;
       touching += cs[c].kn > 0.0 ? 1 : 0;
     }
@@ -391,6 +400,22 @@ void Simulation::compute_wall_forces() {
     wall.normal_force = fn_sum;
     wall.stiffness = k_sum;
     wall.touching = touching;
+  }
+}
+
+void Simulation::apply_servo() {
+  double v_cap = 0.0;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    Wall& wall = walls[w];
+    if (!wall.servo.active) continue;
+    wall.servo.advance_ramp();
+    if (wall.servo.max_speed > 0.0) {
+      v_cap = wall.servo.max_speed;
+    } else {
+      // Suggested cap (physics.md §4.4): v_max Δt ≤ 1e-3 R_min.
+      v_cap = dt > 0.0 ? wall.servo.max_step_fraction * rmin_at_rebuild_ / dt : 0.0;
+    }
+    wall.velocity = -servo_outward_velocity(wall.servo, wall_stress(w), wall.stiffness, wall_area(w), dt, v_cap);
   }
 }
 
@@ -480,6 +505,7 @@ void Simulation::cycle_once() {
   compute_ball_forces();
   lap(t, counters.ball_forces_s);
   compute_wall_forces();
+  apply_servo();
   lap(t, counters.wall_forces_s);
   gather_forces();
   lap(t, counters.gather_s);
@@ -665,20 +691,44 @@ std::size_t Simulation::wall_index(const std::string& name) const {
 double Simulation::wall_area(std::size_t w) const {
   const auto& wall = walls[w];
   if (wall.area) return *wall.area;
+  constexpr double aligned = 1.0 - 1e-12;
+  // Separation of the two planes facing each other along unit direction e (the platens of a
+  // cylinder, or a box's opposite walls); NaN if there is no such pair.
+  auto plane_separation = [&](const Vec3& e) {
+    double lo = std::numeric_limits<double>::quiet_NaN(), hi = lo;
+    for (const auto& o : walls) {
+      if (!o.is_plane()) continue;
+      const double c = dot(o.normal, e);
+      if (c > aligned) lo = dot(o.point, e);
+      if (c < -aligned) hi = dot(o.point, e);
+    }
+    return hi - lo;
+  };
+  if (!wall.is_plane()) {
+    // A_w = 2π R_w H with H the current platen separation (physics.md §4.3).
+    double height = plane_separation(wall.normal);
+    if (std::isnan(height) && wall.half_extent) height = 2.0 * (*wall.half_extent)[0];
+    if (std::isnan(height)) {
+      height = 0.0;
+      for (int k = 0; k < 3; ++k) height += std::abs(wall.normal[k]) * (domain.hi[k] - domain.lo[k]);
+    }
+    return 2.0 * std::numbers::pi * wall.radius * height;
+  }
   if (wall.half_extent) return 4.0 * (*wall.half_extent)[0] * (*wall.half_extent)[1];
+  // A platen of a cylinder: the cylinder's current cross-section π R_w².
+  for (const auto& o : walls)
+    if (!o.is_plane() && o.inside && std::abs(dot(o.normal, wall.normal)) > aligned)
+      return std::numbers::pi * o.radius * o.radius;
   // Axis-aligned box wall: area from the current separations of the other axes' walls (§4.3).
   int axis = -1;
   for (int k = 0; k < 3; ++k)
-    if (std::abs(wall.normal[k]) > 1.0 - 1e-12) axis = k;
+    if (std::abs(wall.normal[k]) > aligned) axis = k;
   if (axis < 0) return 0.0;
   auto separation = [&](int k) {
-    double lo = std::numeric_limits<double>::quiet_NaN(), hi = lo;
-    for (const auto& o : walls) {
-      if (o.normal[k] > 1.0 - 1e-12) lo = o.point[k];
-      if (o.normal[k] < -1.0 + 1e-12) hi = o.point[k];
-    }
-    if (std::isnan(lo) || std::isnan(hi)) return domain.hi[k] - domain.lo[k];
-    return hi - lo;
+    Vec3 e{};
+    e[k] = 1.0;
+    const double s = plane_separation(e);
+    return std::isnan(s) ? domain.hi[k] - domain.lo[k] : s;
   };
   return separation((axis + 1) % 3) * separation((axis + 2) % 3);
 }

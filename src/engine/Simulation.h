@@ -14,9 +14,12 @@
 #include "core/Domain.h"
 #include "core/ParticleStore.h"
 #include "integrate/Leapfrog.h"
-#include "wall/PlanarWall.h"
+#include "wall/Wall.h"
 
 namespace dembreak {
+
+class BinaryWriter;
+class BinaryReader;
 
 struct NeighborSettings {
   double skin = 0.0;                   ///< Verlet skin; 0 = automatic (0.5 R_min)
@@ -36,7 +39,7 @@ class Simulation {
   ParticleStore particles;
   ContactStore contacts;
   BondStore bonds;
-  std::vector<PlanarWall> walls;
+  std::vector<Wall> walls;
   Domain domain;
   LinearContact contact_law;
   IntegrationSettings integration;
@@ -93,6 +96,13 @@ class Simulation {
   /// time-step estimate already sees their springs.
   void attach_bonds() { rebuild(false); }
 
+  /// Writes every field the next cycle depends on (checkpoints); load_state restores it, so
+  /// that the restored model continues bit-identically.
+  void save_state(BinaryWriter& out) const;
+  void load_state(BinaryReader& in);
+  /// Smallest ball radius at the last neighbour build.
+  double min_radius() const { return rmin_at_rebuild_; }
+
  private:
   bool rebuild_requested_ = true;
   std::uint64_t last_sort_step_ = 0;
@@ -102,7 +112,8 @@ class Simulation {
   double max_move_since_rebuild_ = 0.0;
   double skin_at_rebuild_ = 0.0;
   double rmax_at_rebuild_ = 0.0;
-  std::vector<std::vector<std::pair<std::uint64_t, ContactHistory>>> wall_stash_;
+  double rmin_at_rebuild_ = 0.0;
+  std::vector<std::vector<std::pair<std::uint64_t, WallContact>>> wall_stash_;
   std::vector<BondBreak> pending_breaks_;
 
   bool needs_rebuild() const;
@@ -113,6 +124,8 @@ class Simulation {
   template <bool Periodic, bool Bonded>
   void compute_ball_forces_impl();
   void compute_wall_forces();
+  /// Sets the velocity of every servo wall from its stress of this cycle (physics.md §4.4).
+  void apply_servo();
   void gather_forces();
   void advance_boundaries();
 };

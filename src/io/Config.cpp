@@ -110,6 +110,30 @@ std::string Config::string(std::string_view key, std::optional<std::string> fall
   return *n->value<std::string>();
 }
 
+std::vector<std::string> Config::string_list(std::string_view key, std::vector<std::string> fallback) {
+  const toml::node* n = get(key);
+  if (!n) {
+    toml::array a;
+    for (const auto& v : fallback) a.push_back(v);
+    table_->insert(key, std::move(a));
+    return fallback;
+  }
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, "expected an array of strings");
+  std::vector<std::string> out;
+  for (const auto& e : *a) {
+    if (!e.is_string()) fail(key, "expected an array of strings");
+    out.push_back(*e.value<std::string>());
+  }
+  return out;
+}
+
+std::vector<std::string> Config::keys() const {
+  std::vector<std::string> out;
+  for (const auto& [k, v] : *table_) out.emplace_back(k.str());
+  return out;
+}
+
 std::string Config::choice(std::string_view key, std::optional<std::string> fallback,
                            std::initializer_list<std::string_view> allowed) {
   const std::string v = string(key, std::move(fallback));

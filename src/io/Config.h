@@ -49,6 +49,10 @@ class Config {
   std::string string(std::string_view key, std::optional<std::string> fallback);
   Vec3 vec3(std::string_view key, Dimension dim, std::optional<Vec3> fallback);
   std::array<bool, 3> bool3(std::string_view key, std::array<bool, 3> fallback);
+  /// An array of strings (absent = `fallback`).
+  std::vector<std::string> string_list(std::string_view key, std::vector<std::string> fallback);
+  /// The keys present in this table, in file order.
+  std::vector<std::string> keys() const;
 
   bool has(std::string_view key) const { return table_->contains(key); }
   /// Records a default sub-table for a missing key (so the resolved scenario shows it).

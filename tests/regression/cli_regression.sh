@@ -129,7 +129,7 @@ for sc in small periodic; do
   walls=$(grep -c '"stress_Pa"' "$dir/summary.json")
   cols=$(head -n1 "$dir/history.csv" | tr ',' '\n' | grep -c '^stress_')
   check "$sc: history.csv has one stress column per wall ($cols columns, $walls walls)" \
-    bash -c '[[ $1 -gt 0 && $1 -eq $2 ]] && for w in $(sed -n "s/^    \"\([^\"]*\)\": {$/\1/p" "$3/summary.json"); do
+    bash -c '[[ $1 -gt 0 && $1 -eq $2 ]] && for w in $(python3 -c "import json,sys; print(*json.load(open(sys.argv[1]))[\"walls\"])" "$3/summary.json"); do
                head -n1 "$3/history.csv" | tr "," "\n" | grep -qx "stress_$w" || exit 1; done' _ "$cols" "$walls" "$dir"
   check "$sc: every history.csv row has as many fields as the header, and there are data rows" \
     awk -F, 'NR == 1 { n = NF } NF != n { bad = 1 } END { exit (bad || NR < 2) }' "$dir/history.csv"

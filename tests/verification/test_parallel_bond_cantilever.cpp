@@ -182,7 +182,7 @@ TEST(verificationParallelBondCantilever, TipLoadThroughWall) {
   c.sim.contact_law.ks = 2e3;
   build_chain(c);
   const double u0 = 2e-6;
-  PlanarWall wall("press", Vec3{(kN - 1) * kL, kR - u0, 0.0}, Vec3{0.0, -1.0, 0.0});
+  Wall wall("press", Vec3{(kN - 1) * kL, kR - u0, 0.0}, Vec3{0.0, -1.0, 0.0});
   wall.friction = 0.0;
   wall.half_extent = std::array<double, 2>{0.5 * kR, 0.5 * kR};
   c.sim.walls.push_back(wall);

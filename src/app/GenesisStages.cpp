@@ -1,0 +1,341 @@
+// Stages of specimen genesis and loading (physics.md §5.1, §5.2): servo stress control of the
+// walls, floater removal, friction assignment and checkpoints.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "app/HistoryWriter.h"
+#include "app/Progress.h"
+#include "app/Stages.h"
+#include "core/Error.h"
+
+namespace dembreak {
+
+namespace {
+
+/// σ_req met by every active servo wall: |σ_w − σ_req| ≤ tol σ_req (physics.md §4.4). A zero
+/// target is met within tol × 1e-3 of the largest target. `worst` names the farthest wall.
+bool servo_targets_met(const Simulation& sim, double tolerance, std::string* worst) {
+  double largest = 0.0;
+  for (const auto& w : sim.walls)
+    if (w.servo.active) largest = std::max(largest, w.servo.ramp_end);
+  bool met = true;
+  double worst_excess = -1.0;
+  for (std::size_t k = 0; k < sim.walls.size(); ++k) {
+    const Wall& w = sim.walls[k];
+    if (!w.servo.active) continue;
+    const double allowed = tolerance * std::max(w.servo.ramp_end, 1e-3 * largest);
+    const double miss = std::abs(sim.wall_stress(k) - w.servo.ramp_end);
+    const double excess = allowed > 0.0 ? miss / allowed : (miss > 0.0 ? 1e300 : 0.0);
+    if (excess > 1.0 || !w.servo.ramp_finished()) met = false;
+    if (worst && excess > worst_excess) {
+      worst_excess = excess;
+      *worst = fmt::format("wall '{}' at {:.6g} MPa against {:.6g} MPa", w.name, sim.wall_stress(k) / 1e6,
+                           w.servo.ramp_end / 1e6);
+    }
+  }
+  return met;
+}
+
+std::string wall_stress_list(const Simulation& sim) {
+  std::string out;
+  for (std::size_t k = 0; k < sim.walls.size(); ++k)
+    out += fmt::format("{}{} {:.6g} MPa", out.empty() ? "" : ", ", sim.walls[k].name, sim.wall_stress(k) / 1e6);
+  return out;
+}
+
+nlohmann::json wall_report(const Simulation& sim) {
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t k = 0; k < sim.walls.size(); ++k) {
+    const Wall& w = sim.walls[k];
+    nlohmann::json e{{"stress_Pa", sim.wall_stress(k)}};
+    if (w.servo.active) e["target_Pa"] = w.servo.ramp_end;
+    j[w.name] = e;
+  }
+  return j;
+}
+
+}  // namespace
+
+std::uint64_t equilibrate(StageContext& ctx, const EquilibriumCriteria& eq, std::uint64_t origin) {
+  Simulation& sim = ctx.sim;
+  for (;;) {
+    const std::uint64_t used = ctx.stage_cycles - origin;
+    if (used >= eq.max_cycles) {
+      std::string worst;
+      const bool met = servo_targets_met(sim, eq.tolerance, &worst);
+      const double ratio = sim.unbalanced_force_ratio();
+      std::string cause;
+      if (!met) cause = fmt::format("servo target not reached ({}, tolerance {})", worst, eq.tolerance);
+      if (ratio >= eq.until_ratio)
+        cause += fmt::format("{}R_unb = {:.3g} is above until_ratio = {}", cause.empty() ? "" : "; ", ratio,
+                             eq.until_ratio);
+      throw SimulationError(fmt::format(
+          "stage '{}': no equilibrium within max_cycles = {} ({}); reached: {}. Raise max_cycles, relax tolerance or "
+          "until_ratio, or check the targets",
+          ctx.stage_name, eq.max_cycles, cause, wall_stress_list(sim)));
+    }
+    // Checks fall on multiples of 100 stage cycles, so a resumed stage checks at the same steps.
+    const std::uint64_t to_check = ratio_check_interval - ctx.stage_cycles % ratio_check_interval;
+    run_cycles(ctx, std::min(to_check, eq.max_cycles - used), 0.0);
+    if (ctx.stage_cycles % ratio_check_interval != 0) continue;
+    if (!servo_targets_met(sim, eq.tolerance, nullptr)) continue;
+    if (sim.unbalanced_force_ratio() < eq.until_ratio) return ctx.stage_cycles - origin;
+  }
+}
+
+EquilibriumCriteria read_equilibrium(Config& cfg, std::uint64_t default_max_cycles) {
+  EquilibriumCriteria eq;
+  eq.tolerance = cfg.number("tolerance", 0.005, {0.0, 1.0, true, false});
+  eq.until_ratio = cfg.number("until_ratio", 0.01, Range::positive());
+  eq.max_cycles = static_cast<std::uint64_t>(
+      cfg.integer("max_cycles", static_cast<std::int64_t>(default_max_cycles), 1, std::int64_t{1} << 40));
+  return eq;
+}
+
+namespace {
+
+class ServoStage final : public Stage {
+ public:
+  struct Target {
+    std::size_t wall;
+    double stress;
+  };
+  std::vector<Target> targets;
+  std::vector<std::size_t> fixed;
+  std::uint64_t ramp_cycles = 0;
+  double relaxation = 0.5, max_step_fraction = 1e-3, max_speed = 0.0;
+  bool hold = true;
+  EquilibriumCriteria eq;
+
+  std::string type() const override { return "servo"; }
+  nlohmann::json run(StageContext& ctx) override {
+    Simulation& sim = ctx.sim;
+    if (!ctx.resumed) {
+      if (sim.dt <= 0.0) sim.update_time_step();
+      for (const std::size_t w : fixed) {
+        sim.walls[w].servo.active = false;
+        sim.walls[w].velocity = 0.0;
+      }
+      for (const Target& t : targets) {
+        Wall& wall = sim.walls[t.wall];
+        // The ramp starts from the current target if the wall is already servoed, otherwise from
+        // the stress it carries now, so that loading is a proportional path (physics.md §5.1 step 8).
+        const double from = wall.servo.active ? wall.servo.target : sim.wall_stress(t.wall);
+        wall.servo.relaxation = relaxation;
+        wall.servo.max_step_fraction = max_step_fraction;
+        wall.servo.max_speed = max_speed;
+        wall.servo.start_ramp(from, t.stress, ramp_cycles);
+      }
+    }
+    ctx.progress.begin_stage(ctx.stage_name, ramp_cycles);
+    const std::uint64_t cycles = equilibrate(ctx, eq, 0);
+    ctx.progress.end_stage();
+    nlohmann::json report{{"cycles", cycles}, {"unbalanced_ratio", sim.unbalanced_force_ratio()},
+                          {"walls", wall_report(sim)}};
+    if (!hold)
+      for (const Target& t : targets) {
+        sim.walls[t.wall].servo.active = false;
+        sim.walls[t.wall].velocity = 0.0;
+      }
+    return report;
+  }
+};
+
+/// Ball–ball contacts with U_n > 0 (or bonded) and ball–wall contacts with U_n > 0 of each
+/// slot (physics.md §5.1 step 5).
+std::vector<std::uint32_t> contact_counts(Simulation& sim) {
+  sim.refresh_neighbors();
+  const auto& p = sim.particles;
+  std::vector<std::uint32_t> count(p.size(), 0);
+  const auto& c = sim.contacts;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const std::uint32_t i = c.a[k], j = c.b[k];
+    Vec3 d = p.position[j] - p.position[i];
+    sim.domain.minimum_image(d);
+    const double gap = norm(d) - p.radius[i] - p.radius[j];
+    if (gap < 0.0 || c.bond[k] >= 0) {
+      ++count[i];
+      ++count[j];
+    }
+  }
+  for (const auto& w : sim.walls)
+    for (const auto& wc : w.contacts)
+      if (w.distance(p.position[wc.slot]) < p.radius[wc.slot] && w.within_extent(p.position[wc.slot]))
+        ++count[wc.slot];
+  return count;
+}
+
+/// Deletes balls with fewer than `min_contacts` contacts until none is left (deleting one can
+/// leave a neighbour short of contacts). Returns the number deleted.
+std::size_t prune_floaters(Simulation& sim, std::uint32_t min_contacts) {
+  std::size_t removed = 0;
+  for (;;) {
+    const auto count = contact_counts(sim);
+    std::vector<std::uint8_t> remove(count.size(), 0);
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < count.size(); ++i)
+      if (count[i] < min_contacts && !has_flag(sim.particles.flags[i], ParticleFlag::fixed_velocity)) {
+        remove[i] = 1;
+        ++n;
+      }
+    if (n == 0) return removed;
+    sim.remove_particles(remove);
+    removed += n;
+  }
+}
+
+class RemoveFloatersStage final : public Stage {
+ public:
+  std::uint32_t min_contacts = 3;
+  std::uint64_t max_passes = 3;
+  EquilibriumCriteria eq;
+
+  std::string type() const override { return "remove_floaters"; }
+  nlohmann::json run(StageContext& ctx) override {
+    Simulation& sim = ctx.sim;
+    // stage_aux: [0] passes begun, [1] balls removed so far, [2] stage cycle at which the
+    // current pass's re-equilibration began.
+    auto& pass = ctx.stage_aux[0];
+    auto& removed = ctx.stage_aux[1];
+    auto& origin = ctx.stage_aux[2];
+    nlohmann::json passes = nlohmann::json::array();
+    bool resuming = ctx.resumed && pass > 0;
+    ctx.progress.begin_stage(ctx.stage_name, 0);
+    std::size_t left_after_passes = 0;
+    for (;;) {
+      if (!resuming) {
+        if (pass == max_passes) {
+          // The passes are used up: delete what is left without re-equilibrating.
+          left_after_passes = prune_floaters(sim, min_contacts);
+          removed += left_after_passes;
+          break;
+        }
+        const std::size_t n = prune_floaters(sim, min_contacts);
+        removed += n;
+        ++pass;
+        passes.push_back({{"removed", n}});
+        if (n == 0) break;
+        sim.update_time_step();
+        origin = ctx.stage_cycles;
+      }
+      resuming = false;
+      equilibrate(ctx, eq, origin);
+    }
+    ctx.progress.end_stage();
+    return {{"floaters_removed", removed},
+            {"passes", pass},
+            {"removed_after_last_pass", left_after_passes},
+            {"cycles", ctx.stage_cycles},
+            {"particles", sim.particles.size()},
+            {"unbalanced_ratio", sim.unbalanced_force_ratio()}};
+  }
+};
+
+class FrictionStage final : public Stage {
+ public:
+  double friction = 0.0;
+  std::optional<double> wall_friction;
+  std::string type() const override { return "friction"; }
+  nlohmann::json run(StageContext& ctx) override {
+    std::fill(ctx.sim.particles.friction.begin(), ctx.sim.particles.friction.end(), friction);
+    if (wall_friction)
+      for (auto& w : ctx.sim.walls) w.friction = *wall_friction;
+    nlohmann::json j{{"friction", friction}};
+    if (wall_friction) j["wall_friction"] = *wall_friction;
+    return j;
+  }
+};
+
+class SaveStage final : public Stage {
+ public:
+  std::string file;
+  std::string type() const override { return "save"; }
+  nlohmann::json run(StageContext& ctx) override {
+    const std::filesystem::path path = ctx.out_dir / file;  // an absolute `file` replaces out_dir
+    nlohmann::json report{{"file", path.string()}};
+    ctx.save_checkpoint(path, &report);
+    return report;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, const Simulation& sim) {
+  if (type == "servo") {
+    auto s = std::make_unique<ServoStage>();
+    Config t = cfg.table("targets");
+    std::vector<int> seen(sim.walls.size(), 0);
+    std::vector<std::string> owner(sim.walls.size());
+    for (const std::string& key : t.keys()) {
+      std::vector<std::size_t> members;
+      if (key == "all") {
+        for (std::size_t w = 0; w < sim.walls.size(); ++w) members.push_back(w);
+      } else if (key == "x" || key == "y" || key == "z") {
+        const int axis = key[0] - 'x';
+        for (std::size_t w = 0; w < sim.walls.size(); ++w)
+          if (sim.walls[w].is_plane() && std::abs(sim.walls[w].normal[axis]) > 1.0 - 1e-12) members.push_back(w);
+      } else {
+        try {
+          members.push_back(sim.wall_index(key));
+        } catch (const InputError& e) {
+          t.fail(key, fmt::format("{}; targets are wall names or the groups all, x, y, z", e.what()));
+        }
+      }
+      if (members.empty()) t.fail(key, "no wall belongs to this group");
+      const double stress = t.quantity(key, Dimension::stress, std::nullopt);
+      if (stress < 0.0)
+        t.fail(key, fmt::format("{} Pa is tensile: stresses are compression positive and a servo wall cannot pull; "
+                                "give a value >= 0",
+                                stress));
+      for (const std::size_t w : members) {
+        if (seen[w]) t.fail(key, fmt::format("wall '{}' is already targeted by '{}'", sim.walls[w].name, owner[w]));
+        seen[w] = 1;
+        owner[w] = key;
+        s->targets.push_back({w, stress});
+      }
+    }
+    t.finish();
+    for (const std::string& name : cfg.string_list("fixed", {})) {
+      std::size_t w = 0;
+      try {
+        w = sim.wall_index(name);
+      } catch (const InputError& e) {
+        cfg.fail("fixed", e.what());
+      }
+      if (seen[w]) cfg.fail("fixed", fmt::format("wall '{}' is both fixed and a servo target", name));
+      s->fixed.push_back(w);
+    }
+    if (s->targets.empty()) cfg.fail("targets", "give at least one target stress, e.g. targets = { all = \"0.2 MPa\" }");
+    s->ramp_cycles = static_cast<std::uint64_t>(cfg.integer("ramp_cycles", 0, 0, std::int64_t{1} << 40));
+    s->relaxation = cfg.number("relaxation", 0.5, {0.0, 1.0, true, false});
+    s->max_step_fraction = cfg.number("max_step_fraction", 1e-3, {0.0, 0.5, true, false});
+    s->max_speed = cfg.quantity("max_speed", Dimension::velocity, 0.0, Range::non_negative());
+    s->hold = cfg.boolean("hold", true);
+    s->eq = read_equilibrium(cfg, s->ramp_cycles + 200'000);
+    return s;
+  }
+  if (type == "remove_floaters") {
+    auto s = std::make_unique<RemoveFloatersStage>();
+    s->min_contacts = static_cast<std::uint32_t>(cfg.integer("min_contacts", 3, 1, 100));
+    s->max_passes = static_cast<std::uint64_t>(cfg.integer("max_passes", 3, 1, 1000));
+    s->eq = read_equilibrium(cfg, 200'000);
+    return s;
+  }
+  if (type == "friction") {
+    auto s = std::make_unique<FrictionStage>();
+    s->friction = cfg.number("friction", std::nullopt, Range::non_negative());
+    if (cfg.has("wall_friction")) s->wall_friction = cfg.number("wall_friction", std::nullopt, Range::non_negative());
+    return s;
+  }
+  if (type == "save") {
+    auto s = std::make_unique<SaveStage>();
+    s->file = cfg.string("file", "specimen.ckpt");
+    if (s->file.empty()) cfg.fail("file", "must not be empty");
+    return s;
+  }
+  return nullptr;
+}
+
+}  // namespace dembreak

@@ -1,0 +1,33 @@
+#pragma once
+// Checkpoint files: a versioned binary image of a Simulation plus the scenario runner's
+// position, with a checksum. Layout:
+//   magic "DEMBREAK-CKPT\n\0\0" (16 B) | format version u32 | byte-order mark u32 |
+//   payload size u64 | payload | FNV-1a-64 of the payload u64
+// A truncated, corrupted, foreign or other-version file is refused with InputError.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "engine/Simulation.h"
+
+namespace dembreak {
+
+inline constexpr std::uint32_t checkpoint_format_version = 1;
+
+/// Where the scenario runner stands when the checkpoint is written.
+struct RunPosition {
+  std::uint64_t next_stage = 0;    ///< index of the stage to run or to continue
+  std::uint64_t stage_cycles = 0;  ///< cycles that stage has already run
+  std::array<std::uint64_t, 3> stage_aux{};  ///< stage-specific progress (e.g. the floater pass)
+  std::string stage_signature;     ///< "type:name;…" of the writing scenario's stages
+  std::string rng_state;           ///< the seeded generator's state
+  std::string reports_json;        ///< summary reports of the finished stages
+  std::string history_csv;         ///< history rows written so far
+};
+
+void write_checkpoint(const std::filesystem::path& path, const Simulation& sim, const RunPosition& run);
+/// Replaces sim's state and run with the file's. Throws InputError naming the file and fault.
+void read_checkpoint(const std::filesystem::path& path, Simulation& sim, RunPosition& run);
+
+}  // namespace dembreak
