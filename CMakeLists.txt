@@ -45,6 +45,8 @@ add_library(dembreak_lib
   src/app/HistoryWriter.cpp
   src/app/Progress.cpp
   src/app/Bench.cpp
+  src/analytic/Kirsch.cpp
+  src/analytic/Risnes.cpp
 )
 target_include_directories(dembreak_lib PUBLIC src)
 target_compile_options(dembreak_lib PRIVATE ${DEMBREAK_WARNINGS})
