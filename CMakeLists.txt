@@ -45,6 +45,7 @@ add_library(dembreak_lib
   src/app/HistoryWriter.cpp
   src/app/Progress.cpp
   src/app/Bench.cpp
+  src/app/Analytic.cpp
   src/analytic/Kirsch.cpp
   src/analytic/Risnes.cpp
 )
@@ -52,6 +53,7 @@ target_include_directories(dembreak_lib PUBLIC src)
 target_compile_options(dembreak_lib PRIVATE ${DEMBREAK_WARNINGS})
 target_link_libraries(dembreak_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
                                           PkgConfig::TOMLPLUSPLUS)
+target_link_libraries(dembreak_lib PRIVATE CLI11::CLI11)
 if(DEMBREAK_NATIVE)
   target_compile_options(dembreak_lib PUBLIC -march=native)
 endif()

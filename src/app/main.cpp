@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "app/Analytic.h"
 #include "app/Bench.h"
 #include "app/Scenario.h"
 #include "core/Error.h"
@@ -72,6 +73,7 @@ int main(int argc, char** argv) {
   bench->add_option("--bonded-fraction", bo.bonded_fraction, "fraction of contacts bonded (Table 1 cement)")
       ->check(CLI::Range(0.0, 1.0));
   bench->add_flag("--json", bench_json, "print one JSON object");
+  add_analytic_command(app);
 
   try {
     app.parse(argc, argv);

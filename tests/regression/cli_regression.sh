@@ -236,6 +236,56 @@ expect_input_error bond_strength "$(loc bond_bad_tensile_strength stages\\.2\\.t
 expect_input_error bond_modulus "$(loc bond_bad_cement_modulus stages\\.2\\.cement_modulus):.*> 0" "$BAD/bond_bad_cement_modulus.toml"
 expect_input_error bond_multiplier "$(loc bond_bad_radius_multiplier stages\\.2\\.radius_multiplier):.*\\(0, 1\\]" "$BAD/bond_bad_radius_multiplier.toml"
 
+# ---------------------------------------------------------------- analytic solutions -------
+# analytic ARGS...: dembreak analytic ARGS; sets RC, AOUT (stdout file), AERR (stderr file).
+AOUT="$WORK/analytic.stdout" AERR="$WORK/analytic.stderr"
+analytic() { timeout "$RUN_TIMEOUT" "$DEMBREAK" analytic "$@" >"$AOUT" 2>"$AERR"; RC=$?; }
+KIRSCH=(kirsch --sigma-H "40 MPa" --sigma-h "20 MPa" --sigma-v 30e6 --nu 0.2)
+RISNES=(risnes --inner-radius "8 mm" --outer-radius 0.08 --cohesion "4.3 MPa" --friction-angle 46.5 --nu 0.2
+        --outer-stress "50 MPa")
+analytic "${KIRSCH[@]}"
+check "analytic kirsch: exit 0, exact header, 37 rows (0..180 deg every 5) at the wall" \
+  bash -c '[[ $1 -eq 0 && "$(head -n1 "$2")" == "theta_deg,r_over_a,srr,stt,srt,szz" && $(wc -l <"$2") -eq 38 ]]' _ "$RC" "$AOUT"
+# physics.md §8a: σ_θθ(90°) = 3σH − σh = 100 MPa, σ_zz = 38 MPa; σ_θθ(0°) = 20, σ_zz = 22.
+check "analytic kirsch: wall rows at 0 and 90 deg are the physics.md worked example" \
+  bash -c 'grep -qx "0,1,0.000000,20.000000,0.000000,22.000000" "$1" &&
+           grep -qx "90,1,0.000000,100.000000,0.000000,38.000000" "$1"' _ "$AOUT"
+analytic "${KIRSCH[@]}" --r-over-a 1.5,2 --theta-step 30
+cp "$AOUT" "$WORK/kirsch_list.csv"
+analytic "${KIRSCH[@]}" --r-over-a 1.5 --r-over-a 2 --theta-step 30
+check "analytic kirsch: --r-over-a as a comma list equals the repeated option; 2 x 7 rows" \
+  bash -c '[[ $1 -eq 0 ]] && cmp -s "$2" "$3" && [[ $(wc -l <"$2") -eq 15 ]]' _ "$RC" "$AOUT" "$WORK/kirsch_list.csv"
+# analytical.py kirsch_field(40, 20, 30, 0.2, 1, 1.5, 30°) = (15.7407, 35.3704, −11.2263, 28.2222).
+check "analytic kirsch: r/a = 1.5, theta = 30 deg matches analytical.py (tensor sign of srt)" \
+  grep -qx "30,1.5,15.740741,35.370370,-11.226255,28.222222" "$AOUT"
+analytic "${RISNES[@]}" --plastic-radius
+check "analytic risnes --plastic-radius: R_c = 10.239570 mm (analytical.py 10.240)" \
+  bash -c '[[ $1 -eq 0 && "$(cat "$2")" == "10.239570" ]]' _ "$RC" "$AOUT"
+analytic "${RISNES[@]}" --points 100
+check "analytic risnes: exact header, 100 rows from 8 to 80 mm, sr(R_i) = 0 and sr(R_o) = 50 MPa" \
+  bash -c '[[ $1 -eq 0 && "$(head -n1 "$2")" == "r_mm,sr,st,sz" && $(wc -l <"$2") -eq 101 ]] &&
+           sed -n 2p "$2" | grep -qx "8.000000,0.000000,21.556070,4.311214" &&
+           tail -n1 "$2" | grep -q "^80.000000,50.000000,"' _ "$RC" "$AOUT"
+# expect_analytic_error NAME PATTERN ARGS...: exit code exactly 2, stderr matching PATTERN.
+expect_analytic_error() {
+  local name=$1 pattern=$2; shift 2
+  analytic "$@"
+  if [[ $RC -eq 2 ]] && grep -Eq -- "$pattern" "$AERR"; then
+    pass "analytic bad input '$name': exit 2, message matches /$pattern/"
+  else
+    fail "analytic bad input '$name': exit $RC (want 2), stderr: $(head -c 400 "$AERR")"
+  fi
+}
+expect_analytic_error nu_too_large "--nu '0.7'.*\(-1, 0\.5\)" kirsch --sigma-H 40e6 --sigma-h 20e6 --sigma-v 30e6 --nu 0.7
+expect_analytic_error stress_unit "--sigma-h '20 mm'.*stress" kirsch --sigma-H 40e6 --sigma-h "20 mm" --sigma-v 30e6 --nu 0.2
+expect_analytic_error r_inside_hole "--r-over-a '0.5'" "${KIRSCH[@]}" --r-over-a 2,0.5
+expect_analytic_error outer_not_above_inner "--outer-radius '5 mm'.*--inner-radius" \
+  risnes --inner-radius "8 mm" --outer-radius "5 mm" --cohesion 4.3e6 --friction-angle 46.5 --nu 0.2 --outer-stress 5e7
+expect_analytic_error negative_radius "--inner-radius '-8 mm'" \
+  risnes --inner-radius "-8 mm" --outer-radius "80 mm" --cohesion 4.3e6 --friction-angle 46.5 --nu 0.2 --outer-stress 5e7
+expect_analytic_error friction_angle "--friction-angle '95'.*\(0, 90\)" \
+  risnes --inner-radius "8 mm" --outer-radius "80 mm" --cohesion 4.3e6 --friction-angle 95 --nu 0.2 --outer-stress 5e7
+
 note=""
 [[ $skipped -gt 0 ]] && note=", $skipped skipped (known bugs in src/, see the SKIP lines)"
 echo "runtime $((SECONDS - start)) s$note"
