@@ -48,6 +48,8 @@ add_library(dembreak_lib
   src/app/Analytic.cpp
   src/analytic/Kirsch.cpp
   src/analytic/Risnes.cpp
+  src/measure/Region.cpp
+  src/measure/Measurement.cpp
 )
 target_include_directories(dembreak_lib PUBLIC src)
 target_compile_options(dembreak_lib PRIVATE ${DEMBREAK_WARNINGS})
