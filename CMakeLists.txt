@@ -37,6 +37,7 @@ add_library(dembreak_lib
   src/engine/SimulationState.cpp
   src/specimen/RandomPacking.cpp
   src/specimen/DensePacking.cpp
+  src/specimen/SpecimenMetrics.cpp
   src/io/Units.cpp
   src/io/Config.cpp
   src/io/AtomicFile.cpp

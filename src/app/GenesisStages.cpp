@@ -9,6 +9,7 @@
 #include "app/Progress.h"
 #include "app/Stages.h"
 #include "core/Error.h"
+#include "specimen/SpecimenMetrics.h"
 
 namespace dembreak {
 
@@ -143,53 +144,11 @@ class ServoStage final : public Stage {
   }
 };
 
-/// Ball–ball contacts with U_n > 0 (or bonded) and ball–wall contacts with U_n > 0 of each
-/// slot (physics.md §5.1 step 5).
-std::vector<std::uint32_t> contact_counts(Simulation& sim) {
-  sim.refresh_neighbors();
-  const auto& p = sim.particles;
-  std::vector<std::uint32_t> count(p.size(), 0);
-  const auto& c = sim.contacts;
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    const std::uint32_t i = c.a[k], j = c.b[k];
-    Vec3 d = p.position[j] - p.position[i];
-    sim.domain.minimum_image(d);
-    const double gap = norm(d) - p.radius[i] - p.radius[j];
-    if (gap < 0.0 || c.bond[k] >= 0) {
-      ++count[i];
-      ++count[j];
-    }
-  }
-  for (const auto& w : sim.walls)
-    for (const auto& wc : w.contacts)
-      if (w.distance(p.position[wc.slot]) < p.radius[wc.slot] && w.within_extent(p.position[wc.slot]))
-        ++count[wc.slot];
-  return count;
-}
-
-/// Deletes balls with fewer than `min_contacts` contacts until none is left (deleting one can
-/// leave a neighbour short of contacts). Returns the number deleted.
-std::size_t prune_floaters(Simulation& sim, std::uint32_t min_contacts) {
-  std::size_t removed = 0;
-  for (;;) {
-    const auto count = contact_counts(sim);
-    std::vector<std::uint8_t> remove(count.size(), 0);
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < count.size(); ++i)
-      if (count[i] < min_contacts && !has_flag(sim.particles.flags[i], ParticleFlag::fixed_velocity)) {
-        remove[i] = 1;
-        ++n;
-      }
-    if (n == 0) return removed;
-    sim.remove_particles(remove);
-    removed += n;
-  }
-}
-
 class RemoveFloatersStage final : public Stage {
  public:
   std::uint32_t min_contacts = 3;
   std::uint64_t max_passes = 3;
+  std::uint64_t pass_cycles = 0;  ///< > 0: re-equilibrate each pass for exactly this many cycles
   EquilibriumCriteria eq;
 
   std::string type() const override { return "remove_floaters"; }
@@ -207,12 +166,15 @@ class RemoveFloatersStage final : public Stage {
     for (;;) {
       if (!resuming) {
         if (pass == max_passes) {
-          // The passes are used up: delete what is left without re-equilibrating.
-          left_after_passes = prune_floaters(sim, min_contacts);
+          // The passes are used up: delete what is left, and what that leaves short of
+          // contacts, so that no ball with fewer than min_contacts remains.
+          left_after_passes = prune_floaters(sim, min_contacts, true);
           removed += left_after_passes;
           break;
         }
-        const std::size_t n = prune_floaters(sim, min_contacts);
+        // One sweep per pass: re-equilibration gives the neighbours of a deleted ball the
+        // chance to regain contacts before they are judged.
+        const std::size_t n = prune_floaters(sim, min_contacts, false);
         removed += n;
         ++pass;
         passes.push_back({{"removed", n}});
@@ -221,7 +183,10 @@ class RemoveFloatersStage final : public Stage {
         origin = ctx.stage_cycles;
       }
       resuming = false;
-      equilibrate(ctx, eq, origin);
+      if (pass_cycles > 0)
+        run_cycles(ctx, origin + pass_cycles - ctx.stage_cycles, 0.0);
+      else
+        equilibrate(ctx, eq, origin);
     }
     ctx.progress.end_stage();
     return {{"floaters_removed", removed},
@@ -320,6 +285,7 @@ std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, 
     auto s = std::make_unique<RemoveFloatersStage>();
     s->min_contacts = static_cast<std::uint32_t>(cfg.integer("min_contacts", 3, 1, 100));
     s->max_passes = static_cast<std::uint64_t>(cfg.integer("max_passes", 3, 1, 1000));
+    s->pass_cycles = static_cast<std::uint64_t>(cfg.integer("pass_cycles", 0, 0, std::int64_t{1} << 40));
     s->eq = read_equilibrium(cfg, 200'000);
     return s;
   }

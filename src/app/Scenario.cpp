@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -15,6 +16,7 @@
 #include "core/Error.h"
 #include "io/AtomicFile.h"
 #include "io/Checkpoint.h"
+#include "specimen/SpecimenMetrics.h"
 
 namespace dembreak {
 
@@ -222,35 +224,10 @@ std::string stage_signature(const Scenario& sc) {
   return sig;
 }
 
-/// Volume enclosed by the walls (box of planes, or cylinder with platens), with periodic axes
-/// taking the cell length; 0 if the container is not closed.
-double container_volume(const Simulation& sim) {
-  for (std::size_t w = 0; w < sim.walls.size(); ++w) {
-    const Wall& c = sim.walls[w];
-    if (!c.is_plane() && c.inside) return sim.wall_area(w) * 0.5 * c.radius;  // (2πRH)·R/2 = πR²H
-  }
-  double v = 1.0;
-  for (int k = 0; k < 3; ++k) {
-    double lo = sim.domain.lo[k], hi = sim.domain.hi[k];
-    if (!sim.domain.periodic[k]) {
-      bool has_lo = false, has_hi = false;
-      for (const auto& w : sim.walls) {
-        if (!w.is_plane()) continue;
-        if (w.normal[k] > 1.0 - 1e-12) lo = w.point[k], has_lo = true;
-        if (w.normal[k] < -1.0 + 1e-12) hi = w.point[k], has_hi = true;
-      }
-      if (!has_lo || !has_hi) return 0.0;
-    }
-    v *= hi - lo;
-  }
-  return v;
-}
-
 nlohmann::json specimen_summary(const Simulation& sim, const nlohmann::json& stages) {
   const auto& p = sim.particles;
-  double solid = 0.0;
-  for (const double r : p.radius) solid += (4.0 / 3.0) * std::numbers::pi * r * r * r;
   const double volume = container_volume(sim);
+  const double porosity = specimen_porosity(sim);
   std::size_t ball_ball = 0, ball_wall = 0;
   for (std::size_t c = 0; c < sim.contacts.size(); ++c)
     ball_ball += (sim.contacts.history[c].state & bits(ContactState::touching)) || sim.contacts.bond[c] >= 0;
@@ -274,7 +251,7 @@ nlohmann::json specimen_summary(const Simulation& sim, const nlohmann::json& sta
     if (!sim.walls[w].is_plane()) axes[sim.walls[w].name] = sim.wall_stress(w);
   const double np = static_cast<double>(p.size());
   nlohmann::json j{{"particles", p.size()},
-                   {"porosity", volume > 0.0 ? nlohmann::json(1.0 - solid / volume) : nlohmann::json(nullptr)},
+                   {"porosity", std::isnan(porosity) ? nlohmann::json(nullptr) : nlohmann::json(porosity)},
                    {"container_volume_m3", volume},
                    {"coordination_number", np > 0 ? (2.0 * static_cast<double>(ball_ball) + static_cast<double>(ball_wall)) / np : 0.0},
                    {"coordination_number_ball_ball", np > 0 ? 2.0 * static_cast<double>(ball_ball) / np : 0.0},
@@ -312,6 +289,8 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
     history.restore(resume_at.history_csv);
   }
   install_interrupt_handlers();
+  // Wall-clock seconds per stage go to timing.json, apart from the reproducible outputs.
+  nlohmann::json timing = nlohmann::json::array();
   for (std::size_t k = resume_at.next_stage; k < sc.stages.size(); ++k) {
     Stage& stage = *sc.stages[k];
     const bool resumed = !options.resume.empty() && k == resume_at.next_stage && (resume_at.stage_cycles > 0 || resume_at.stage_aux[0] > 0);
@@ -351,6 +330,7 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       history.flush_partial();
     };
     nlohmann::json report;
+    const auto wall_clock_start = std::chrono::steady_clock::now();
     try {
       report = stage.run(ctx);
     } catch (const SimulationError& e) {
@@ -364,6 +344,12 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
     report["name"] = stage.name;
     report["type"] = stage.type();
     report["steps"] = sim.step - step0;
+    timing.push_back({{"name", stage.name},
+                      {"type", stage.type()},
+                      {"cycles", sim.step - step0},
+                      {"particles", sim.particles.size()},
+                      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_clock_start).count()}});
+    write_file_atomically(options.out_dir / "timing.json", timing.dump(2) + "\n");
     stages.push_back(std::move(report));
   }
   history.commit();

@@ -205,6 +205,24 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
     for (int k = 0; k < 3; ++k)
       if (!(p.hi[k] > p.lo[k]))
         cfg.fail("region_hi", fmt::format("must exceed region_lo on axis {} ({} <= {})", "xyz"[k], p.hi[k], p.lo[k]));
+    if (cfg.choice("region", "box", {"box", "cylinder"}) == "cylinder") {
+      // The cylinder wall named by `cylinder` sets the axis and radius (vertical axes only).
+      const std::string name = cfg.string("cylinder", std::nullopt);
+      std::size_t w = 0;
+      try {
+        w = sim.wall_index(name);
+      } catch (const InputError& e) {
+        cfg.fail("cylinder", e.what());
+      }
+      const Wall& c = sim.walls[w];
+      if (c.is_plane() || !c.inside || std::abs(std::abs(c.normal.z) - 1.0) > 1e-12)
+        cfg.fail("cylinder", fmt::format("wall '{}' must be a cylinder about a vertical axis with the specimen inside",
+                                         name));
+      p.cylinder = true;
+      p.axis_x = c.point.x;
+      p.axis_y = c.point.y;
+      p.cylinder_radius = c.radius;
+    }
     p.radius_min = cfg.quantity("radius_min", Dimension::length, std::nullopt, Range::positive());
     p.radius_max = cfg.quantity("radius_max", Dimension::length, std::nullopt, Range::positive());
     if (p.radius_max < p.radius_min)

@@ -67,6 +67,7 @@ CylindricalStressTensor to_cylindrical(const StressTensor& s, double theta) {
 double specimen_height(const Simulation& sim) {
   double bottom = -std::numeric_limits<double>::infinity(), top = std::numeric_limits<double>::infinity();
   for (const auto& w : sim.walls) {
+    if (!w.is_plane()) continue;
     if (w.normal.z > 1.0 - 1e-12) bottom = std::max(bottom, w.point.z);
     if (w.normal.z < -1.0 + 1e-12) top = std::min(top, w.point.z);
   }
@@ -144,10 +145,11 @@ RegionMeasurement measure_region(const Simulation& sim, const Region& region, co
   for (const auto& wall : sim.walls)
     for (const auto& wc : wall.contacts) {
       if (member[wc.slot] == not_in_s || !(wc.kn > 0.0)) continue;
-      // The wall is A with n = its normal into the ball: x_c − x_ball = −(R − U_n/2) n (§0.3).
+      // The wall is A with n = its contact normal into the ball: x_c − x_ball = −(R − U_n/2) n (§0.3).
       const double r = p.radius[wc.slot];
       const double overlap = r - wall.distance(p.position[wc.slot]);
-      add_dyad(moment[member[wc.slot]], -(r - 0.5 * overlap) * wall.normal, wc.force_on_ball);
+      add_dyad(moment[member[wc.slot]], -(r - 0.5 * overlap) * wall.contact_normal(p.position[wc.slot]),
+               wc.force_on_ball);
       ++m.contacts;
       ++m.wall_contacts;
     }

@@ -14,7 +14,8 @@ namespace dembreak {
 std::vector<double> draw_radii(const PackSettings& s, Random& rng) {
   std::vector<double> radii;
   const Vec3 len = s.hi - s.lo;
-  const double region = len.x * len.y * len.z;
+  const double region =
+      s.cylinder ? std::numbers::pi * s.cylinder_radius * s.cylinder_radius * len.z : len.x * len.y * len.z;
   if (s.count > 0) {
     radii.reserve(s.count);
     for (std::uint64_t k = 0; k < s.count; ++k) radii.push_back(rng.uniform(s.radius_min, s.radius_max));
@@ -63,6 +64,17 @@ std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng) {
           throw InputError(fmt::format("pack: region is {:.4g} m along {}, too thin for a ball of radius {:.4g} m",
                                        len[a], "xyz"[a], r));
         x[a] = rng.uniform(s.lo[a] + margin, s.hi[a] - margin);
+      }
+      if (s.cylinder) {
+        // Uniform in the disc of radius R_c − r by rejection from its bounding square.
+        const double rc = s.cylinder_radius - r;
+        if (rc <= 0.0)
+          throw InputError(fmt::format("pack: cylinder radius {:.4g} m is too small for a ball of radius {:.4g} m",
+                                       s.cylinder_radius, r));
+        do {
+          x.x = rng.uniform(s.axis_x - rc, s.axis_x + rc);
+          x.y = rng.uniform(s.axis_y - rc, s.axis_y + rc);
+        } while ((x.x - s.axis_x) * (x.x - s.axis_x) + (x.y - s.axis_y) * (x.y - s.axis_y) > rc * rc);
       }
       ok = true;
       const long cx = cell_of(x, 0), cy = cell_of(x, 1), cz = cell_of(x, 2);

@@ -12,6 +12,10 @@ namespace dembreak {
 
 struct PackSettings {
   Vec3 lo{}, hi{};          ///< region the spheres must lie in (whole spheres on walled axes)
+  /// Cylindrical region about a vertical axis through (axis_x, axis_y) with radius
+  /// cylinder_radius, between lo.z and hi.z; otherwise the box [lo, hi].
+  bool cylinder = false;
+  double axis_x = 0.0, axis_y = 0.0, cylinder_radius = 0.0;
   double radius_min = 0.0;  ///< full-size radius range, drawn uniformly [m]
   double radius_max = 0.0;
   double radius_scale = 1.0;     ///< insert at radius_scale × R (0.5 = the study's half size)
