@@ -219,7 +219,7 @@ class SaveStage final : public Stage {
   std::string type() const override { return "save"; }
   nlohmann::json run(StageContext& ctx) override {
     const std::filesystem::path path = ctx.out_dir / file;  // an absolute `file` replaces out_dir
-    nlohmann::json report{{"file", path.string()}};
+    nlohmann::json report{{"file", file}};  // as given: outputs must not depend on --out
     ctx.save_checkpoint(path, &report);
     return report;
   }

@@ -3,9 +3,89 @@
 #include "engine/Simulation.h"
 #include "io/BinaryStream.h"
 
+#include <type_traits>
+
 namespace dembreak {
 
 namespace {
+
+// Structs with padding are written member by member, so that the bytes never depend on
+// uninitialised padding and equal states give equal files.
+template <class V, class H>
+void members(V& v, H& h) requires std::is_same_v<std::remove_const_t<H>, ContactHistory> {
+  v(h.shear_force), v(h.normal), v(h.state);
+}
+template <class V, class C>
+void members(V& v, C& c) requires std::is_same_v<std::remove_const_t<C>, WallContact> {
+  v(c.slot), members(v, c.history), v(c.force_on_ball), v(c.torque_on_ball), v(c.kn), v(c.fn), v(c.normal);
+}
+template <class V, class B>
+void members(V& v, B& b) requires std::is_same_v<std::remove_const_t<B>, ParallelBond> {
+  v(b.id_a), v(b.id_b), v(b.radius), v(b.radius_multiplier), v(b.kn), v(b.ks), v(b.tensile_strength), v(b.cohesion),
+      v(b.tan_friction), v(b.stiffness_scale), v(b.fn), v(b.fs), v(b.mt), v(b.mb), v(b.normal), v(b.state);
+}
+template <class V, class E>
+void members(V& v, E& e) requires std::is_same_v<std::remove_const_t<E>, BondBreak> {
+  v(e.step), v(e.time), v(e.stage), v(e.mode), v(e.point), v(e.id_a), v(e.id_b), v(e.radius_multiplier),
+      v(e.sigma_max), v(e.tau_max);
+}
+template <class V, class S>
+void members(V& v, S& s) requires std::is_same_v<std::remove_const_t<S>, ServoControl> {
+  v(s.active), v(s.target), v(s.ramp_start), v(s.ramp_end), v(s.ramp_cycles), v(s.ramp_done), v(s.relaxation),
+      v(s.max_step_fraction), v(s.max_speed);
+}
+template <class V, class D>
+void members(V& v, D& d) requires std::is_same_v<std::remove_const_t<D>, Domain> {
+  v(d.lo), v(d.hi), v(d.periodic[0]), v(d.periodic[1]), v(d.periodic[2]), v(d.compression_rate), v(d.initial_length);
+}
+template <class V, class L>
+void members(V& v, L& l) requires std::is_same_v<std::remove_const_t<L>, LinearContact> {
+  v(l.convention), v(l.modulus), v(l.kn_over_ks), v(l.kn), v(l.ks), v(l.wall_length);
+}
+template <class V, class I>
+void members(V& v, I& i) requires std::is_same_v<std::remove_const_t<I>, IntegrationSettings> {
+  v(i.local_damping), v(i.gravity), v(i.density_scale), v(i.safety_factor), v(i.fixed_timestep), v(i.timestep_interval);
+}
+
+struct Put {
+  BinaryWriter& out;
+  template <class T>
+  void operator()(const T& x) {
+    static_assert(std::has_unique_object_representations_v<T> || std::is_floating_point_v<T> ||
+                  std::is_same_v<T, Vec3> || std::is_same_v<T, bool>);
+    out.put(x);
+  }
+};
+struct Get {
+  BinaryReader& in;
+  template <class T>
+  void operator()(T& x) {
+    in.get(x);
+  }
+};
+
+template <class T>
+void put_struct(BinaryWriter& out, const T& x) {
+  Put p{out};
+  members(p, x);
+}
+template <class T>
+void get_struct(BinaryReader& in, T& x) {
+  Get g{in};
+  members(g, x);
+}
+template <class T>
+void put_structs(BinaryWriter& out, const std::vector<T>& v) {
+  out.put<std::uint64_t>(v.size());
+  for (const T& x : v) put_struct(out, x);
+}
+template <class T>
+void get_structs(BinaryReader& in, std::vector<T>& v) {
+  const auto n = in.get<std::uint64_t>();
+  if (n > in.remaining()) throw BinaryFormatError("record count past the end");
+  v.assign(n, T{});
+  for (T& x : v) get_struct(in, x);
+}
 
 void put_particles(BinaryWriter& out, const ParticleStore& p) {
   out.put_vector(p.position);
@@ -54,7 +134,7 @@ void get_particles(BinaryReader& in, ParticleStore& p) {
 void put_contacts(BinaryWriter& out, const ContactStore& c) {
   out.put_vector(c.a);
   out.put_vector(c.b);
-  out.put_vector(c.history);
+  put_structs(out, c.history);
   out.put_vector(c.bond);
   out.put_vector(c.force_on_b);
   out.put_vector(c.torque_other);
@@ -66,7 +146,7 @@ void put_contacts(BinaryWriter& out, const ContactStore& c) {
 void get_contacts(BinaryReader& in, ContactStore& c, std::size_t particles) {
   in.get_vector(c.a);
   in.get_vector(c.b);
-  in.get_vector(c.history);
+  get_structs(in, c.history);
   in.get_vector(c.bond);
   in.get_vector(c.force_on_b);
   in.get_vector(c.torque_other);
@@ -91,8 +171,8 @@ void put_wall(BinaryWriter& out, const Wall& w) {
   out.put(w.friction);
   out.put_optional(w.half_extent);
   out.put_optional(w.area);
-  out.put(w.servo);
-  out.put_vector(w.contacts);
+  put_struct(out, w.servo);
+  put_structs(out, w.contacts);
   out.put(w.force);
   out.put(w.normal_force);
   out.put(w.stiffness);
@@ -113,8 +193,8 @@ Wall get_wall(BinaryReader& in, std::size_t particles) {
   in.get(w.friction);
   in.get_optional(w.half_extent);
   in.get_optional(w.area);
-  in.get(w.servo);
-  in.get_vector(w.contacts);
+  get_struct(in, w.servo);
+  get_structs(in, w.contacts);
   for (const auto& c : w.contacts)
     if (c.slot >= particles) throw BinaryFormatError("wall contact refers to a missing particle");
   in.get(w.force);
@@ -130,15 +210,16 @@ Wall get_wall(BinaryReader& in, std::size_t particles) {
 void Simulation::save_state(BinaryWriter& out) const {
   put_particles(out, particles);
   put_contacts(out, contacts);
-  out.put_vector(bonds.bonds);
-  out.put_vector(bonds.breaks);
+  put_structs(out, bonds.bonds);
+  put_structs(out, bonds.breaks);
   out.put(bonds.moment_factor);
   out.put<std::uint64_t>(walls.size());
   for (const auto& w : walls) put_wall(out, w);
-  out.put(domain);
-  out.put(contact_law);
-  out.put(integration);
-  out.put(neighbor);
+  put_struct(out, domain);
+  put_struct(out, contact_law);
+  put_struct(out, integration);
+  out.put(neighbor.skin);
+  out.put(neighbor.sort_interval);
   out.put(step);
   out.put(time);
   out.put(dt);
@@ -162,8 +243,8 @@ void Simulation::load_state(BinaryReader& in) {
   get_particles(in, particles);
   const std::size_t n = particles.size();
   get_contacts(in, contacts, n);
-  in.get_vector(bonds.bonds);
-  in.get_vector(bonds.breaks);
+  get_structs(in, bonds.bonds);
+  get_structs(in, bonds.breaks);
   in.get(bonds.moment_factor);
   for (const std::int32_t b : contacts.bond)
     if (b >= static_cast<std::int64_t>(bonds.bonds.size())) throw BinaryFormatError("contact refers to a missing bond");
@@ -171,10 +252,11 @@ void Simulation::load_state(BinaryReader& in) {
   if (wall_count > in.remaining()) throw BinaryFormatError("wall count past the end");
   walls.clear();
   for (std::uint64_t k = 0; k < wall_count; ++k) walls.push_back(get_wall(in, n));
-  in.get(domain);
-  in.get(contact_law);
-  in.get(integration);
-  in.get(neighbor);
+  get_struct(in, domain);
+  get_struct(in, contact_law);
+  get_struct(in, integration);
+  in.get(neighbor.skin);
+  in.get(neighbor.sort_interval);
   in.get(step);
   in.get(time);
   in.get(dt);

@@ -236,6 +236,76 @@ expect_input_error bond_strength "$(loc bond_bad_tensile_strength stages\\.2\\.t
 expect_input_error bond_modulus "$(loc bond_bad_cement_modulus stages\\.2\\.cement_modulus):.*> 0" "$BAD/bond_bad_cement_modulus.toml"
 expect_input_error bond_multiplier "$(loc bond_bad_radius_multiplier stages\\.2\\.radius_multiplier):.*\\(0, 1\\]" "$BAD/bond_bad_radius_multiplier.toml"
 
+# ---------------------------------------------------------------- genesis, checkpoints -----
+GENESIS="$SCEN/genesis.toml"
+same_run() { cmp -s "$1/summary.json" "$2/summary.json" && cmp -s "$1/history.csv" "$2/history.csv" &&
+             cmp -s "$1/final.ckpt" "$2/final.ckpt"; }
+if run_ok genesis.a "$GENESIS" --threads 2 && run_ok genesis.b "$GENESIS" --threads 2; then
+  check "genesis: same seed and threads give byte-identical checkpoints, summary and history" \
+    same_run "$WORK/genesis.a" "$WORK/genesis.b"
+  check "genesis: bonds installed = round(0.3 x eligible contacts)" python3 -c '
+import json, sys
+s = json.load(open(sys.argv[1]))
+b = [st for st in s["stages"] if st["type"] == "bond"][0]
+assert b["bonds_installed"] == int(0.3 * b["eligible_contacts"] + 0.5), b
+assert s["specimen"]["bonds_installed"] == b["bonds_installed"]' "$WORK/genesis.a/summary.json"
+  check "genesis: summary reports particles, porosity, coordination, floaters and axis stresses at target" python3 -c '
+import json, sys
+sp = json.load(open(sys.argv[1]))["specimen"]
+assert sp["particles"] > 100 and 0.2 < sp["porosity"] < 0.7 and sp["coordination_number"] > 3, sp
+assert sp["floaters_removed"] > 0
+for axis, target in (("x", 2e6), ("y", 1e6), ("z", 1.5e6)):
+    assert abs(sp["wall_stress_by_axis_Pa"][axis] / target - 1) < 0.005, (axis, sp)' "$WORK/genesis.a/summary.json"
+  if run_ok genesis.resume "$GENESIS" --threads 2 --resume "$WORK/genesis.a/mid.ckpt"; then
+    check "resume from a save stage: final checkpoint, summary and history byte-identical to the straight run" \
+      same_run "$WORK/genesis.a" "$WORK/genesis.resume"
+  fi
+  # SIGINT during the loading stage: a checkpoint, exit 128+2, and a resume that ends identically.
+  rm -rf "$WORK/genesis.int"
+  OMP_WAIT_POLICY=passive "$DEMBREAK" run "$GENESIS" --threads 2 --quiet --out "$WORK/genesis.int" \
+    >"$WORK/genesis.int.stdout" 2>"$WORK/genesis.int.stderr" &
+  pid=$!
+  for _ in $(seq 600); do [[ -e "$WORK/genesis.int/mid.ckpt" ]] && break; sleep 0.02; done
+  kill -INT $pid 2>/dev/null
+  wait $pid
+  irc=$?
+  if [[ $irc -eq 130 && -s "$WORK/genesis.int/interrupted.ckpt" ]]; then
+    pass "SIGINT: exit 130 with interrupted.ckpt and a resume hint"
+    check "SIGINT: no complete-looking summary.json or history.csv" \
+      bash -c '[[ ! -e "$1/summary.json" && ! -e "$1/history.csv" && -e "$1/history.csv.part" ]]' _ "$WORK/genesis.int"
+    if run_ok genesis.int "$GENESIS" --threads 2 --resume "$WORK/genesis.int/interrupted.ckpt"; then
+      check "resume after SIGINT: final checkpoint, summary and history byte-identical to the straight run" \
+        same_run "$WORK/genesis.a" "$WORK/genesis.int"
+    fi
+  else
+    fail "SIGINT during the run: exit $irc (want 130), files: $(ls "$WORK/genesis.int" | tr '\n' ' ')"
+  fi
+  cp "$WORK/genesis.a/mid.ckpt" "$WORK/truncated.ckpt" && truncate -s 5000 "$WORK/truncated.ckpt"
+  expect_input_error resume_truncated "truncated.ckpt.*truncated" "$GENESIS" --resume "$WORK/truncated.ckpt"
+  cp "$WORK/genesis.a/mid.ckpt" "$WORK/corrupt.ckpt" &&
+    printf '\xff' | dd of="$WORK/corrupt.ckpt" bs=1 seek=40000 conv=notrunc status=none
+  expect_input_error resume_corrupted "corrupt.ckpt.*checksum" "$GENESIS" --resume "$WORK/corrupt.ckpt"
+  expect_input_error resume_foreign "not a dembreak checkpoint" "$GENESIS" --resume "$SMALL"
+  expect_input_error resume_other_scenario "stages \[.*resume with the scenario that wrote it" \
+    "$SMALL" --resume "$WORK/genesis.a/mid.ckpt"
+  # A scenario that starts from the saved specimen.
+  printf 'specimen = "%s"\n[[stages]]\ntype = "servo"\nname = "reload"\ntargets = { all = "0.5 MPa" }\nramp_cycles = 500\n' \
+    "$WORK/genesis.a/mid.ckpt" >"$WORK/from_specimen.toml"
+  if run_ok from_specimen "$WORK/from_specimen.toml" --threads 2; then
+    check "specimen = FILE: the saved specimen is servoed to 0.5 MPa on every wall" python3 -c '
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert all(abs(w["stress_Pa"] / 5e5 - 1) < 0.005 for w in s["walls"].values()), s["walls"]
+assert s["bonds"]["installed"] > 0' "$OUT/summary.json"
+  fi
+  printf '[material]\ncontact_modulus = 1e9\n' >>"$WORK/from_specimen.toml"
+  expect_input_error specimen_with_material "from_specimen\.toml:[0-9]+:[0-9]+: material: comes from the specimen" \
+    "$WORK/from_specimen.toml"
+fi
+expect_input_error servo_tensile_target "$(loc servo_tensile_target stages\\.0\\.targets\\.x):.*tensile" "$BAD/servo_tensile_target.toml"
+expect_input_error servo_unknown_wall "$(loc servo_unknown_wall stages\\.0\\.targets\\.top):.*unknown wall 'top'" "$BAD/servo_unknown_wall.toml"
+expect_input_error walls_crossed "$(loc walls_crossed walls):.*'low' and 'high'.*overlap" "$BAD/walls_crossed.toml"
+
 # ---------------------------------------------------------------- analytic solutions -------
 # analytic ARGS...: dembreak analytic ARGS; sets RC, AOUT (stdout file), AERR (stderr file).
 AOUT="$WORK/analytic.stdout" AERR="$WORK/analytic.stderr"

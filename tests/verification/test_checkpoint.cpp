@@ -1,0 +1,132 @@
+// Checkpoints: a run of N + M cycles equals N cycles, save, load, M cycles, byte for byte; a
+// truncated, corrupted, foreign or other-version file is refused.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "bond/BondInstaller.h"
+#include "core/Error.h"
+#include "core/Random.h"
+#include "engine/Simulation.h"
+#include "io/BinaryStream.h"
+#include "io/Checkpoint.h"
+#include "specimen/DensePacking.h"
+
+namespace dembreak {
+namespace {
+
+std::string state_bytes(const Simulation& sim) {
+  BinaryWriter w;
+  sim.save_state(w);
+  return w.buffer;
+}
+
+/// Index of the first differing byte (or the shorter length), for readable failures.
+std::size_t first_difference(const std::string& a, const std::string& b) {
+  const std::size_t n = std::min(a.size(), b.size());
+  for (std::size_t k = 0; k < n; ++k)
+    if (a[k] != b[k]) return k;
+  return n;
+}
+#define EXPECT_SAME_STATE(a, b)                                                                      \
+  do {                                                                                               \
+    const std::string sa = state_bytes(a), sb = state_bytes(b);                                      \
+    EXPECT_TRUE(sa == sb) << "states differ at byte " << first_difference(sa, sb) << " of " << sa.size() \
+                          << " / " << sb.size();                                                      \
+  } while (0)
+
+std::string read_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const std::filesystem::path& p, const std::string& s) {
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << s;
+}
+
+/// A bonded packing with a servo wall, so that contacts, bonds and servo state all matter.
+Simulation loaded_model() {
+  Simulation sim;
+  build_dense_packing(sim, 800, 21);
+  BondSettings b;
+  b.fraction = 0.3;
+  b.cement_modulus = 20e9;
+  b.tensile_strength = Distribution::constant(2e6);
+  b.cohesion = Distribution::constant(4e6);
+  Random rng(4);
+  install_bonds(sim, b, rng);
+  const std::size_t top = sim.wall_index("zmax");
+  sim.walls[top].servo.start_ramp(sim.wall_stress(top), 3e6, 1500);
+  return sim;
+}
+
+class CheckpointTest : public ::testing::Test {
+ protected:
+  std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                              ("dembreak_ckpt_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  void SetUp() override { std::filesystem::create_directories(dir); }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+};
+
+TEST_F(CheckpointTest, ResumeContinuesBitIdentically) {
+  const std::uint64_t n = 700, m = 900;  // crosses neighbour rebuilds, Δt updates and the ramp
+  Simulation straight = loaded_model();
+  straight.cycle(n + m);
+
+  Simulation first = loaded_model();
+  first.cycle(n);
+  RunPosition pos;
+  pos.next_stage = 3;
+  pos.stage_cycles = n;
+  pos.rng_state = "rng";
+  write_checkpoint(dir / "mid.ckpt", first, pos);
+  Simulation resumed;
+  RunPosition back;
+  read_checkpoint(dir / "mid.ckpt", resumed, back);
+  EXPECT_EQ(back.next_stage, 3u);
+  EXPECT_EQ(back.stage_cycles, n);
+  EXPECT_EQ(back.rng_state, "rng");
+  EXPECT_SAME_STATE(resumed, first);
+  resumed.cycle(m);
+  EXPECT_EQ(resumed.step, straight.step);
+  EXPECT_GT(straight.counters.rebuilds, 1u);
+  EXPECT_SAME_STATE(resumed, straight);
+}
+
+TEST_F(CheckpointTest, DamagedFilesAreRefusedWithTheirFault) {
+  Simulation sim = loaded_model();
+  sim.cycle(10);
+  write_checkpoint(dir / "good.ckpt", sim, RunPosition{});
+  const std::string good = read_bytes(dir / "good.ckpt");
+  auto refused_with = [&](const std::string& bytes, const std::string& fault) {
+    write_bytes(dir / "bad.ckpt", bytes);
+    Simulation target;
+    RunPosition pos;
+    try {
+      read_checkpoint(dir / "bad.ckpt", target, pos);
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fault), std::string::npos) << e.what();
+      return;
+    }
+    ADD_FAILURE() << "accepted a checkpoint with " << fault;
+  };
+  refused_with(good.substr(0, good.size() / 2), "truncated");
+  std::string flipped = good;
+  flipped[good.size() / 3] ^= 0x10;
+  refused_with(flipped, "checksum");
+  refused_with("# Lx Ly Lz N\n0.1 0.1 0.1 2\n", "not a dembreak checkpoint");
+  std::string other_version = good;
+  other_version[16] = static_cast<char>(checkpoint_format_version + 1);  // the u32 after the magic
+  refused_with(other_version, "format version");
+  // The good file still loads.
+  Simulation target;
+  RunPosition pos;
+  read_checkpoint(dir / "good.ckpt", target, pos);
+  EXPECT_SAME_STATE(target, sim);
+}
+
+}  // namespace
+}  // namespace dembreak
