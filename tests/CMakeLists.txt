@@ -24,3 +24,26 @@ add_test(NAME cli.regression
          COMMAND ${CMAKE_COMMAND} -E env DEMBREAK=$<TARGET_FILE:dembreak>
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/cli_regression.sh ${CMAKE_CURRENT_SOURCE_DIR}/regression)
 set_tests_properties(cli.regression PROPERTIES TIMEOUT 300)
+
+# The quick specimen is generated once and shared by the tests that need one (ctest fixture).
+set(QUICK_SPECIMEN_DIR ${CMAKE_BINARY_DIR}/fixtures/quick-specimen)
+add_test(NAME specimen.quick.generate
+         COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
+                 $<TARGET_FILE:dembreak> run ${PROJECT_SOURCE_DIR}/examples/quick-specimen.toml
+                 --out ${QUICK_SPECIMEN_DIR} --quiet)
+set_tests_properties(specimen.quick.generate PROPERTIES FIXTURES_SETUP quick_specimen TIMEOUT 600 LABELS specimen)
+add_test(NAME specimen.quick.checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_specimen.py ${QUICK_SPECIMEN_DIR} 1500 6000)
+set_tests_properties(specimen.quick.checks PROPERTIES FIXTURES_REQUIRED quick_specimen TIMEOUT 60 LABELS specimen)
+
+# Study scale, on request only (`ctest -L study`): the study's 18 × 18 × 2 cm specimen.
+set(CASTLEGATE_SPECIMEN_DIR ${CMAKE_BINARY_DIR}/fixtures/castlegate-specimen)
+add_test(NAME study.castlegate_specimen.generate
+         COMMAND $<TARGET_FILE:dembreak> run ${PROJECT_SOURCE_DIR}/examples/castlegate-specimen.toml
+                 --out ${CASTLEGATE_SPECIMEN_DIR} --quiet)
+set_tests_properties(study.castlegate_specimen.generate PROPERTIES FIXTURES_SETUP castlegate_specimen
+                     TIMEOUT 14400 LABELS study)
+add_test(NAME study.castlegate_specimen.checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_specimen.py ${CASTLEGATE_SPECIMEN_DIR} 100000 140000)
+set_tests_properties(study.castlegate_specimen.checks PROPERTIES FIXTURES_REQUIRED castlegate_specimen
+                     TIMEOUT 60 LABELS study)

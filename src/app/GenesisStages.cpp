@@ -189,7 +189,10 @@ class RemoveFloatersStage final : public Stage {
         equilibrate(ctx, eq, origin);
     }
     ctx.progress.end_stage();
+    const auto count = contact_counts(sim);
+    const std::uint32_t fewest = count.empty() ? 0 : *std::min_element(count.begin(), count.end());
     return {{"floaters_removed", removed},
+            {"fewest_contacts_after", fewest},
             {"passes", pass},
             {"removed_after_last_pass", left_after_passes},
             {"cycles", ctx.stage_cycles},

@@ -304,7 +304,8 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       ctx.stage_cycles = resume_at.stage_cycles;
       ctx.stage_aux = resume_at.stage_aux;
     }
-    const std::uint64_t step0 = sim.step;
+    // Steps of this stage so far, counting those before a resume.
+    const std::uint64_t step0 = sim.step - (resumed ? resume_at.stage_cycles : 0);
     ctx.save_checkpoint = [&](const std::filesystem::path& path, const nlohmann::json* finished) {
       RunPosition pos;
       pos.stage_signature = signature;

@@ -150,28 +150,29 @@ TEST(verificationCylinderWall, ContactNormalAndForceOfOneBall) {
 TEST(verificationCylinderWall, RadialServoReachesItsTargetWithFixedPlatens) {
   Simulation sim;
   sim.contact_law.modulus = 7e9;
-  sim.domain.hi = {0.016, 0.016, 0.006};
-  sim.walls.push_back(Wall::cylinder("cylinder", {0.008, 0.008, 0.0}, {0, 0, 1}, 0.008));
+  sim.domain.hi = {0.01, 0.01, 0.004};
+  sim.walls.push_back(Wall::cylinder("cylinder", {0.005, 0.005, 0.0}, {0, 0, 1}, 0.005));
   sim.walls.emplace_back("bottom", Vec3{0, 0, 0}, Vec3{0, 0, 1});
-  sim.walls.emplace_back("top", Vec3{0, 0, 0.006}, Vec3{0, 0, -1});
+  sim.walls.emplace_back("top", Vec3{0, 0, 0.004}, Vec3{0, 0, -1});
   PackSettings ps;
   ps.lo = sim.domain.lo;
   ps.hi = sim.domain.hi;
   ps.cylinder = true;
-  ps.axis_x = ps.axis_y = 0.008;
-  ps.cylinder_radius = 0.008;
-  ps.radius_min = 0.3e-3;
-  ps.radius_max = 0.45e-3;
+  ps.axis_x = ps.axis_y = 0.005;
+  ps.cylinder_radius = 0.005;
+  ps.radius_min = 0.35e-3;
+  ps.radius_max = 0.5e-3;
   ps.radius_scale = 0.5;
   ps.target_porosity = 0.38;
   ps.friction = 0.3;
   Random rng(5);
   pack_random(sim, ps, rng);
-  expand_radii(sim, 2.0, 4000, 20);
+  expand_radii(sim, 2.0, 3000, 20);
+  ASSERT_GT(sim.particles.size(), 300u);
   Wall& cyl = sim.walls[0];
   cyl.servo.start_ramp(sim.wall_stress(0), 1e6, 2000);
   const double platen_gap = sim.walls[2].point.z - sim.walls[1].point.z;
-  const HoldResult r = servo_and_hold(sim, 0.005, 80000, 1000);
+  const HoldResult r = servo_and_hold(sim, 0.005, 40000, 1000);
   ASSERT_TRUE(r.reached) << "miss " << r.last_miss << ", R_unb " << r.last_ratio;
   EXPECT_LE(r.mean_miss[1], 0.005);
   EXPECT_EQ(sim.walls[2].point.z - sim.walls[1].point.z, platen_gap);  // fixed platens: plane strain
