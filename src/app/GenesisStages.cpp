@@ -149,6 +149,7 @@ class RemoveFloatersStage final : public Stage {
   std::uint32_t min_contacts = 3;
   std::uint64_t max_passes = 3;
   std::uint64_t pass_cycles = 0;  ///< > 0: re-equilibrate each pass for exactly this many cycles
+  double gap_tolerance = 0.0;     ///< pairs within this gap / smaller radius count as contacts
   EquilibriumCriteria eq;
 
   std::string type() const override { return "remove_floaters"; }
@@ -168,13 +169,13 @@ class RemoveFloatersStage final : public Stage {
         if (pass == max_passes) {
           // The passes are used up: delete what is left, and what that leaves short of
           // contacts, so that no ball with fewer than min_contacts remains.
-          left_after_passes = prune_floaters(sim, min_contacts, true);
+          left_after_passes = prune_floaters(sim, min_contacts, true, gap_tolerance);
           removed += left_after_passes;
           break;
         }
         // One sweep per pass: re-equilibration gives the neighbours of a deleted ball the
         // chance to regain contacts before they are judged.
-        const std::size_t n = prune_floaters(sim, min_contacts, false);
+        const std::size_t n = prune_floaters(sim, min_contacts, false, gap_tolerance);
         removed += n;
         ++pass;
         passes.push_back({{"removed", n}});
@@ -189,7 +190,7 @@ class RemoveFloatersStage final : public Stage {
         equilibrate(ctx, eq, origin);
     }
     ctx.progress.end_stage();
-    const auto count = contact_counts(sim);
+    const auto count = contact_counts(sim, gap_tolerance);
     const std::uint32_t fewest = count.empty() ? 0 : *std::min_element(count.begin(), count.end());
     return {{"floaters_removed", removed},
             {"fewest_contacts_after", fewest},
@@ -289,6 +290,9 @@ std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, 
     s->min_contacts = static_cast<std::uint32_t>(cfg.integer("min_contacts", 3, 1, 100));
     s->max_passes = static_cast<std::uint64_t>(cfg.integer("max_passes", 3, 1, 1000));
     s->pass_cycles = static_cast<std::uint64_t>(cfg.integer("pass_cycles", 0, 0, std::int64_t{1} << 40));
+    // physics.md §5.1 step 5 counts contacts with U_n > 0 (tolerance 0); a tolerance also counts
+    // near contacts, which a frictionless packing near jamming opens and closes all the time.
+    s->gap_tolerance = cfg.number("gap_tolerance", 0.0, {0.0, 1.0, false, false});
     s->eq = read_equilibrium(cfg, 200'000);
     return s;
   }

@@ -6,7 +6,7 @@
 
 namespace dembreak {
 
-std::vector<std::uint32_t> contact_counts(Simulation& sim) {
+std::vector<std::uint32_t> contact_counts(Simulation& sim, double gap_tolerance) {
   sim.refresh_neighbors();
   const auto& p = sim.particles;
   std::vector<std::uint32_t> count(p.size(), 0);
@@ -16,22 +16,24 @@ std::vector<std::uint32_t> contact_counts(Simulation& sim) {
     Vec3 d = p.position[j] - p.position[i];
     sim.domain.minimum_image(d);
     const double gap = norm(d) - p.radius[i] - p.radius[j];
-    if (gap < 0.0 || c.bond[k] >= 0) {
+    if (gap < gap_tolerance * std::min(p.radius[i], p.radius[j]) ||
+        c.bond[k] >= 0) {
       ++count[i];
       ++count[j];
     }
   }
   for (const auto& w : sim.walls)
     for (const auto& wc : w.contacts)
-      if (w.distance(p.position[wc.slot]) < p.radius[wc.slot] && w.within_extent(p.position[wc.slot]))
+      if (w.distance(p.position[wc.slot]) < p.radius[wc.slot] * (1.0 + gap_tolerance) &&
+          w.within_extent(p.position[wc.slot]))
         ++count[wc.slot];
   return count;
 }
 
-std::size_t prune_floaters(Simulation& sim, std::uint32_t min_contacts, bool cascade) {
+std::size_t prune_floaters(Simulation& sim, std::uint32_t min_contacts, bool cascade, double gap_tolerance) {
   std::size_t removed = 0;
   for (;;) {
-    const auto count = contact_counts(sim);
+    const auto count = contact_counts(sim, gap_tolerance);
     std::vector<std::uint8_t> remove(count.size(), 0);
     std::size_t n = 0;
     for (std::size_t i = 0; i < count.size(); ++i)
