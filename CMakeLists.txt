@@ -49,6 +49,7 @@ add_library(dembreak_lib
   src/app/Progress.cpp
   src/app/Interrupt.cpp
   src/app/GenesisStages.cpp
+  src/app/BoreholeStages.cpp
   src/app/Bench.cpp
   src/app/Analytic.cpp
   src/analytic/Kirsch.cpp
@@ -57,6 +58,8 @@ add_library(dembreak_lib
   src/measure/Measurement.cpp
 )
 target_include_directories(dembreak_lib PUBLIC src)
+# The figure stage runs the plotting scripts of tools/ from the source tree.
+target_compile_definitions(dembreak_lib PRIVATE DEMBREAK_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 target_compile_options(dembreak_lib PRIVATE ${DEMBREAK_WARNINGS})
 target_link_libraries(dembreak_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
                                           PkgConfig::TOMLPLUSPLUS)

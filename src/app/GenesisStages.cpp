@@ -217,6 +217,25 @@ class FrictionStage final : public Stage {
   }
 };
 
+/// Sets or scales the strengths of the intact bonds (e.g. unbreakable bonds for an elastic
+/// verification, physics.md §10.1).
+class BondStrengthStage final : public Stage {
+ public:
+  double factor = 1.0;
+  std::optional<double> tensile, shear;
+  std::string type() const override { return "bond_strength"; }
+  nlohmann::json run(StageContext& ctx) override {
+    std::size_t n = 0;
+    for (auto& b : ctx.sim.bonds.bonds) {
+      if (b.state != BondState::intact) continue;
+      b.tensile_strength = tensile ? *tensile : b.tensile_strength * factor;
+      b.cohesion = shear ? *shear : b.cohesion * factor;
+      ++n;
+    }
+    return {{"bonds", n}};
+  }
+};
+
 class SaveStage final : public Stage {
  public:
   std::string file;
@@ -300,6 +319,15 @@ std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, 
     auto s = std::make_unique<FrictionStage>();
     s->friction = cfg.number("friction", std::nullopt, Range::non_negative());
     if (cfg.has("wall_friction")) s->wall_friction = cfg.number("wall_friction", std::nullopt, Range::non_negative());
+    return s;
+  }
+  if (type == "bond_strength") {
+    auto s = std::make_unique<BondStrengthStage>();
+    s->factor = cfg.number("factor", 1.0, Range::positive());
+    if (cfg.has("tensile_strength"))
+      s->tensile = cfg.quantity("tensile_strength", Dimension::stress, std::nullopt, Range::non_negative());
+    if (cfg.has("shear_strength"))
+      s->shear = cfg.quantity("shear_strength", Dimension::stress, std::nullopt, Range::non_negative());
     return s;
   }
   if (type == "save") {

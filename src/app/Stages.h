@@ -29,6 +29,8 @@ std::uint64_t equilibrate(StageContext& ctx, const EquilibriumCriteria& eq, std:
 EquilibriumCriteria read_equilibrium(Config& cfg, std::uint64_t default_max_cycles);
 /// servo, remove_floaters, friction, save; nullptr for other types.
 std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, const Simulation& sim);
+/// drill, measure; nullptr for other types.
+std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg, const Simulation& sim);
 
 /// Cycles `steps` (or until R_unb < until_ratio), recording history and progress.
 /// Returns the cycles run.
