@@ -47,3 +47,24 @@ add_test(NAME study.castlegate_specimen.checks
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_specimen.py ${CASTLEGATE_SPECIMEN_DIR} 100000 140000)
 set_tests_properties(study.castlegate_specimen.checks PROPERTIES FIXTURES_REQUIRED castlegate_specimen
                      TIMEOUT 60 LABELS study)
+
+# Drilling the shared quick specimen under an anisotropic far field (elastic, unbreakable bonds).
+add_test(NAME specimen.quick.drill_kirsch
+         COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
+                 $<TARGET_FILE:dembreak> run ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-kirsch.toml
+                 --set specimen=${QUICK_SPECIMEN_DIR}/specimen.ckpt --out ${CMAKE_BINARY_DIR}/fixtures/quick-kirsch --quiet)
+set_tests_properties(specimen.quick.drill_kirsch PROPERTIES FIXTURES_REQUIRED quick_specimen
+                     FIXTURES_SETUP quick_kirsch TIMEOUT 300 LABELS specimen)
+add_test(NAME specimen.quick.drill_kirsch_checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_wall_stress.py ${CMAKE_BINARY_DIR}/fixtures/quick-kirsch 1.5)
+set_tests_properties(specimen.quick.drill_kirsch_checks PROPERTIES FIXTURES_REQUIRED quick_kirsch TIMEOUT 60 LABELS specimen)
+
+# Study scale, on request: the study's elastic verification (Fig. 4) on the Castlegate specimen.
+add_test(NAME study.verify_kirsch
+         COMMAND $<TARGET_FILE:dembreak> run ${PROJECT_SOURCE_DIR}/examples/verify-kirsch.toml
+                 --set specimen=${CASTLEGATE_SPECIMEN_DIR}/specimen.ckpt --out ${CMAKE_BINARY_DIR}/fixtures/verify-kirsch --quiet)
+set_tests_properties(study.verify_kirsch PROPERTIES FIXTURES_REQUIRED castlegate_specimen FIXTURES_SETUP verify_kirsch
+                     TIMEOUT 14400 LABELS study)
+add_test(NAME study.verify_kirsch.checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_wall_stress.py ${CMAKE_BINARY_DIR}/fixtures/verify-kirsch 2.0)
+set_tests_properties(study.verify_kirsch.checks PROPERTIES FIXTURES_REQUIRED verify_kirsch TIMEOUT 60 LABELS study)
