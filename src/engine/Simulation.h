@@ -104,6 +104,9 @@ class Simulation {
   double min_radius() const { return rmin_at_rebuild_; }
 
  private:
+  template <class V, class S>
+  friend void simulation_members(V& v, S& s);
+
   bool rebuild_requested_ = true;
   std::uint64_t last_sort_step_ = 0;
   std::vector<Vec3> ref_position_;

@@ -1,285 +1,207 @@
 // Serialisation of a Simulation for checkpoints: every field the next cycle depends on, in the
-// current slot order, so that a restored model continues bit-identically.
+// current slot order, so that a restored model continues bit-identically. Each type lists its
+// members once (`members`); the same list writes and reads. Records are written member by
+// member, never as raw structs, so the bytes never depend on padding and equal states give
+// equal files.
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
 #include "engine/Simulation.h"
 #include "io/BinaryStream.h"
-
-#include <type_traits>
 
 namespace dembreak {
 
 namespace {
 
-// Structs with padding are written member by member, so that the bytes never depend on
-// uninitialised padding and equal states give equal files.
-template <class V, class H>
-void members(V& v, H& h) requires std::is_same_v<std::remove_const_t<H>, ContactHistory> {
+template <class T, class U>
+concept Is = std::is_same_v<std::remove_const_t<T>, U>;
+
+template <class V, Is<ContactHistory> H>
+void members(V& v, H& h) {
   v(h.shear_force), v(h.normal), v(h.state);
 }
-template <class V, class C>
-void members(V& v, C& c) requires std::is_same_v<std::remove_const_t<C>, WallContact> {
-  v(c.slot), members(v, c.history), v(c.force_on_ball), v(c.torque_on_ball), v(c.kn), v(c.fn), v(c.normal);
+template <class V, Is<WallContact> C>
+void members(V& v, C& c) {
+  v(c.slot), v(c.history), v(c.force_on_ball), v(c.torque_on_ball), v(c.kn), v(c.fn), v(c.normal);
 }
-template <class V, class B>
-void members(V& v, B& b) requires std::is_same_v<std::remove_const_t<B>, ParallelBond> {
+template <class V, Is<ParallelBond> B>
+void members(V& v, B& b) {
   v(b.id_a), v(b.id_b), v(b.radius), v(b.radius_multiplier), v(b.kn), v(b.ks), v(b.tensile_strength), v(b.cohesion),
       v(b.tan_friction), v(b.stiffness_scale), v(b.fn), v(b.fs), v(b.mt), v(b.mb), v(b.normal), v(b.state);
 }
-template <class V, class E>
-void members(V& v, E& e) requires std::is_same_v<std::remove_const_t<E>, BondBreak> {
+template <class V, Is<BondBreak> E>
+void members(V& v, E& e) {
   v(e.step), v(e.time), v(e.stage), v(e.mode), v(e.point), v(e.id_a), v(e.id_b), v(e.radius_multiplier),
       v(e.sigma_max), v(e.tau_max);
 }
-template <class V, class S>
-void members(V& v, S& s) requires std::is_same_v<std::remove_const_t<S>, ServoControl> {
+template <class V, Is<ServoControl> S>
+void members(V& v, S& s) {
   v(s.active), v(s.target), v(s.ramp_start), v(s.ramp_end), v(s.ramp_cycles), v(s.ramp_done), v(s.relaxation),
       v(s.max_step_fraction), v(s.max_speed);
 }
-template <class V, class D>
-void members(V& v, D& d) requires std::is_same_v<std::remove_const_t<D>, Domain> {
+template <class V, Is<Domain> D>
+void members(V& v, D& d) {
   v(d.lo), v(d.hi), v(d.periodic[0]), v(d.periodic[1]), v(d.periodic[2]), v(d.compression_rate), v(d.initial_length);
 }
-template <class V, class L>
-void members(V& v, L& l) requires std::is_same_v<std::remove_const_t<L>, LinearContact> {
+template <class V, Is<LinearContact> L>
+void members(V& v, L& l) {
   v(l.convention), v(l.modulus), v(l.kn_over_ks), v(l.kn), v(l.ks), v(l.wall_length);
 }
-template <class V, class I>
-void members(V& v, I& i) requires std::is_same_v<std::remove_const_t<I>, IntegrationSettings> {
+template <class V, Is<IntegrationSettings> I>
+void members(V& v, I& i) {
   v(i.local_damping), v(i.gravity), v(i.density_scale), v(i.safety_factor), v(i.fixed_timestep), v(i.timestep_interval);
 }
+template <class V, Is<NeighborSettings> N>
+void members(V& v, N& n) {
+  v(n.skin), v(n.sort_interval);
+}
+template <class V, Is<ParticleStore> P>
+void members(V& v, P& p) {
+  v(p.position), v(p.velocity), v(p.angular_velocity), v(p.force), v(p.torque), v(p.radius), v(p.density), v(p.mass),
+      v(p.inertia), v(p.inv_mass), v(p.inv_inertia), v(p.friction), v(p.stiffness_factor), v(p.id), v(p.flags);
+}
+template <class V, Is<ContactStore> C>
+void members(V& v, C& c) {
+  v(c.a), v(c.b), v(c.history), v(c.bond), v(c.force_on_b), v(c.torque_other), v(c.owner_offset),
+      v(c.incidence_offset), v(c.incidence);
+}
+template <class V, Is<BondStore> B>
+void members(V& v, B& b) {
+  v(b.bonds), v(b.breaks), v(b.moment_factor);
+}
+template <class V, Is<Wall> W>
+void members(V& v, W& w) {
+  v(w.name), v(w.shape), v(w.point), v(w.normal), v(w.radius), v(w.inside), v(w.velocity), v(w.friction),
+      v(w.half_extent), v(w.area), v(w.servo), v(w.contacts), v(w.force), v(w.normal_force), v(w.stiffness),
+      v(w.touching), v(w.displacement_since_rebuild);
+}
 
+template <class T>
+struct is_vector : std::false_type {};
+template <class T>
+struct is_vector<std::vector<T>> : std::true_type {};
+template <class T>
+struct is_optional : std::false_type {};
+template <class T>
+struct is_optional<std::optional<T>> : std::true_type {};
+
+struct Put;
+struct Get;
+template <class T>
+concept Listed = requires(Put& p, const T& x) { members(p, x); };
+
+/// Leaves: numbers, enums and Vec3 (three doubles, no padding); strings, optionals and vectors
+/// (raw for plain leaves, element by element otherwise); listed records member by member.
 struct Put {
   BinaryWriter& out;
+  void id_counter(const ParticleStore& p) { out.put(p.next_id()); }
   template <class T>
   void operator()(const T& x) {
-    static_assert(std::has_unique_object_representations_v<T> || std::is_floating_point_v<T> ||
-                  std::is_same_v<T, Vec3> || std::is_same_v<T, bool>);
-    out.put(x);
+    if constexpr (Listed<T>) {
+      members(*this, x);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      out.put_string(x);
+    } else if constexpr (is_optional<T>::value) {
+      out.put<std::uint8_t>(x ? 1 : 0);
+      if (x) (*this)(*x);
+    } else if constexpr (is_vector<T>::value) {
+      if constexpr (Listed<typename T::value_type> || !std::is_trivially_copyable_v<typename T::value_type>) {
+        out.put<std::uint64_t>(x.size());
+        for (const auto& e : x) (*this)(e);
+      } else {
+        out.put_vector(x);
+      }
+    } else {
+      static_assert(std::has_unique_object_representations_v<T> || std::is_floating_point_v<T> ||
+                    std::is_same_v<T, Vec3> || std::is_same_v<T, bool> ||
+                    std::is_same_v<T, std::array<double, 2>>);
+      out.put(x);
+    }
   }
 };
+
 struct Get {
   BinaryReader& in;
+  void id_counter(ParticleStore& p) { p.set_next_id(in.get<std::uint64_t>()); }
   template <class T>
   void operator()(T& x) {
-    in.get(x);
+    if constexpr (Listed<T>) {
+      members(*this, x);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      x = in.get_string();
+    } else if constexpr (is_optional<T>::value) {
+      if (in.get<std::uint8_t>()) {
+        typename T::value_type v{};
+        (*this)(v);
+        x = v;
+      } else {
+        x.reset();
+      }
+    } else if constexpr (is_vector<T>::value) {
+      if constexpr (Listed<typename T::value_type> || !std::is_trivially_copyable_v<typename T::value_type>) {
+        const auto n = in.get<std::uint64_t>();
+        if (n > in.remaining()) throw BinaryFormatError("record count past the end");
+        x.assign(n, typename T::value_type{});
+        for (auto& e : x) (*this)(e);
+      } else {
+        in.get_vector(x);
+      }
+    } else {
+      in.get(x);
+    }
   }
 };
 
-template <class T>
-void put_struct(BinaryWriter& out, const T& x) {
-  Put p{out};
-  members(p, x);
-}
-template <class T>
-void get_struct(BinaryReader& in, T& x) {
-  Get g{in};
-  members(g, x);
-}
-template <class T>
-void put_structs(BinaryWriter& out, const std::vector<T>& v) {
-  out.put<std::uint64_t>(v.size());
-  for (const T& x : v) put_struct(out, x);
-}
-template <class T>
-void get_structs(BinaryReader& in, std::vector<T>& v) {
-  const auto n = in.get<std::uint64_t>();
-  if (n > in.remaining()) throw BinaryFormatError("record count past the end");
-  v.assign(n, T{});
-  for (T& x : v) get_struct(in, x);
+}  // namespace
+
+/// The model's own list: public state, then the neighbour-list bookkeeping the next cycle uses.
+template <class V, class S>
+void simulation_members(V& v, S& s) {
+  v(s.particles);
+  v.id_counter(s.particles);
+  v(s.contacts), v(s.bonds), v(s.walls), v(s.domain), v(s.contact_law), v(s.integration),
+      v(s.neighbor), v(s.step), v(s.time), v(s.dt), v(s.counters.rebuilds), v(s.counters.sorts), v(s.stage_names),
+      v(s.stage_index), v(s.rebuild_requested_), v(s.last_sort_step_), v(s.ref_position_), v(s.ref_radius_),
+      v(s.affine_strain_since_rebuild_), v(s.max_move_since_rebuild_), v(s.skin_at_rebuild_), v(s.rmax_at_rebuild_),
+      v(s.rmin_at_rebuild_);
 }
 
-void put_particles(BinaryWriter& out, const ParticleStore& p) {
-  out.put_vector(p.position);
-  out.put_vector(p.velocity);
-  out.put_vector(p.angular_velocity);
-  out.put_vector(p.force);
-  out.put_vector(p.torque);
-  out.put_vector(p.radius);
-  out.put_vector(p.density);
-  out.put_vector(p.mass);
-  out.put_vector(p.inertia);
-  out.put_vector(p.inv_mass);
-  out.put_vector(p.inv_inertia);
-  out.put_vector(p.friction);
-  out.put_vector(p.stiffness_factor);
-  out.put_vector(p.id);
-  out.put_vector(p.flags);
-  out.put(p.next_id());
+void Simulation::save_state(BinaryWriter& out) const {
+  Put put{out};
+  simulation_members(put, *this);
 }
 
-void get_particles(BinaryReader& in, ParticleStore& p) {
-  in.get_vector(p.position);
-  in.get_vector(p.velocity);
-  in.get_vector(p.angular_velocity);
-  in.get_vector(p.force);
-  in.get_vector(p.torque);
-  in.get_vector(p.radius);
-  in.get_vector(p.density);
-  in.get_vector(p.mass);
-  in.get_vector(p.inertia);
-  in.get_vector(p.inv_mass);
-  in.get_vector(p.inv_inertia);
-  in.get_vector(p.friction);
-  in.get_vector(p.stiffness_factor);
-  in.get_vector(p.id);
-  in.get_vector(p.flags);
-  p.set_next_id(in.get<std::uint64_t>());
+void Simulation::load_state(BinaryReader& in) {
+  counters = CycleCounters{};
+  Get get{in};
+  simulation_members(get, *this);
+  pending_breaks_.clear();
+  wall_stash_.clear();
+  // The file passed its checksum; these checks refuse a consistent file that is not a model.
+  const auto& p = particles;
   const std::size_t n = p.id.size();
   for (std::size_t s : {p.position.size(), p.velocity.size(), p.angular_velocity.size(), p.force.size(),
                         p.torque.size(), p.radius.size(), p.density.size(), p.mass.size(), p.inertia.size(),
                         p.inv_mass.size(), p.inv_inertia.size(), p.friction.size(), p.stiffness_factor.size(),
                         p.flags.size()})
     if (s != n) throw BinaryFormatError("particle arrays of different lengths");
-}
-
-void put_contacts(BinaryWriter& out, const ContactStore& c) {
-  out.put_vector(c.a);
-  out.put_vector(c.b);
-  put_structs(out, c.history);
-  out.put_vector(c.bond);
-  out.put_vector(c.force_on_b);
-  out.put_vector(c.torque_other);
-  out.put_vector(c.owner_offset);
-  out.put_vector(c.incidence_offset);
-  out.put_vector(c.incidence);
-}
-
-void get_contacts(BinaryReader& in, ContactStore& c, std::size_t particles) {
-  in.get_vector(c.a);
-  in.get_vector(c.b);
-  get_structs(in, c.history);
-  in.get_vector(c.bond);
-  in.get_vector(c.force_on_b);
-  in.get_vector(c.torque_other);
-  in.get_vector(c.owner_offset);
-  in.get_vector(c.incidence_offset);
-  in.get_vector(c.incidence);
-  const std::size_t n = c.a.size();
-  if (c.b.size() != n || c.history.size() != n || c.bond.size() != n || c.force_on_b.size() != n)
+  const auto& c = contacts;
+  const std::size_t nc = c.a.size();
+  if (c.b.size() != nc || c.history.size() != nc || c.bond.size() != nc || c.force_on_b.size() != nc)
     throw BinaryFormatError("contact arrays of different lengths");
-  for (std::size_t k = 0; k < n; ++k)
-    if (c.a[k] >= particles || c.b[k] >= particles) throw BinaryFormatError("contact refers to a missing particle");
-}
-
-void put_wall(BinaryWriter& out, const Wall& w) {
-  out.put_string(w.name);
-  out.put(w.shape);
-  out.put(w.point);
-  out.put(w.normal);
-  out.put(w.radius);
-  out.put(w.inside);
-  out.put(w.velocity);
-  out.put(w.friction);
-  out.put_optional(w.half_extent);
-  out.put_optional(w.area);
-  put_struct(out, w.servo);
-  put_structs(out, w.contacts);
-  out.put(w.force);
-  out.put(w.normal_force);
-  out.put(w.stiffness);
-  out.put(w.touching);
-  out.put(w.displacement_since_rebuild);
-}
-
-Wall get_wall(BinaryReader& in, std::size_t particles) {
-  Wall w;
-  w.name = in.get_string();
-  in.get(w.shape);
-  if (w.shape != WallShape::plane && w.shape != WallShape::cylinder) throw BinaryFormatError("unknown wall shape");
-  in.get(w.point);
-  in.get(w.normal);
-  in.get(w.radius);
-  in.get(w.inside);
-  in.get(w.velocity);
-  in.get(w.friction);
-  in.get_optional(w.half_extent);
-  in.get_optional(w.area);
-  get_struct(in, w.servo);
-  get_structs(in, w.contacts);
-  for (const auto& c : w.contacts)
-    if (c.slot >= particles) throw BinaryFormatError("wall contact refers to a missing particle");
-  in.get(w.force);
-  in.get(w.normal_force);
-  in.get(w.stiffness);
-  in.get(w.touching);
-  in.get(w.displacement_since_rebuild);
-  return w;
-}
-
-}  // namespace
-
-void Simulation::save_state(BinaryWriter& out) const {
-  put_particles(out, particles);
-  put_contacts(out, contacts);
-  put_structs(out, bonds.bonds);
-  put_structs(out, bonds.breaks);
-  out.put(bonds.moment_factor);
-  out.put<std::uint64_t>(walls.size());
-  for (const auto& w : walls) put_wall(out, w);
-  put_struct(out, domain);
-  put_struct(out, contact_law);
-  put_struct(out, integration);
-  out.put(neighbor.skin);
-  out.put(neighbor.sort_interval);
-  out.put(step);
-  out.put(time);
-  out.put(dt);
-  out.put(counters.rebuilds);
-  out.put(counters.sorts);
-  out.put<std::uint64_t>(stage_names.size());
-  for (const auto& s : stage_names) out.put_string(s);
-  out.put(stage_index);
-  out.put(rebuild_requested_);
-  out.put(last_sort_step_);
-  out.put_vector(ref_position_);
-  out.put_vector(ref_radius_);
-  out.put(affine_strain_since_rebuild_);
-  out.put(max_move_since_rebuild_);
-  out.put(skin_at_rebuild_);
-  out.put(rmax_at_rebuild_);
-  out.put(rmin_at_rebuild_);
-}
-
-void Simulation::load_state(BinaryReader& in) {
-  get_particles(in, particles);
-  const std::size_t n = particles.size();
-  get_contacts(in, contacts, n);
-  get_structs(in, bonds.bonds);
-  get_structs(in, bonds.breaks);
-  in.get(bonds.moment_factor);
-  for (const std::int32_t b : contacts.bond)
-    if (b >= static_cast<std::int64_t>(bonds.bonds.size())) throw BinaryFormatError("contact refers to a missing bond");
-  const auto wall_count = in.get<std::uint64_t>();
-  if (wall_count > in.remaining()) throw BinaryFormatError("wall count past the end");
-  walls.clear();
-  for (std::uint64_t k = 0; k < wall_count; ++k) walls.push_back(get_wall(in, n));
-  get_struct(in, domain);
-  get_struct(in, contact_law);
-  get_struct(in, integration);
-  in.get(neighbor.skin);
-  in.get(neighbor.sort_interval);
-  in.get(step);
-  in.get(time);
-  in.get(dt);
-  counters = CycleCounters{};
-  in.get(counters.rebuilds);
-  in.get(counters.sorts);
-  const auto stages = in.get<std::uint64_t>();
-  if (stages > in.remaining()) throw BinaryFormatError("stage count past the end");
-  stage_names.clear();
-  for (std::uint64_t k = 0; k < stages; ++k) stage_names.push_back(in.get_string());
-  in.get(stage_index);
+  for (std::size_t k = 0; k < nc; ++k) {
+    if (c.a[k] >= n || c.b[k] >= n) throw BinaryFormatError("contact refers to a missing particle");
+    if (c.bond[k] >= static_cast<std::int64_t>(bonds.bonds.size()))
+      throw BinaryFormatError("contact refers to a missing bond");
+  }
+  for (const auto& w : walls) {
+    if (w.shape != WallShape::plane && w.shape != WallShape::cylinder) throw BinaryFormatError("unknown wall shape");
+    for (const auto& wc : w.contacts)
+      if (wc.slot >= n) throw BinaryFormatError("wall contact refers to a missing particle");
+  }
   if (stage_index >= stage_names.size()) throw BinaryFormatError("stage index out of range");
-  in.get(rebuild_requested_);
-  in.get(last_sort_step_);
-  in.get_vector(ref_position_);
-  in.get_vector(ref_radius_);
-  in.get(affine_strain_since_rebuild_);
-  in.get(max_move_since_rebuild_);
-  in.get(skin_at_rebuild_);
-  in.get(rmax_at_rebuild_);
-  in.get(rmin_at_rebuild_);
-  pending_breaks_.clear();
-  wall_stash_.clear();
 }
 
 }  // namespace dembreak
