@@ -38,6 +38,7 @@ add_library(dembreak_lib
   src/specimen/RandomPacking.cpp
   src/specimen/DensePacking.cpp
   src/specimen/SpecimenMetrics.cpp
+  src/specimen/SizeDistribution.cpp
   src/io/Units.cpp
   src/io/Config.cpp
   src/io/AtomicFile.cpp

@@ -224,10 +224,26 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
       p.axis_y = c.point.y;
       p.cylinder_radius = c.radius;
     }
-    p.radius_min = cfg.quantity("radius_min", Dimension::length, std::nullopt, Range::positive());
-    p.radius_max = cfg.quantity("radius_max", Dimension::length, std::nullopt, Range::positive());
-    if (p.radius_max < p.radius_min)
-      cfg.fail("radius_max", fmt::format("{} m is below radius_min = {} m", p.radius_max, p.radius_min));
+    if (cfg.is_table("size_distribution")) {
+      // A tabulated cumulative curve (path relative to the working directory).
+      Config t = cfg.table("size_distribution");
+      const std::string file = t.string("file", std::nullopt);
+      const std::string basis = t.choice("basis", "mass", {"mass", "number"});
+      t.finish();
+      try {
+        p.size_distribution = SizeDistribution::from_csv(
+            file, basis == "mass" ? SizeDistribution::Basis::mass : SizeDistribution::Basis::number);
+      } catch (const InputError& e) {
+        cfg.fail("size_distribution", e.what());
+      }
+      p.radius_min = p.size_distribution->min_radius();
+      p.radius_max = p.size_distribution->max_radius();
+    } else {
+      p.radius_min = cfg.quantity("radius_min", Dimension::length, std::nullopt, Range::positive());
+      p.radius_max = cfg.quantity("radius_max", Dimension::length, std::nullopt, Range::positive());
+      if (p.radius_max < p.radius_min)
+        cfg.fail("radius_max", fmt::format("{} m is below radius_min = {} m", p.radius_max, p.radius_min));
+    }
     p.radius_scale = cfg.number("radius_scale", 1.0, {0.0, 1.0, true, false});
     p.count = static_cast<std::uint64_t>(cfg.integer("count", 0, 0, 100'000'000));
     p.target_porosity = cfg.number("target_porosity", p.count ? 0.0 : 0.4, {0.0, 1.0, false, true});

@@ -13,18 +13,21 @@ namespace dembreak {
 
 std::vector<double> draw_radii(const PackSettings& s, Random& rng) {
   std::vector<double> radii;
+  auto draw = [&](Random& g) {
+    return s.size_distribution ? s.size_distribution->draw(g) : g.uniform(s.radius_min, s.radius_max);
+  };
   const Vec3 len = s.hi - s.lo;
   const double region =
       s.cylinder ? std::numbers::pi * s.cylinder_radius * s.cylinder_radius * len.z : len.x * len.y * len.z;
   if (s.count > 0) {
     radii.reserve(s.count);
-    for (std::uint64_t k = 0; k < s.count; ++k) radii.push_back(rng.uniform(s.radius_min, s.radius_max));
+    for (std::uint64_t k = 0; k < s.count; ++k) radii.push_back(draw(rng));
   } else {
     // Σ (4/3)π R³ = (1 − n_t) V (physics.md §5.1 step 2).
     const double solid = (1.0 - s.target_porosity) * region;
     double vol = 0.0;
     while (vol < solid) {
-      const double r = rng.uniform(s.radius_min, s.radius_max);
+      const double r = draw(rng);
       const double v = (4.0 / 3.0) * std::numbers::pi * r * r * r;
       if (vol + v > solid && vol + 0.5 * v > solid) break;
       radii.push_back(r);

@@ -2,11 +2,13 @@
 // Random sequential insertion of non-overlapping spheres, and radius expansion: the first two
 // steps of specimen genesis (physics.md §5.1 steps 2–3).
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/Random.h"
 #include "core/Vec3.h"
 #include "engine/Simulation.h"
+#include "specimen/SizeDistribution.h"
 
 namespace dembreak {
 
@@ -18,6 +20,8 @@ struct PackSettings {
   double axis_x = 0.0, axis_y = 0.0, cylinder_radius = 0.0;
   double radius_min = 0.0;  ///< full-size radius range, drawn uniformly [m]
   double radius_max = 0.0;
+  /// Full-size radii from a tabulated curve instead of uniform on [radius_min, radius_max).
+  std::optional<SizeDistribution> size_distribution;
   double radius_scale = 1.0;     ///< insert at radius_scale × R (0.5 = the study's half size)
   std::uint64_t count = 0;       ///< number of balls; 0 = from target_porosity
   double target_porosity = 0.0;  ///< porosity of the full-size balls in the region
