@@ -57,6 +57,9 @@ endif()
 # decided at compile time, so one binary still gives bit-identical results for a given input and
 # any thread count; results may differ in the last bits between builds with other flags.
 target_compile_options(dembreak_lib PUBLIC -ffp-contract=fast)
+# sqrt need not set errno (nothing reads it): without this a sqrt in a loop is a possible call
+# and the force loop and the integrator cannot be vectorised. Results are unchanged.
+target_compile_options(dembreak_lib PUBLIC -fno-math-errno)
 
 add_executable(dembreak src/app/main.cpp)
 target_link_libraries(dembreak PRIVATE dembreak_lib CLI11::CLI11)
