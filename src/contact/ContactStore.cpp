@@ -7,7 +7,8 @@ namespace dembreak {
 void ContactStore::stash_history(std::span<const std::uint64_t> id) {
   stash_.clear();
   for (std::size_t c = 0; c < a.size(); ++c) {
-    if (history[c].state & bits(ContactState::touching)) stash_.emplace_back(pair_key(id[a[c]], id[b[c]]), history[c]);
+    if (state[c] & bits(ContactState::touching))
+      stash_.emplace_back(pair_key(id[a[c]], id[b[c]]), History{shear_force[c], state[c]});
   }
   std::sort(stash_.begin(), stash_.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
 }
@@ -17,7 +18,8 @@ void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint3
   const std::size_t n = pairs.size();
   a.resize(n);
   b.resize(n);
-  history.assign(n, ContactHistory{});
+  shear_force.assign(n, Vec3{});
+  state.assign(n, 0);
   bond.assign(n, -1);
   force_on_b.assign(n, Vec3{});
   torque_other.assign(n, Vec3{});
@@ -35,7 +37,10 @@ void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint3
     const std::uint64_t key = pair_key(id[i], id[j]);
     auto it =
         std::lower_bound(stash_.begin(), stash_.end(), key, [](const auto& e, std::uint64_t k) { return e.first < k; });
-    if (it != stash_.end() && it->first == key) history[c] = it->second;
+    if (it != stash_.end() && it->first == key) {
+      shear_force[c] = it->second.shear_force;
+      state[c] = it->second.state;
+    }
   }
   stash_.clear();
 
@@ -55,7 +60,7 @@ void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint3
 
 std::size_t ContactStore::touching_count() const {
   std::size_t n = 0;
-  for (const auto& h : history) n += (h.state & bits(ContactState::touching)) ? 1 : 0;
+  for (const std::uint8_t s : state) n += (s & bits(ContactState::touching)) ? 1 : 0;
   return n;
 }
 

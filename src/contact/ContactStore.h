@@ -1,7 +1,7 @@
 #pragma once
 // Ball–ball contact candidates with their history. Slots (a, b) index the ParticleStore and are
-// rebuilt with the neighbour list; the history (shear force, previous normal, slip state) is
-// carried across rebuilds and particle re-orderings by the pair's particle ids.
+// rebuilt with the neighbour list; the history (shear force, slip state) is carried across
+// rebuilds and particle re-orderings by the pair's particle ids.
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -18,7 +18,8 @@ enum class ContactState : std::uint8_t {
 };
 constexpr std::uint8_t bits(ContactState s) { return static_cast<std::uint8_t>(s); }
 
-/// Per-contact history that must survive neighbour rebuilds.
+/// History of a ball–wall contact (`WallContact`). The wall normal is fixed, so `normal` is
+/// always the current one.
 struct ContactHistory {
   Vec3 shear_force{};  ///< F_s, force on B (physics.md §0.3), ⊥ normal
   Vec3 normal{};       ///< unit normal of the last step, for the rotation of F_s
@@ -34,7 +35,11 @@ class ContactStore {
  public:
   // Candidate pairs: id[a[c]] < id[b[c]] always, so A/B roles are deterministic.
   std::vector<std::uint32_t> a, b;
-  std::vector<ContactHistory> history;
+  // History that must survive neighbour rebuilds, one array per field so that the force loop
+  // streams them (and vectorises). No normal is stored: the shear force is rotated into the new
+  // contact plane by projection (rotate_shear_into_plane, LinearContact.h).
+  std::vector<Vec3> shear_force;     ///< F_s, force on B (physics.md §0.3), ⊥ the last normal
+  std::vector<std::uint8_t> state;   ///< ContactState bits; open ⇒ shear_force = 0
   std::vector<std::int32_t> bond;  ///< index into BondStore::bonds of an intact bond, or −1
   // The force loop runs over blocks of `force_block` consecutive slots (spatially compact after
   // Morton sorting), one thread per block. A block visits its owner slots p in order: the
@@ -57,6 +62,12 @@ class ContactStore {
 
   std::size_t size() const { return a.size(); }
 
+  /// One contact's history, as stashed across rebuilds.
+  struct History {
+    Vec3 shear_force{};
+    std::uint8_t state = 0;
+  };
+
   /// Saves the history of every touching contact under its id key (call before re-slotting).
   void stash_history(std::span<const std::uint64_t> id);
   /// Installs new candidate pairs (grouped by their lower slot, ascending, as the neighbour
@@ -68,7 +79,7 @@ class ContactStore {
   std::size_t touching_count() const;
 
  private:
-  std::vector<std::pair<std::uint64_t, ContactHistory>> stash_;
+  std::vector<std::pair<std::uint64_t, History>> stash_;
 };
 
 }  // namespace dembreak

@@ -175,27 +175,195 @@ void Simulation::remove_particles(std::span<const std::uint8_t> remove) {
   install_neighbors();
 }
 
+namespace {
+
+// The ball–ball force loop runs in two passes over chunks of consecutive contacts. The first
+// evaluates the linear law of every contact of the chunk, independently of the others, with
+// straight-line code that the compiler vectorises (`omp simd`); the second, scalar, adds the
+// bonds and sums the results onto the balls in contact order, as a scalar loop would.
+constexpr std::uint32_t chunk_contacts = 256;
+
+struct ForceLoopInput {
+  const Vec3* x;
+  const Vec3* v;
+  const Vec3* w;
+  const double* r;
+  const double* mu;
+  const double* sf;
+  const std::uint32_t* ca;
+  const std::uint32_t* cb;
+  Vec3* shear;
+  Vec3* out_f;
+  LinearContact law;
+  Vec3 grad;         ///< affine velocity gradient of a strained periodic cell
+  Vec3 period;       ///< cell length on periodic axes, 0 on the others
+  Vec3 half_period;  ///< half the cell length on periodic axes, +∞ on the others
+  double h;
+};
+
+/// Per-contact results of one chunk, structure of arrays (unit-stride vector stores).
+struct alignas(64) ChunkScratch {
+  double tax[chunk_contacts], tay[chunk_contacts], taz[chunk_contacts];  ///< moment on A
+  double tbx[chunk_contacts], tby[chunk_contacts], tbz[chunk_contacts];  ///< moment on B
+  // New ContactState bits, 64-bit so that the vector loop has one element size (a byte array
+  // there would multiply its vectorisation factor by 8 and spill everything).
+  std::int64_t state[chunk_contacts];
+  std::int64_t ia[chunk_contacts], ib[chunk_contacts];  ///< the pair's slots, widened likewise
+  // Kinematics kept for the bond pass (bonded models only).
+  double nx[chunk_contacts], ny[chunk_contacts], nz[chunk_contacts];
+  double vsx[chunk_contacts], vsy[chunk_contacts], vsz[chunk_contacts];
+  double vn[chunk_contacts], spin[chunk_contacts], arm_a[chunk_contacts], arm_b[chunk_contacts];
+};
+
+/// c ? a : b per component (an aggregate ?: would go through memory and stop vectorisation).
+inline Vec3 select(bool c, const Vec3& a, const Vec3& b) {
+  return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
+}
+
+/// Minimum image of one component (Domain::wrap, as selects): `half` = +∞ leaves it alone.
+inline double wrap_select(double d, double len, double half) {
+  return d > half ? d - len : (d < -half ? d + len : d);
+}
+
+/// Linear contact law (physics.md §1.1) of contacts [c0, c1): updates their history, writes F
+/// (force on B) to out_f and the moments on A and B to the scratch. Open contacts get zero
+/// force and history. Every lane does the same arithmetic, so results do not depend on where a
+/// contact falls in a vector.
+template <bool Periodic, bool Bonded, StiffnessConvention Conv>
+void linear_contacts(const ForceLoopInput& in, std::uint32_t c0, std::uint32_t c1, ChunkScratch& s) {
+  const Vec3* x = in.x;
+  const Vec3* v = in.v;
+  const Vec3* w = in.w;
+  const double* r = in.r;
+  const double* mu = in.mu;
+  const double* sf = in.sf;
+  const std::uint32_t* ca = in.ca;
+  const std::uint32_t* cb = in.cb;
+  Vec3* shear = in.shear;
+  Vec3* out_f = in.out_f;
+  const LinearContact law = in.law;
+  const Vec3 grad = in.grad, period = in.period, half = in.half_period;
+  const double h = in.h;
+  const std::int64_t nk = c1 - c0;
+  for (std::int64_t k = 0; k < nk; ++k) {
+    s.ia[k] = ca[c0 + k];
+    s.ib[k] = cb[c0 + k];
+  }
+#pragma GCC ivdep
+  for (std::int64_t k = 0; k < nk; ++k) {
+    const std::int64_t c = c0 + k;
+    const std::int64_t i = s.ia[k], j = s.ib[k];
+    Vec3 d = x[j] - x[i];
+    if constexpr (Periodic) {
+      d.x = wrap_select(d.x, period.x, half.x);
+      d.y = wrap_select(d.y, period.y, half.y);
+      d.z = wrap_select(d.z, period.z, half.z);
+    }
+    // Kinematics of physics.md §0.3 (A = i, B = j by id, n from A to B).
+    const double ri = r[i], rj = r[j];
+    const double dist = std::sqrt(norm2(d));
+    const Vec3 n = d * (1.0 / dist);
+    const double overlap = ri + rj - dist;
+    const double arm_a = ri - 0.5 * overlap, arm_b = rj - 0.5 * overlap;
+    const Vec3 wi = w[i], wj = w[j];
+    Vec3 vrel = (v[j] + cross(wj, -arm_b * n)) - (v[i] + cross(wi, arm_a * n));
+    if constexpr (Periodic) vrel += hadamard(grad, d);
+    const double vn = dot(vrel, n);
+    const Vec3 vs = vrel - vn * n;
+    const double spin = 0.5 * dot(wi + wj, n) * h;
+    // F_n = K_n U_n; F_s rotated into the new plane, incremented by −K_s ΔU_s, capped at μF_n.
+    const ContactStiffness kc = law.pair_as<Conv>(ri, rj, sf[i], sf[j]);
+    const double fn = kc.kn * overlap;
+    const bool touching = overlap > 0.0;
+    // A contact that was open has F_s = 0 (kept so below), so the stored F_s needs no state test.
+    Vec3 fs = rotate_shear_into_plane(shear[c], n, spin) - (kc.ks * h) * vs;
+    const double fs2 = norm2(fs), limit = std::min(mu[i], mu[j]) * fn;
+    fs *= coulomb_scale(fs2, limit);
+    const bool slides = fs2 > limit * limit;
+    // Open: F_n = 0 and the shear force is reset (physics.md §1.1).
+    fs = select(touching, fs, Vec3{});
+    // Component stores: an aggregate store goes through memory and stops vectorisation.
+    shear[c].x = fs.x;
+    shear[c].y = fs.y;
+    shear[c].z = fs.z;
+    s.state[k] = touching ? (slides ? std::int64_t{bits(ContactState::touching) | bits(ContactState::sliding)}
+                                    : std::int64_t{bits(ContactState::touching)})
+                          : std::int64_t{0};
+    const Vec3 f = select(touching, fn * n + fs, Vec3{});
+    out_f[c].x = f.x;
+    out_f[c].y = f.y;
+    out_f[c].z = f.z;
+    // Moments about the centres: (x_c − x_A) × (−F) on A, (x_c − x_B) × F on B.
+    const Vec3 nxfs = cross(n, fs);
+    s.tax[k] = -arm_a * nxfs.x;
+    s.tay[k] = -arm_a * nxfs.y;
+    s.taz[k] = -arm_a * nxfs.z;
+    s.tbx[k] = -arm_b * nxfs.x;
+    s.tby[k] = -arm_b * nxfs.y;
+    s.tbz[k] = -arm_b * nxfs.z;
+    if constexpr (Bonded) {
+      s.nx[k] = n.x;
+      s.ny[k] = n.y;
+      s.nz[k] = n.z;
+      s.vsx[k] = vs.x;
+      s.vsy[k] = vs.y;
+      s.vsz[k] = vs.z;
+      s.vn[k] = vn;
+      s.spin[k] = spin;
+      s.arm_a[k] = arm_a;
+      s.arm_b[k] = arm_b;
+    }
+  }
+}
+
+using LinearContactsFn = void (*)(const ForceLoopInput&, std::uint32_t, std::uint32_t, ChunkScratch&);
+
+template <bool Periodic, bool Bonded>
+LinearContactsFn linear_contacts_for(StiffnessConvention conv) {
+  switch (conv) {
+    case StiffnessConvention::pfc4: return &linear_contacts<Periodic, Bonded, StiffnessConvention::pfc4>;
+    case StiffnessConvention::pfc5: return &linear_contacts<Periodic, Bonded, StiffnessConvention::pfc5>;
+    case StiffnessConvention::constant: break;
+  }
+  return &linear_contacts<Periodic, Bonded, StiffnessConvention::constant>;
+}
+
+}  // namespace
+
 template <bool Periodic, bool Bonded>
 void Simulation::compute_ball_forces_impl() {
   const std::size_t np = particles.size();
-  const Vec3* x = particles.position.data();
-  const Vec3* v = particles.velocity.data();
-  const Vec3* w = particles.angular_velocity.data();
-  const double* r = particles.radius.data();
-  const double* mu = particles.friction.data();
-  const double* sf = particles.stiffness_factor.data();
+  ForceLoopInput in{};
+  in.x = particles.position.data();
+  in.v = particles.velocity.data();
+  in.w = particles.angular_velocity.data();
+  in.r = particles.radius.data();
+  in.mu = particles.friction.data();
+  in.sf = particles.stiffness_factor.data();
+  in.ca = contacts.a.data();
+  in.cb = contacts.b.data();
+  in.shear = contacts.shear_force.data();
+  in.out_f = contacts.force_on_b.data();
+  in.law = contact_law;
+  in.grad = domain.velocity_gradient();
+  in.h = dt;
+  for (int k = 0; k < 3; ++k) {
+    const bool p = Periodic && domain.periodic[k];
+    in.period[k] = p ? domain.hi[k] - domain.lo[k] : 0.0;
+    in.half_period[k] = p ? 0.5 * (domain.hi[k] - domain.lo[k]) : std::numeric_limits<double>::infinity();
+  }
+  const LinearContactsFn linear = linear_contacts_for<Periodic, Bonded>(contact_law.convention);
+  const Vec3* x = in.x;
+  const Vec3* w = in.w;
   Vec3* force = particles.force.data();
   Vec3* torque = particles.torque.data();
-  const std::uint32_t* ca = contacts.a.data();
-  const std::uint32_t* cb = contacts.b.data();
+  const std::uint32_t* ca = in.ca;
+  const std::uint32_t* cb = in.cb;
   const std::uint32_t* owner = contacts.owner_offset.data();
-  ContactHistory* hist = contacts.history.data();
-  Vec3* out_f = contacts.force_on_b.data();
+  Vec3* out_f = in.out_f;
   Vec3* out_t = contacts.torque_other.data();
-  const LinearContact law = contact_law;
-  const Domain dom = domain;
-  const Vec3 grad = domain.velocity_gradient();
   const double h = dt;
+  std::uint8_t* state = contacts.state.data();
   std::int32_t* bond_of = contacts.bond.data();
   ParallelBond* bond_data = bonds.bonds.data();
   const double moment_factor = bonds.moment_factor;
@@ -207,97 +375,85 @@ void Simulation::compute_ball_forces_impl() {
 
   constexpr std::size_t block = ContactStore::force_block;
   const std::size_t blocks = (np + block - 1) / block;
-#pragma omp parallel for schedule(dynamic, 1) if (blocks > 1)
-  for (std::size_t blk = 0; blk < blocks; ++blk) {
-    const std::size_t lo = blk * block, hi = std::min(np, lo + block);
-    for (std::size_t q = lo; q < hi; ++q) {
-      force[q] = Vec3{};
-      torque[q] = Vec3{};
-    }
-    for (std::size_t p = lo; p < hi; ++p) {
-      Vec3 f_own{}, t_own{};
-      for (std::uint32_t c = owner[p]; c < owner[p + 1]; ++c) {
-        const std::uint32_t i = ca[c], j = cb[c];
-        Vec3 d = x[j] - x[i];
-        if constexpr (Periodic) dom.minimum_image(d);
-        const double sum_r = r[i] + r[j];
-        const double dist2 = norm2(d);
-        ContactHistory& hc = hist[c];
-        const std::int32_t bi = Bonded ? bond_of[c] : -1;
-        if (dist2 >= sum_r * sum_r && bi < 0) {
-          // Contact open: F_n = 0 and the shear force is reset (physics.md §1.1). Outputs of a
-          // contact that was already open are zero; skip rewriting them.
-          if (hc.state == 0) continue;
-          hc.state = 0;
-          hc.shear_force = Vec3{};
-          out_f[c] = Vec3{};
-          out_t[c] = Vec3{};
-          continue;
-        }
-        // Kinematics of physics.md §0.3 (A = i, B = j by id, n from A to B).
-        const double dist = std::sqrt(dist2);
-        const Vec3 n = d * (1.0 / dist);
-        const double overlap = sum_r - dist;
-        const double arm_a = r[i] - 0.5 * overlap, arm_b = r[j] - 0.5 * overlap;
-        Vec3 vrel = (v[j] + cross(w[j], -arm_b * n)) - (v[i] + cross(w[i], arm_a * n));
-        if constexpr (Periodic) vrel += hadamard(grad, d);
-        const double vn = dot(vrel, n);
-        const Vec3 vs = vrel - vn * n;
-        const Vec3 spin_dt = (0.5 * dot(w[i] + w[j], n) * h) * n;
-        Vec3 f{}, shear_total{}, moment_b{};
-        if (overlap > 0.0) {
-          const ContactStiffness k = law.pair(r[i], r[j], sf[i], sf[j]);
-          const double fn = k.kn * overlap;
-          const bool was_touching = (hc.state & bits(ContactState::touching)) != 0;
-          const bool slides = update_shear_force(hc.shear_force, hc.normal, n, was_touching, spin_dt, vs * h, k.ks,
-                                                 std::min(mu[i], mu[j]) * fn);
-          hc.normal = n;
-          hc.state = bits(ContactState::touching) | (slides ? bits(ContactState::sliding) : 0);
-          f = fn * n + hc.shear_force;
-          shear_total = hc.shear_force;
-        } else if (hc.state != 0) {
-          hc.state = 0;
-          hc.shear_force = Vec3{};
-        }
-        if (Bonded && bi >= 0) {
-          ParallelBond& b = bond_data[bi];
-          BondStresses st;
-          const BondState result =
-              update_parallel_bond(b, n, spin_dt, vn * h, vs * h, (w[j] - w[i]) * h, moment_factor, st);
-          if (result == BondState::intact) {
-            f += b.fn * n + b.fs;
-            shear_total += b.fs;
-            moment_b = b.mt * n + b.mb;
-          } else {
-            // Fails on the updated state and exerts nothing in this cycle (physics.md §3.6).
-            b.state = result;
-            bond_of[c] = -1;
-            BondBreak e{step_now, time_now, stage_now,           result,       x[i] + arm_a * n,
-                        b.id_a,   b.id_b,   b.radius_multiplier, st.sigma_max, st.tau_max};
+#pragma omp parallel if (blocks > 1)
+  {
+    ChunkScratch scratch;
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t blk = 0; blk < blocks; ++blk) {
+      const std::size_t lo = blk * block, hi = std::min(np, lo + block);
+      for (std::size_t q = lo; q < hi; ++q) {
+        force[q] = Vec3{};
+        torque[q] = Vec3{};
+      }
+      const std::uint32_t block_end = owner[hi];
+      std::uint32_t chunk_begin = owner[lo], chunk_end = owner[lo];
+      for (std::size_t p = lo; p < hi; ++p) {
+        Vec3 f_own{}, t_own{};
+        for (std::uint32_t c = owner[p]; c < owner[p + 1]; ++c) {
+          if (c == chunk_end) {
+            chunk_begin = c;
+            chunk_end = std::min(block_end, c + chunk_contacts);
+            linear(in, chunk_begin, chunk_end, scratch);
+            if constexpr (Bonded) {
+              // Parallel bonds (physics.md §2.3) from the kinematics of the linear pass.
+              for (std::uint32_t b = chunk_begin; b < chunk_end; ++b) {
+                const std::int32_t bi = bond_of[b];
+                if (bi < 0) continue;
+                const std::uint32_t k = b - chunk_begin, i = ca[b], j = cb[b];
+                const Vec3 n{scratch.nx[k], scratch.ny[k], scratch.nz[k]};
+                const Vec3 vs{scratch.vsx[k], scratch.vsy[k], scratch.vsz[k]};
+                const double arm_a = scratch.arm_a[k];
+                ParallelBond& bd = bond_data[bi];
+                BondStresses st;
+                const BondState result = update_parallel_bond(bd, n, scratch.spin[k] * n, scratch.vn[k] * h, vs * h,
+                                                              (w[j] - w[i]) * h, moment_factor, st);
+                if (result == BondState::intact) {
+                  out_f[b] += bd.fn * n + bd.fs;
+                  // M̄ on B, −M̄ on A, plus the moments of the bond's shear force at the contact.
+                  const Vec3 moment_b = bd.mt * n + bd.mb;
+                  const Vec3 nxfs = cross(n, bd.fs);
+                  const double arm_b = scratch.arm_b[k];
+                  const Vec3 ta = -moment_b - arm_a * nxfs, tb = moment_b - arm_b * nxfs;
+                  scratch.tax[k] += ta.x;
+                  scratch.tay[k] += ta.y;
+                  scratch.taz[k] += ta.z;
+                  scratch.tbx[k] += tb.x;
+                  scratch.tby[k] += tb.y;
+                  scratch.tbz[k] += tb.z;
+                } else {
+                  // Fails on the updated state and exerts nothing in this cycle (physics.md §3.6).
+                  bd.state = result;
+                  bond_of[b] = -1;
+                  BondBreak e{step_now, time_now, stage_now,            result,       x[i] + arm_a * n,
+                              bd.id_a,  bd.id_b,  bd.radius_multiplier, st.sigma_max, st.tau_max};
 #pragma omp critical(dembreak_bond_breaks)
-            pending.push_back(e);
+                  pending.push_back(e);
+                }
+              }
+            }
+          }
+          // Branch-free: whether the owner is A or B depends on id order, random in space.
+          const std::uint32_t k = c - chunk_begin;
+          state[c] = static_cast<std::uint8_t>(scratch.state[k]);
+          const Vec3 f = out_f[c];
+          const Vec3 ta{scratch.tax[k], scratch.tay[k], scratch.taz[k]};
+          const Vec3 tb{scratch.tbx[k], scratch.tby[k], scratch.tbz[k]};
+          const bool owner_is_a = ca[c] == p;
+          const double sign = owner_is_a ? -1.0 : 1.0;
+          f_own += sign * f;
+          t_own += owner_is_a ? ta : tb;
+          const Vec3 t_other = owner_is_a ? tb : ta;
+          const std::uint32_t q = owner_is_a ? cb[c] : ca[c];
+          if (q < hi) {
+            force[q] -= sign * f;
+            torque[q] += t_other;
+          } else {
+            out_t[c] = t_other;
           }
         }
-        out_f[c] = f;
-        // Moments about the centres: (x_c − x_B) × F + M̄ on B and (x_c − x_A) × (−F) − M̄ on A.
-        // Branch-free: whether the owner is A or B depends on id order, which is random in space.
-        const Vec3 nxfs = cross(n, shear_total);
-        const bool owner_is_a = i == p;
-        const double sign = owner_is_a ? -1.0 : 1.0;
-        const double arm_own = owner_is_a ? arm_a : arm_b, arm_other = owner_is_a ? arm_b : arm_a;
-        f_own += sign * f;
-        t_own += sign * moment_b - arm_own * nxfs;
-        const Vec3 t_other = -sign * moment_b - arm_other * nxfs;
-        const std::uint32_t q = owner_is_a ? j : i;
-        if (q < hi) {
-          force[q] -= sign * f;
-          torque[q] += t_other;
-        } else {
-          out_t[c] = t_other;
-        }
+        force[p] += f_own;
+        torque[p] += t_own;
       }
-      force[p] += f_own;
-      torque[p] += t_own;
     }
   }
   if (!pending.empty()) {
@@ -509,7 +665,7 @@ double Simulation::critical_time_step() const {
   const auto& r = particles.radius;
   const auto& sf = particles.stiffness_factor;
   for (std::size_t c = 0; c < contacts.size(); ++c) {
-    if (!(contacts.history[c].state & bits(ContactState::touching))) continue;
+    if (!(contacts.state[c] & bits(ContactState::touching))) continue;
     const std::uint32_t i = contacts.a[c], j = contacts.b[c];
     const ContactStiffness k = contact_law.pair(r[i], r[j], sf[i], sf[j]);
     const double kmax = std::max(k.kn, k.ks);
@@ -581,11 +737,10 @@ double Simulation::strain_energy() const {
     Vec3 d = particles.position[j] - particles.position[i];
     domain.minimum_image(d);
     const double overlap = r[i] + r[j] - norm(d);
-    const auto& h = contacts.history[c];
-    if (overlap <= 0.0 && !(h.state & bits(ContactState::touching))) return 0.0;
+    if (overlap <= 0.0 && !(contacts.state[c] & bits(ContactState::touching))) return 0.0;
     const ContactStiffness k = contact_law.pair(r[i], r[j], sf[i], sf[j]);
     double s = overlap > 0.0 ? 0.5 * k.kn * overlap * overlap : 0.0;
-    if (k.ks > 0.0) s += 0.5 * norm2(h.shear_force) / k.ks;
+    if (k.ks > 0.0) s += 0.5 * norm2(contacts.shear_force[c]) / k.ks;
     return s;
   });
   for (const auto& wall : walls)
@@ -632,7 +787,7 @@ double Simulation::unbalanced_force_ratio() const {
 std::size_t Simulation::touching_contacts() const {
   std::size_t n = 0;
   for (std::size_t c = 0; c < contacts.size(); ++c)
-    n += ((contacts.history[c].state & bits(ContactState::touching)) || contacts.bond[c] >= 0) ? 1 : 0;
+    n += ((contacts.state[c] & bits(ContactState::touching)) || contacts.bond[c] >= 0) ? 1 : 0;
   for (const auto& wall : walls) n += wall.touching;
   return n;
 }

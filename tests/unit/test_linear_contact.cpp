@@ -148,6 +148,41 @@ TEST(unitShearUpdate, RotateIntoPlaneKeepsMagnitudeAndIsTangent) {
   EXPECT_LT(std::abs(dot(out, n_new)), 1e-15 * norm(fs));
 }
 
+TEST(unitShearUpdate, ProjectionRotationKeepsMagnitudeAndIsTangent) {
+  // The ball–ball form needs no previous normal: F_s ⊥ n_old = x, the normal tilts by θ in x–y.
+  const Vec3 fs{0.0, 2.0, 1.0};
+  const double th = 0.01;
+  const Vec3 n_new{std::cos(th), std::sin(th), 0.0};
+  const Vec3 out = dembreak::rotate_shear_into_plane(fs, n_new, 0.0);
+  EXPECT_NEAR(norm(out), norm(fs), 1e-15 * norm(fs));  // magnitude restored: rounding only
+  EXPECT_LT(std::abs(dot(out, n_new)), 1e-15 * norm(fs));
+  // Projection keeps the component along the tilt axis z and shrinks the one along the tilt
+  // direction by cos θ before the magnitude is restored: out ∝ (−sinθ cosθ F_y, cos²θ F_y, F_z).
+  const double c = std::cos(th), s = std::sin(th);
+  const Vec3 dir{-s * c * fs.y, c * c * fs.y, fs.z};
+  const Vec3 expected = dir * (norm(fs) / norm(dir));
+  EXPECT_LT(norm(out - expected), 1e-15 * norm(fs));
+}
+
+TEST(unitShearUpdate, ProjectionRotationSpinTurnsAboutNormal) {
+  // Pure spin: F ← F + s n × F, then |F| restored, turns F_s about n by atan(s).
+  const Vec3 n{0.0, 0.0, 1.0};
+  const Vec3 fs{3.0, 0.0, 0.0};
+  const double spin = 1e-3;
+  const Vec3 out = dembreak::rotate_shear_into_plane(fs, n, spin);
+  const double a = std::atan(spin);
+  EXPECT_LT(norm(out - Vec3{3.0 * std::cos(a), 3.0 * std::sin(a), 0.0}), 1e-15 * 3.0);
+  // No stored force stays none (no 0/0).
+  EXPECT_EQ(norm(dembreak::rotate_shear_into_plane(Vec3{}, n, spin)), 0.0);
+}
+
+TEST(unitShearUpdate, CoulombScale) {
+  EXPECT_EQ(dembreak::coulomb_scale(0.25, 1.0), 1.0);   // |F_s| = 0.5 < μF_n = 1: sticks
+  EXPECT_EQ(dembreak::coulomb_scale(4.0, 1.0), 0.5);    // |F_s| = 2: scaled to 1
+  EXPECT_EQ(dembreak::coulomb_scale(4.0, 0.0), 0.0);    // no normal force: no shear force
+  EXPECT_EQ(dembreak::coulomb_scale(0.0, 0.0), 1.0);    // nothing to scale
+}
+
 TEST(unitShearUpdate, CoulombCap) {
   Vec3 fs{};
   const Vec3 n{0, 0, 1};

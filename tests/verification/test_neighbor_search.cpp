@@ -99,7 +99,7 @@ void run_case(const Case& c) {
     for (std::size_t k = 0; k < sim.contacts.size(); ++k) {
       const std::uint64_t pk = key(sim.contacts.a[k], sim.contacts.b[k]);
       candidates.push_back(pk);
-      if (sim.contacts.history[k].state & bits(ContactState::touching)) touching_flagged.push_back(pk);
+      if (sim.contacts.state[k] & bits(ContactState::touching)) touching_flagged.push_back(pk);
     }
     std::sort(candidates.begin(), candidates.end());
     std::sort(touching_flagged.begin(), touching_flagged.end());

@@ -54,10 +54,13 @@ void run_rigid_rotation(Axis axis) {
   sim.particles.velocity[1] = Vec3{};
   sim.cycle_once();
   ASSERT_EQ(sim.contacts.size(), 1u);
-  const Vec3 fs0 = sim.contacts.history[0].shear_force;
-  const double fn0 = dot(sim.contacts.force_on_b[0], sim.contacts.history[0].normal);
+  const Vec3 fs0 = sim.contacts.shear_force[0];
+  // The last cycle left the balls where it found them (both at rest): its normal, A → B.
+  const Vec3 n_start =
+      unit(sim.particles.position[sim.contacts.b[0]] - sim.particles.position[sim.contacts.a[0]]);
+  const double fn0 = dot(sim.contacts.force_on_b[0], n_start);
   ASSERT_GT(norm(fs0), 0.4);
-  ASSERT_FALSE(sim.contacts.history[0].state & bits(ContactState::sliding));
+  ASSERT_FALSE(sim.contacts.state[0] & bits(ContactState::sliding));
 
   // Slots may be re-sorted by rebuilds: address the balls by id.
   auto slot_of = [&](std::uint64_t id) { return sim.particles.id[0] == id ? 0u : 1u; };
@@ -95,11 +98,11 @@ void run_rigid_rotation(Axis axis) {
     n_last = unit(sim.particles.position[slot_of(1)] - sim.particles.position[slot_of(0)]);
     sim.cycle_once();
     ASSERT_EQ(sim.contacts.size(), 1u);
-    const Vec3& fs = sim.contacts.history[0].shear_force;
+    const Vec3& fs = sim.contacts.shear_force[0];
     max_mag_err = std::max(max_mag_err, std::abs(norm(fs) / norm(fs0) - 1.0));
     max_normal_part = std::max(max_normal_part, std::abs(dot(fs, n_last)) / norm(fs));
   }
-  const Vec3 fs = sim.contacts.history[0].shear_force;
+  const Vec3 fs = sim.contacts.shear_force[0];
   const Vec3 expected = rotate(fs0, k, total);
   const double dir_err = norm(fs - expected) / norm(fs0);
   const double fn = dot(sim.contacts.force_on_b[0], n_last);
@@ -128,7 +131,7 @@ void run_rigid_rotation(Axis axis) {
   EXPECT_NEAR(dir_err, skew_predicted, 0.05 * skew_predicted + 1e-6);
   // The overlap is kept exact, so the normal force must not change (rounding of the positions).
   EXPECT_NEAR(fn / fn0, 1.0, 1e-9);
-  EXPECT_FALSE(sim.contacts.history[0].state & bits(ContactState::sliding));
+  EXPECT_FALSE(sim.contacts.state[0] & bits(ContactState::sliding));
   // Turning about the line of centres leaves the centres in place; every other axis moves them
   // by ~R, so the history must also survive neighbour rebuilds.
   if (axis != Axis::normal) {

@@ -27,7 +27,7 @@ double spring_energy_at_positions(const Simulation& sim) {
     }
   for (std::size_t c = 0; c < sim.contacts.size(); ++c) {
     const ContactStiffness k = sim.contact_law.pair(r[sim.contacts.a[c]], r[sim.contacts.b[c]], 1.0, 1.0);
-    e += 0.5 * norm2(sim.contacts.history[c].shear_force) / k.ks;
+    e += 0.5 * norm2(sim.contacts.shear_force[c]) / k.ks;
   }
   return e;
 }
