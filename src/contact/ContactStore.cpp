@@ -22,7 +22,7 @@ void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint3
   state.assign(n, 0);
   bond.assign(n, -1);
   force_on_b.assign(n, Vec3{});
-  torque_other.assign(n, Vec3{});
+  cross_slot.assign(n, 0);
   owner_offset.assign(particle_count + 1, 0);
   for (std::size_t c = 0; c < n; ++c) ++owner_offset[std::min(pairs[c].first, pairs[c].second) + 1];
   for (std::size_t p = 0; p < particle_count; ++p) owner_offset[p + 1] += owner_offset[p];
@@ -44,17 +44,17 @@ void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint3
   }
   stash_.clear();
 
-  // Cross-block incidence of the non-owner ball, in increasing contact index.
+  // Cross-block entries of the non-owner ball, in increasing contact index.
   incidence_offset.assign(particle_count + 1, 0);
   for (std::size_t c = 0; c < n; ++c)
     if (crosses_blocks(a[c], b[c])) ++incidence_offset[std::max(a[c], b[c]) + 1];
   for (std::size_t p = 0; p < particle_count; ++p) incidence_offset[p + 1] += incidence_offset[p];
-  incidence.resize(incidence_offset[particle_count]);
+  cross_force.assign(incidence_offset[particle_count], Vec3{});
+  cross_torque.assign(incidence_offset[particle_count], Vec3{});
   std::vector<std::uint32_t> fill(incidence_offset.begin(), incidence_offset.end() - 1);
   for (std::size_t c = 0; c < n; ++c) {
     if (!crosses_blocks(a[c], b[c])) continue;
-    const bool other_is_b = b[c] > a[c];
-    incidence[fill[std::max(a[c], b[c])]++] = static_cast<std::uint32_t>((c << 1) | (other_is_b ? 1u : 0u));
+    cross_slot[c] = fill[std::max(a[c], b[c])]++;
   }
 }
 

@@ -45,18 +45,20 @@ class ContactStore {
   // Morton sorting), one thread per block. A block visits its owner slots p in order: the
   // contacts of p (the pair's lower slot) are [owner_offset[p], owner_offset[p+1]). A contact
   // whose other ball is in the same block adds to that ball directly; one that crosses blocks
-  // writes the other ball's moment to `torque_other` and is gathered afterwards through the
-  // incidence lists. Every sum has a fixed order, independent of the thread count, and no
-  // atomics are needed.
+  // writes the other ball's force and moment to its entry of the cross-block lists, which are
+  // summed per ball afterwards. Every sum has a fixed order, independent of the thread count,
+  // and no atomics are needed.
   static constexpr std::uint32_t force_block = 2048;
-  std::vector<Vec3> force_on_b;    ///< F, the force A exerts on B (every contact, for diagnostics)
-  std::vector<Vec3> torque_other;  ///< moment on the non-owner ball (cross-block contacts only)
+  std::vector<Vec3> force_on_b;  ///< F, the force A exerts on B (every contact, for diagnostics)
   std::vector<std::uint32_t> owner_offset;
 
-  /// Cross-block incidence of non-owner balls (CSR): entries [offset[p], offset[p+1]) are
-  /// (contact << 1) | is_b.
+  /// Cross-block contributions to non-owner balls (CSR by ball): entries [offset[p], offset[p+1])
+  /// hold the force and moment on ball p from its cross-block contacts, in increasing contact
+  /// order; cross_slot[c] is contact c's entry (cross-block contacts only). Written by the force
+  /// loop, read sequentially by the gather.
   std::vector<std::uint32_t> incidence_offset;
-  std::vector<std::uint32_t> incidence;
+  std::vector<std::uint32_t> cross_slot;
+  std::vector<Vec3> cross_force, cross_torque;
 
   static bool crosses_blocks(std::uint32_t i, std::uint32_t j) { return i / force_block != j / force_block; }
 

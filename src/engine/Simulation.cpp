@@ -361,7 +361,9 @@ void Simulation::compute_ball_forces_impl() {
   const std::uint32_t* cb = in.cb;
   const std::uint32_t* owner = contacts.owner_offset.data();
   Vec3* out_f = in.out_f;
-  Vec3* out_t = contacts.torque_other.data();
+  const std::uint32_t* cross_slot = contacts.cross_slot.data();
+  Vec3* cross_f = contacts.cross_force.data();
+  Vec3* cross_t = contacts.cross_torque.data();
   const double h = dt;
   std::uint8_t* state = contacts.state.data();
   std::int32_t* bond_of = contacts.bond.data();
@@ -438,17 +440,19 @@ void Simulation::compute_ball_forces_impl() {
           const Vec3 f = out_f[c];
           const Vec3 ta{scratch.tax[k], scratch.tay[k], scratch.taz[k]};
           const Vec3 tb{scratch.tbx[k], scratch.tby[k], scratch.tbz[k]};
-          const bool owner_is_a = ca[c] == p;
+          const bool owner_is_a = scratch.ia[k] == static_cast<std::int64_t>(p);
           const double sign = owner_is_a ? -1.0 : 1.0;
           f_own += sign * f;
           t_own += owner_is_a ? ta : tb;
           const Vec3 t_other = owner_is_a ? tb : ta;
-          const std::uint32_t q = owner_is_a ? cb[c] : ca[c];
+          const std::size_t q = static_cast<std::size_t>(owner_is_a ? scratch.ib[k] : scratch.ia[k]);
           if (q < hi) {
             force[q] -= sign * f;
             torque[q] += t_other;
           } else {
-            out_t[c] = t_other;
+            const std::uint32_t e = cross_slot[c];
+            cross_f[e] = -sign * f;
+            cross_t[e] = t_other;
           }
         }
         force[p] += f_own;
@@ -569,21 +573,20 @@ void Simulation::gather_forces() {
     }
   }
   const std::uint32_t* off = contacts.incidence_offset.data();
-  const std::uint32_t* inc = contacts.incidence.data();
-  const Vec3* cf = contacts.force_on_b.data();
-  const Vec3* ct = contacts.torque_other.data();
+  const Vec3* cf = contacts.cross_force.data();
+  const Vec3* ct = contacts.cross_torque.data();
   // Gravity acts on the physical mass, not on the density-scaled inertial mass.
   const Vec3 g = integration.gravity * (1.0 / integration.density_scale);
+  // Without gravity a ball with no cross-block contact has nothing to add: skip it rather than
+  // re-read and re-write its force and moment.
+  const bool no_gravity = g == Vec3{};
 #pragma omp parallel for schedule(static) if (n > parallel_min_items)
   for (std::size_t p = 0; p < n; ++p) {
+    if (no_gravity && off[p] == off[p + 1]) continue;
     Vec3 fp = f[p] + m[p] * g, tp = t[p];
     for (std::uint32_t e = off[p]; e < off[p + 1]; ++e) {
-      const std::uint32_t c = inc[e] >> 1;
-      if (inc[e] & 1u)
-        fp += cf[c];
-      else
-        fp -= cf[c];
-      tp += ct[c];
+      fp += cf[e];
+      tp += ct[e];
     }
     f[p] = fp;
     t[p] = tp;
