@@ -107,7 +107,7 @@ class DrillStage final : public Stage {
       const double before = sim.contact_law.pair(p.radius[i], p.radius[j], sf_old[i], sf_old[j]).ks;
       const double after =
           sim.contact_law.pair(p.radius[i], p.radius[j], p.stiffness_factor[i], p.stiffness_factor[j]).ks;
-      cs.history[k].shear_force *= before > 0.0 ? after / before : 0.0;
+      cs.shear_force[k] *= before > 0.0 ? after / before : 0.0;
       if (cs.bond[k] >= 0) {
         ParallelBond& b = sim.bonds.bonds[static_cast<std::size_t>(cs.bond[k])];
         b.stiffness_scale *= ratio;

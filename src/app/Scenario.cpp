@@ -230,7 +230,7 @@ nlohmann::json specimen_summary(const Simulation& sim, const nlohmann::json& sta
   const double porosity = specimen_porosity(sim);
   std::size_t ball_ball = 0, ball_wall = 0;
   for (std::size_t c = 0; c < sim.contacts.size(); ++c)
-    ball_ball += (sim.contacts.history[c].state & bits(ContactState::touching)) || sim.contacts.bond[c] >= 0;
+    ball_ball += (sim.contacts.state[c] & bits(ContactState::touching)) || sim.contacts.bond[c] >= 0;
   for (const auto& w : sim.walls) ball_wall += w.touching;
   std::size_t floaters = 0;
   for (const auto& st : stages)

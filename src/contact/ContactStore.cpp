@@ -7,7 +7,8 @@ namespace dembreak {
 void ContactStore::stash_history(std::span<const std::uint64_t> id) {
   stash_.clear();
   for (std::size_t c = 0; c < a.size(); ++c) {
-    if (history[c].state & bits(ContactState::touching)) stash_.emplace_back(pair_key(id[a[c]], id[b[c]]), history[c]);
+    if (state[c] & bits(ContactState::touching))
+      stash_.emplace_back(pair_key(id[a[c]], id[b[c]]), History{shear_force[c], state[c]});
   }
   std::sort(stash_.begin(), stash_.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
 }
@@ -17,10 +18,11 @@ void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint3
   const std::size_t n = pairs.size();
   a.resize(n);
   b.resize(n);
-  history.assign(n, ContactHistory{});
+  shear_force.assign(n, Vec3{});
+  state.assign(n, 0);
   bond.assign(n, -1);
   force_on_b.assign(n, Vec3{});
-  torque_other.assign(n, Vec3{});
+  cross_slot.assign(n, 0);
   owner_offset.assign(particle_count + 1, 0);
   for (std::size_t c = 0; c < n; ++c) ++owner_offset[std::min(pairs[c].first, pairs[c].second) + 1];
   for (std::size_t p = 0; p < particle_count; ++p) owner_offset[p + 1] += owner_offset[p];
@@ -35,27 +37,30 @@ void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint3
     const std::uint64_t key = pair_key(id[i], id[j]);
     auto it =
         std::lower_bound(stash_.begin(), stash_.end(), key, [](const auto& e, std::uint64_t k) { return e.first < k; });
-    if (it != stash_.end() && it->first == key) history[c] = it->second;
+    if (it != stash_.end() && it->first == key) {
+      shear_force[c] = it->second.shear_force;
+      state[c] = it->second.state;
+    }
   }
   stash_.clear();
 
-  // Cross-block incidence of the non-owner ball, in increasing contact index.
+  // Cross-block entries of the non-owner ball, in increasing contact index.
   incidence_offset.assign(particle_count + 1, 0);
   for (std::size_t c = 0; c < n; ++c)
     if (crosses_blocks(a[c], b[c])) ++incidence_offset[std::max(a[c], b[c]) + 1];
   for (std::size_t p = 0; p < particle_count; ++p) incidence_offset[p + 1] += incidence_offset[p];
-  incidence.resize(incidence_offset[particle_count]);
+  cross_force.assign(incidence_offset[particle_count], Vec3{});
+  cross_torque.assign(incidence_offset[particle_count], Vec3{});
   std::vector<std::uint32_t> fill(incidence_offset.begin(), incidence_offset.end() - 1);
   for (std::size_t c = 0; c < n; ++c) {
     if (!crosses_blocks(a[c], b[c])) continue;
-    const bool other_is_b = b[c] > a[c];
-    incidence[fill[std::max(a[c], b[c])]++] = static_cast<std::uint32_t>((c << 1) | (other_is_b ? 1u : 0u));
+    cross_slot[c] = fill[std::max(a[c], b[c])]++;
   }
 }
 
 std::size_t ContactStore::touching_count() const {
   std::size_t n = 0;
-  for (const auto& h : history) n += (h.state & bits(ContactState::touching)) ? 1 : 0;
+  for (const std::uint8_t s : state) n += (s & bits(ContactState::touching)) ? 1 : 0;
   return n;
 }
 

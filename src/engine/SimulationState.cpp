@@ -64,8 +64,8 @@ void members(V& v, P& p) {
 }
 template <class V, Is<ContactStore> C>
 void members(V& v, C& c) {
-  v(c.a), v(c.b), v(c.history), v(c.bond), v(c.force_on_b), v(c.torque_other), v(c.owner_offset),
-      v(c.incidence_offset), v(c.incidence);
+  v(c.a), v(c.b), v(c.shear_force), v(c.state), v(c.bond), v(c.force_on_b), v(c.owner_offset),
+      v(c.incidence_offset), v(c.cross_slot), v(c.cross_force), v(c.cross_torque);
 }
 template <class V, Is<BondStore> B>
 void members(V& v, B& b) {
@@ -189,7 +189,8 @@ void Simulation::load_state(BinaryReader& in) {
     if (s != n) throw BinaryFormatError("particle arrays of different lengths");
   const auto& c = contacts;
   const std::size_t nc = c.a.size();
-  if (c.b.size() != nc || c.history.size() != nc || c.bond.size() != nc || c.force_on_b.size() != nc)
+  if (c.b.size() != nc || c.shear_force.size() != nc || c.state.size() != nc || c.bond.size() != nc ||
+      c.force_on_b.size() != nc || c.cross_slot.size() != nc)
     throw BinaryFormatError("contact arrays of different lengths");
   for (std::size_t k = 0; k < nc; ++k) {
     if (c.a[k] >= n || c.b[k] >= n) throw BinaryFormatError("contact refers to a missing particle");

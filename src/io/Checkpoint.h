@@ -13,7 +13,7 @@
 
 namespace dembreak {
 
-inline constexpr std::uint32_t checkpoint_format_version = 1;
+inline constexpr std::uint32_t checkpoint_format_version = 2;  // 2: contact history as arrays
 
 /// Where the scenario runner stands when the checkpoint is written.
 struct RunPosition {

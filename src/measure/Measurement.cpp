@@ -124,7 +124,7 @@ RegionMeasurement measure_region(const Simulation& sim, const Region& region, co
   for (std::size_t c = 0; c < cs.size(); ++c) {
     const std::uint32_t a = cs.a[c], b = cs.b[c];
     if (member[a] == not_in_s && member[b] == not_in_s) continue;
-    const bool active = (cs.history[c].state & bits(ContactState::touching)) != 0 || cs.bond[c] >= 0;
+    const bool active = (cs.state[c] & bits(ContactState::touching)) != 0 || cs.bond[c] >= 0;
     if (!active) continue;
     Vec3 d = p.position[b] - p.position[a];
     sim.domain.minimum_image(d);
