@@ -160,7 +160,6 @@ class RemoveFloatersStage final : public Stage {
     auto& pass = ctx.stage_aux[0];
     auto& removed = ctx.stage_aux[1];
     auto& origin = ctx.stage_aux[2];
-    nlohmann::json passes = nlohmann::json::array();
     bool resuming = ctx.resumed && pass > 0;
     ctx.progress.begin_stage(ctx.stage_name, 0);
     std::size_t left_after_passes = 0;
@@ -178,7 +177,6 @@ class RemoveFloatersStage final : public Stage {
         const std::size_t n = prune_floaters(sim, min_contacts, false, gap_tolerance);
         removed += n;
         ++pass;
-        passes.push_back({{"removed", n}});
         if (n == 0) break;
         sim.update_time_step();
         origin = ctx.stage_cycles;

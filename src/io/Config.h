@@ -51,7 +51,7 @@ class Config {
   std::array<bool, 3> bool3(std::string_view key, std::array<bool, 3> fallback);
   /// An array of strings (absent = `fallback`).
   std::vector<std::string> string_list(std::string_view key, std::vector<std::string> fallback);
-  /// The keys present in this table, in file order.
+  /// The keys present in this table, in key order (toml++ keeps tables sorted).
   std::vector<std::string> keys() const;
 
   bool has(std::string_view key) const { return table_->contains(key); }
