@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "app/HistoryWriter.h"
 #include "app/Progress.h"
 #include "app/Stages.h"
 #include "core/Error.h"

@@ -228,10 +228,9 @@ nlohmann::json specimen_summary(const Simulation& sim, const nlohmann::json& sta
   const auto& p = sim.particles;
   const double volume = container_volume(sim);
   const double porosity = specimen_porosity(sim);
-  std::size_t ball_ball = 0, ball_wall = 0;
-  for (std::size_t c = 0; c < sim.contacts.size(); ++c)
-    ball_ball += (sim.contacts.state[c] & bits(ContactState::touching)) || sim.contacts.bond[c] >= 0;
+  std::size_t ball_wall = 0;
   for (const auto& w : sim.walls) ball_wall += w.touching;
+  const std::size_t ball_ball = sim.touching_contacts() - ball_wall;
   std::size_t floaters = 0;
   for (const auto& st : stages)
     if (st.contains("floaters_removed")) floaters += st["floaters_removed"].get<std::size_t>();

@@ -575,7 +575,9 @@ void Simulation::apply_servo() {
       // Suggested cap (physics.md §4.4): v_max Δt ≤ 1e-3 R_min.
       v_cap = dt > 0.0 ? wall.servo.max_step_fraction * rmin_at_rebuild_ / dt : 0.0;
     }
-    wall.velocity = -servo_outward_velocity(wall.servo, wall_stress(w), wall.stiffness, wall_area(w), dt, v_cap);
+    const double area = wall_area(w);
+    const double stress = area > 0.0 ? wall.normal_force / area : 0.0;  // σ_w of §4.3
+    wall.velocity = -servo_outward_velocity(wall.servo, stress, wall.stiffness, area, dt, v_cap);
   }
 }
 
