@@ -56,7 +56,7 @@ add_test(NAME specimen.quick.drill_kirsch
 set_tests_properties(specimen.quick.drill_kirsch PROPERTIES FIXTURES_REQUIRED quick_specimen
                      FIXTURES_SETUP quick_kirsch TIMEOUT 300 LABELS specimen)
 add_test(NAME specimen.quick.drill_kirsch_checks
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_wall_stress.py ${CMAKE_BINARY_DIR}/fixtures/quick-kirsch 1.5)
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_wall_stress.py ${CMAKE_BINARY_DIR}/fixtures/quick-kirsch 12 0.85)
 set_tests_properties(specimen.quick.drill_kirsch_checks PROPERTIES FIXTURES_REQUIRED quick_kirsch TIMEOUT 60 LABELS specimen)
 
 # Study scale, on request: the study's elastic verification (Fig. 4) on the Castlegate specimen.
@@ -66,5 +66,24 @@ add_test(NAME study.verify_kirsch
 set_tests_properties(study.verify_kirsch PROPERTIES FIXTURES_REQUIRED castlegate_specimen FIXTURES_SETUP verify_kirsch
                      TIMEOUT 14400 LABELS study)
 add_test(NAME study.verify_kirsch.checks
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_wall_stress.py ${CMAKE_BINARY_DIR}/fixtures/verify-kirsch 2.0)
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_wall_stress.py ${CMAKE_BINARY_DIR}/fixtures/verify-kirsch 8 0.9)
 set_tests_properties(study.verify_kirsch.checks PROPERTIES FIXTURES_REQUIRED verify_kirsch TIMEOUT 60 LABELS study)
+
+# The hollow-cylinder verification (Fig. 5) at small scale, genesis included (quick-risnes.toml
+# states the scaling); its check is looser than the study-scale one (15 % instead of 10 %).
+add_test(NAME specimen.quick.risnes
+         COMMAND $<TARGET_FILE:dembreak> run ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-risnes.toml
+                 --out ${CMAKE_BINARY_DIR}/fixtures/quick-risnes --quiet)
+set_tests_properties(specimen.quick.risnes PROPERTIES FIXTURES_SETUP quick_risnes TIMEOUT 600 LABELS specimen)
+add_test(NAME specimen.quick.risnes_checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_radial_profile.py ${CMAKE_BINARY_DIR}/fixtures/quick-risnes 0.15)
+set_tests_properties(specimen.quick.risnes_checks PROPERTIES FIXTURES_REQUIRED quick_risnes TIMEOUT 60 LABELS specimen)
+
+# Study scale, on request: the hollow cylinder of the study (R_o = 80 mm, R_i = 8 mm).
+add_test(NAME study.verify_risnes
+         COMMAND $<TARGET_FILE:dembreak> run ${PROJECT_SOURCE_DIR}/examples/verify-risnes.toml
+                 --out ${CMAKE_BINARY_DIR}/fixtures/verify-risnes --quiet)
+set_tests_properties(study.verify_risnes PROPERTIES FIXTURES_SETUP verify_risnes TIMEOUT 14400 LABELS study)
+add_test(NAME study.verify_risnes.checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_radial_profile.py ${CMAKE_BINARY_DIR}/fixtures/verify-risnes 0.10)
+set_tests_properties(study.verify_risnes.checks PROPERTIES FIXTURES_REQUIRED verify_risnes TIMEOUT 60 LABELS study)

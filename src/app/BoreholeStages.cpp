@@ -2,12 +2,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
 
 #include "analytic/Kirsch.h"
+#include "analytic/Risnes.h"
 #include "app/Progress.h"
 #include "app/Stages.h"
 #include "core/Error.h"
@@ -43,6 +45,7 @@ class DrillStage final : public Stage {
   double step_until_ratio = 0.01;          ///< … or until R_unb below this
   std::uint64_t final_cycles = 200'000;    ///< cap of the cycling after the deletion
   double final_until_ratio = 0.01;
+  double min_rock_diameters = 3.0;
 
   std::string type() const override { return "drill"; }
   nlohmann::json run(StageContext& ctx) override {
@@ -51,6 +54,7 @@ class DrillStage final : public Stage {
     // stage_aux: [0] reductions applied, [1] stage cycle when the current cycling began.
     auto& done = ctx.stage_aux[0];
     auto& origin = ctx.stage_aux[1];
+    if (!ctx.resumed && done == 0) check_rock_left(sim, centre);
     bool resuming = ctx.resumed;
     std::size_t deleted = 0;
     ctx.progress.begin_stage(ctx.stage_name, 0);
@@ -86,6 +90,27 @@ class DrillStage final : public Stage {
   }
 
  private:
+  /// Refuses a hole that leaves less than `min_rock_diameters` of the largest ball's diameter
+  /// between the hole wall and a lateral wall: the measurement and breakout regions need rock.
+  void check_rock_left(const Simulation& sim, const VerticalAxis& c) const {
+    double d_max = 0.0;
+    for (std::size_t i = 0; i < sim.particles.size(); ++i) d_max = std::max(d_max, 2.0 * sim.particles.radius[i]);
+    for (const auto& w : sim.walls) {
+      double to_wall = INFINITY;
+      if (w.is_plane() && std::abs(w.normal.z) < 1.0 - 1e-12)
+        to_wall = w.distance({c.x, c.y, w.point.z}) / std::hypot(w.normal.x, w.normal.y);
+      else if (!w.is_plane() && w.inside && std::abs(w.normal.z) > 1.0 - 1e-12)
+        to_wall = w.radius - std::hypot(c.x - w.point.x, c.y - w.point.y);
+      if (!std::isfinite(to_wall)) continue;
+      const double rock = to_wall - radius;
+      if (rock < min_rock_diameters * d_max)
+        throw InputError(fmt::format(
+            "stage '{}': radius = {} m leaves {:.4g} m of rock to wall '{}', less than min_rock_diameters = {} "
+            "diameters of the largest ball ({:.4g} m)",
+            name, radius, rock, w.name, min_rock_diameters, min_rock_diameters * d_max));
+    }
+  }
+
   bool inside(const Simulation& sim, std::size_t i, const VerticalAxis& c) const {
     const Vec3& x = sim.particles.position[i];
     return (x.x - c.x) * (x.x - c.x) + (x.y - c.y) * (x.y - c.y) < radius * radius;
@@ -133,22 +158,199 @@ class DrillStage final : public Stage {
   }
 };
 
-/// Angular sectors of an annulus about the hole axis, with the Kirsch solution beside the DEM
-/// stresses (physics.md §7.2, §8a).
+/// Why `region` is not inside the specimen bounded by the walls, or "" if it is. A column spans
+/// the platens by definition, so only walls with a horizontal normal (or a vertical cylinder)
+/// bound it; a sphere is checked against every wall. Sectors are checked as their full annulus.
+std::string region_outside_walls(const Simulation& sim, const Region& region) {
+  constexpr double slack = 1e-9;  // [m]: a region touching a wall is inside
+  for (const auto& w : sim.walls) {
+    if (w.is_plane()) {
+      const bool vertical_normal = std::abs(w.normal.z) > 1.0 - 1e-12;
+      const double horizontal = std::hypot(w.normal.x, w.normal.y);
+      double gap = 0.0;
+      if (const auto* sp = std::get_if<SphereRegion>(&region)) {
+        gap = w.distance(sp->centre) - sp->radius;
+      } else if (vertical_normal) {
+        continue;
+      } else if (const auto* d = std::get_if<DiscColumn>(&region)) {
+        gap = w.distance({d->x, d->y, w.point.z}) - d->radius * horizontal;
+      } else if (const auto* r = std::get_if<RectangleColumn>(&region)) {
+        gap = std::min({w.distance({r->x_lo, r->y_lo, w.point.z}), w.distance({r->x_hi, r->y_lo, w.point.z}),
+                        w.distance({r->x_lo, r->y_hi, w.point.z}), w.distance({r->x_hi, r->y_hi, w.point.z})});
+      } else if (const auto* a = std::get_if<AnnularColumn>(&region)) {
+        gap = w.distance({a->axis.x, a->axis.y, w.point.z}) - a->outer_radius * horizontal;
+      }
+      if (gap < -slack) return fmt::format("it reaches {:.4g} m beyond wall '{}'", -gap, w.name);
+    } else if (w.inside && std::abs(w.normal.z) > 1.0 - 1e-12) {
+      // Vertical cylinder around the specimen: the region's farthest point from its axis.
+      const auto rho = [&](double x, double y) { return std::hypot(x - w.point.x, y - w.point.y); };
+      double reach = 0.0;
+      if (const auto* sp = std::get_if<SphereRegion>(&region)) reach = rho(sp->centre.x, sp->centre.y) + sp->radius;
+      else if (const auto* d = std::get_if<DiscColumn>(&region)) reach = rho(d->x, d->y) + d->radius;
+      else if (const auto* r = std::get_if<RectangleColumn>(&region))
+        reach = std::max({rho(r->x_lo, r->y_lo), rho(r->x_hi, r->y_lo), rho(r->x_lo, r->y_hi), rho(r->x_hi, r->y_hi)});
+      else if (const auto* a = std::get_if<AnnularColumn>(&region)) reach = rho(a->axis.x, a->axis.y) + a->outer_radius;
+      if (reach > w.radius + slack)
+        return fmt::format("it reaches {:.4g} m beyond the cylinder wall '{}' (radius {:.4g} m)", reach - w.radius,
+                           w.name, w.radius);
+    }
+  }
+  return "";
+}
+
+/// Area-weighted mean of a field over the annulus r ∈ [r0, r1), θ ∈ [θ0, θ0 + width) (degrees):
+/// the analytic value a DEM region of that shape should be compared with (physics.md §7.1).
+template <class Field>
+CylindricalStress annulus_average(Field field, double r0, double r1, double theta0_deg, double width_deg) {
+  constexpr int nr = 64, nt = 32;
+  CylindricalStress sum{};
+  double wsum = 0.0;
+  for (int q = 0; q < nr; ++q) {
+    const double r = r0 + (r1 - r0) * (q + 0.5) / nr;
+    for (int t = 0; t < nt; ++t) {
+      const double theta = (theta0_deg + width_deg * (t + 0.5) / nt) * std::numbers::pi / 180.0;
+      const CylindricalStress st = field(r, theta);
+      sum.rr += r * st.rr, sum.tt += r * st.tt, sum.zz += r * st.zz, sum.rt += r * st.rt;
+      wsum += r;
+    }
+  }
+  sum.rr /= wsum, sum.tt /= wsum, sum.zz /= wsum, sum.rt /= wsum;
+  return sum;
+}
+
+/// Particle-weighted mean of the cylindrical stresses of several regions (each a Love–Weber
+/// average), with their porosity and coordination number.
+struct CombinedMeasurement {
+  double n = 0, rr = 0, tt = 0, zz = 0, rt = 0, porosity = 0, coordination = 0;
+};
+CombinedMeasurement combine(const std::vector<RegionMeasurement>& parts) {
+  CombinedMeasurement c;
+  double volume = 0.0, solid = 0.0;
+  for (const auto& m : parts) {
+    const double w = static_cast<double>(m.particles);
+    c.n += w;
+    c.rr += w * m.cylindrical_stress.rr;
+    c.tt += w * m.cylindrical_stress.tt;
+    c.zz += w * m.cylindrical_stress.zz;
+    c.rt += w * m.cylindrical_stress.rt;
+    c.coordination += w * m.coordination_number;
+    volume += m.region_volume;
+    solid += m.solid_volume;
+  }
+  if (c.n > 0) c.rr /= c.n, c.tt /= c.n, c.zz /= c.n, c.rt /= c.n, c.coordination /= c.n;
+  c.porosity = volume > 0.0 ? 1.0 - solid / volume : 0.0;
+  return c;
+}
+
+double pearson(const std::vector<double>& a, const std::vector<double>& b) {
+  const double n = static_cast<double>(a.size());
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i] / n, mb += b[i] / n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma), sbb += (b[i] - mb) * (b[i] - mb);
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
+}
+
+/// Least-squares amplitude c of f(θ) ≈ m + c cos 2θ over the bins (θ in degrees).
+double cos2theta_amplitude(const std::vector<double>& theta_deg, const std::vector<double>& f) {
+  const double n = static_cast<double>(f.size());
+  double mc = 0, mf = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) mc += std::cos(2 * theta_deg[i] * std::numbers::pi / 180) / n, mf += f[i] / n;
+  double scf = 0, scc = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double c = std::cos(2 * theta_deg[i] * std::numbers::pi / 180) - mc;
+    scf += c * (f[i] - mf), scc += c * c;
+  }
+  return scc > 0 ? scf / scc : 0.0;
+}
+
+enum class RegionSet { sectors, rings, spheres, columns };
+
+/// Rectangle columns tiling [x0, x1) × [y0, y1) in n_x × n_y cells, row by row from y0.
+std::vector<Region> rectangle_grid(double x0, double y0, double x1, double y1, std::array<int, 2> cells) {
+  std::vector<Region> out;
+  for (int j = 0; j < cells[1]; ++j)
+    for (int i = 0; i < cells[0]; ++i)
+      out.emplace_back(RectangleColumn{std::lerp(x0, x1, static_cast<double>(i) / cells[0]),
+                                       std::lerp(y0, y1, static_cast<double>(j) / cells[1]),
+                                       std::lerp(x0, x1, static_cast<double>(i + 1) / cells[0]),
+                                       std::lerp(y0, y1, static_cast<double>(j + 1) / cells[1])});
+  return out;
+}
+
+/// The box between the planar walls facing ±x and ±y, for regions spanning the specimen.
+std::array<double, 4> lateral_wall_box(const Simulation& sim, const std::string& stage) {
+  std::array<double, 4> box{NAN, NAN, NAN, NAN};  // x_lo, y_lo, x_hi, y_hi
+  for (const auto& w : sim.walls) {
+    if (!w.is_plane()) continue;
+    for (int k = 0; k < 2; ++k) {
+      if (w.normal[k] > 1.0 - 1e-12) box[static_cast<std::size_t>(k)] = w.point[k];
+      if (w.normal[k] < -1.0 + 1e-12) box[static_cast<std::size_t>(k + 2)] = w.point[k];
+    }
+  }
+  for (const double v : box)
+    if (std::isnan(v))
+      throw InputError(fmt::format("stage '{}': grid span = \"walls\" needs planar walls facing +x, -x, +y and -y",
+                                   stage));
+  return box;
+}
+
+/// A set of measurement regions (physics.md §7.1) written as one CSV: annular sectors or rings
+/// about the hole axis in cylindrical components (§7.2), with the Kirsch (§8a) or Risnes (§8b)
+/// field averaged over the same region beside them; or spheres and vertical columns in
+/// Cartesian components. Compression positive; stresses in MPa.
 class MeasureStage final : public Stage {
  public:
+  RegionSet set = RegionSet::sectors;
   std::string file;
   std::optional<VerticalAxis> axis;
+  // sectors and rings
   double inner_radius = 0.0, outer_radius = 0.0;
   std::uint64_t sectors = 36;
   double sector_width_deg = 0.0;  ///< 0 = 360 / sectors (contiguous)
-  bool fold = true;                ///< average θ and θ + 180° (the field is symmetric)
+  bool fold = true;               ///< average θ and θ + 180° (the field is symmetric)
+  std::vector<double> ring_edges;  ///< rings: r_0 < r_1 < … (m)
   std::optional<KirschProblem> kirsch;
+  std::optional<RisnesProblem> risnes;
+  // spheres and columns
+  std::vector<Region> regions;
+  std::array<int, 2> grid_cells{1, 1};
+  bool grid_spans_walls = false;  ///< columns: tile the box between the lateral walls at run time
 
   std::string type() const override { return "measure"; }
   nlohmann::json run(StageContext& ctx) override {
     const Simulation& sim = ctx.sim;
     const VerticalAxis c = axis ? *axis : specimen_axis(sim);
+    if (grid_spans_walls) {
+      const auto b = lateral_wall_box(sim, name);
+      regions = rectangle_grid(b[0], b[1], b[2], b[3], grid_cells);
+    }
+    check_inside(sim, c);
+    switch (set) {
+      case RegionSet::sectors: return run_sectors(ctx, c);
+      case RegionSet::rings: return run_rings(ctx, c);
+      default: return run_cartesian(ctx);
+    }
+  }
+
+ private:
+  void check_inside(const Simulation& sim, const VerticalAxis& c) const {
+    std::vector<Region> all = regions;
+    if (set == RegionSet::sectors) all.push_back(annular_ring(c, inner_radius, outer_radius));
+    if (set == RegionSet::rings) all.push_back(annular_ring(c, ring_edges.front(), ring_edges.back()));
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      const std::string why = region_outside_walls(sim, all[k]);
+      if (why.empty()) continue;
+      const std::string what = set == RegionSet::sectors ? "outer_radius"
+                               : set == RegionSet::rings ? "the outermost ring"
+                                                         : fmt::format("region {}", k);
+      throw InputError(fmt::format("stage '{}': measurement region outside the specimen: {} {}", name, what, why));
+    }
+  }
+
+  nlohmann::json run_sectors(StageContext& ctx, const VerticalAxis& c) const {
+    const Simulation& sim = ctx.sim;
     const double width = sector_width_deg > 0.0 ? sector_width_deg : 360.0 / static_cast<double>(sectors);
     // The Kirsch columns (if any) follow the DEM ones in the order the comparison reads.
     std::string out = "theta_deg,srr_dem,stt_dem,szz_dem";
@@ -158,45 +360,149 @@ class MeasureStage final : public Stage {
     out += ",r_inner_m,r_outer_m,particles,porosity,coordination_number\n";
     const std::uint64_t bins = fold ? sectors / 2 : sectors;
     double max_stt = 0.0;
+    std::vector<double> thetas, stt_dem, stt_an, szz_dem, szz_an;
     for (std::uint64_t k = 0; k < bins; ++k) {
       const double theta = (static_cast<double>(k) + 0.5) * 360.0 / static_cast<double>(sectors);
       std::vector<RegionMeasurement> parts;
       parts.push_back(measure_region(sim, annular_sector(c, inner_radius, outer_radius, theta, width)));
       if (fold) parts.push_back(measure_region(sim, annular_sector(c, inner_radius, outer_radius, theta + 180.0, width)));
-      // Particle-weighted mean of the folded halves (each is a Love–Weber average).
-      double n = 0, rr = 0, tt = 0, zz = 0, rt = 0, por = 0, coord = 0;
-      for (const auto& m : parts) {
-        const double w = static_cast<double>(m.particles);
-        n += w;
-        rr += w * m.cylindrical_stress.rr;
-        tt += w * m.cylindrical_stress.tt;
-        zz += w * m.cylindrical_stress.zz;
-        rt += w * m.cylindrical_stress.rt;
-        por += m.porosity / static_cast<double>(parts.size());
-        coord += w * m.coordination_number;
-      }
-      if (n > 0) rr /= n, tt /= n, zz /= n, rt /= n, coord /= n;
-      max_stt = std::max(max_stt, tt);
-      fmt::format_to(std::back_inserter(out), "{:.3f},{:.6f},{:.6f},{:.6f}", theta, rr / 1e6, tt / 1e6, zz / 1e6);
-      double a_rr = 0, a_tt = 0, a_zz = 0, a_rt = 0;
+      const CombinedMeasurement m = combine(parts);
+      max_stt = std::max(max_stt, m.tt);
+      thetas.push_back(theta);
+      stt_dem.push_back(m.tt / 1e6);
+      szz_dem.push_back(m.zz / 1e6);
+      fmt::format_to(std::back_inserter(out), "{:.3f},{:.6f},{:.6f},{:.6f}", theta, m.rr / 1e6, m.tt / 1e6, m.zz / 1e6);
+      CylindricalStress a{};
       if (kirsch) {
-        // The Kirsch field averaged over the sector's radial extent (area-weighted, 64 points).
-        double wsum = 0;
-        for (int q = 0; q < 64; ++q) {
-          const double r = inner_radius + (outer_radius - inner_radius) * (q + 0.5) / 64.0;
-          const CylindricalStress st = kirsch_stress(*kirsch, r, theta * std::numbers::pi / 180.0);
-          a_rr += r * st.rr, a_tt += r * st.tt, a_zz += r * st.zz, a_rt += r * st.rt, wsum += r;
-        }
-        a_rr /= wsum, a_tt /= wsum, a_zz /= wsum, a_rt /= wsum;
-        fmt::format_to(std::back_inserter(out), ",{:.6f},{:.6f},{:.6f}", a_rr / 1e6, a_tt / 1e6, a_zz / 1e6);
+        a = annulus_average([&](double r, double t) { return kirsch_stress(*kirsch, r, t); }, inner_radius,
+                            outer_radius, theta - 0.5 * width, width);
+        stt_an.push_back(a.tt / 1e6);
+        szz_an.push_back(a.zz / 1e6);
+        fmt::format_to(std::back_inserter(out), ",{:.6f},{:.6f},{:.6f}", a.rr / 1e6, a.tt / 1e6, a.zz / 1e6);
       }
-      fmt::format_to(std::back_inserter(out), ",{:.6f}", rt / 1e6);
-      if (kirsch) fmt::format_to(std::back_inserter(out), ",{:.6f}", a_rt / 1e6);
+      fmt::format_to(std::back_inserter(out), ",{:.6f}", m.rt / 1e6);
+      if (kirsch) fmt::format_to(std::back_inserter(out), ",{:.6f}", a.rt / 1e6);
       fmt::format_to(std::back_inserter(out), ",{:.6e},{:.6e},{},{:.6f},{:.4f}\n", inner_radius, outer_radius,
-                     static_cast<std::size_t>(n), por, coord);
+                     static_cast<std::size_t>(m.n), m.porosity, m.coordination);
     }
     write_file_atomically(ctx.out_dir / file, out);
-    return {{"file", file}, {"sectors", bins}, {"max_stt_Pa", max_stt}};
+    nlohmann::json result{{"file", file},           {"regions", "sectors"},
+                          {"sectors", bins},        {"max_stt_Pa", max_stt},
+                          {"szz_cos2theta_amplitude_MPa", cos2theta_amplitude(thetas, szz_dem)}};
+    if (kirsch) {
+      // The acceptance measures of the Kirsch comparison (physics.md §8a): RMS difference and
+      // correlation of σθθ over the bins, and the cos 2θ amplitude of σzz, DEM and analytic.
+      double rms = 0.0;
+      for (std::size_t k = 0; k < stt_dem.size(); ++k) rms += (stt_dem[k] - stt_an[k]) * (stt_dem[k] - stt_an[k]);
+      rms = std::sqrt(rms / static_cast<double>(stt_dem.size()));
+      result["kirsch"] = {{"stt_rms_difference_MPa", rms},
+                          {"stt_correlation", pearson(stt_dem, stt_an)},
+                          {"szz_cos2theta_amplitude_analytic_MPa", cos2theta_amplitude(thetas, szz_an)}};
+    }
+    return result;
+  }
+
+  nlohmann::json run_rings(StageContext& ctx, const VerticalAxis& c) const {
+    const Simulation& sim = ctx.sim;
+    std::optional<RisnesCylinder> cyl;
+    if (risnes) cyl.emplace(*risnes);
+    const bool analytic = kirsch || risnes;
+    std::string out = "r_mm,sr_dem,st_dem,sz_dem";
+    if (analytic) out += ",sr_analytic,st_analytic,sz_analytic";
+    out += ",srt_dem,r_inner_m,r_outer_m,particles,porosity,coordination_number\n";
+    double peak_st = -INFINITY, peak_r = 0.0, worst_far = 0.0;
+    nlohmann::json far = nlohmann::json::array();
+    for (std::size_t k = 0; k + 1 < ring_edges.size(); ++k) {
+      const double r0 = ring_edges[k], r1 = ring_edges[k + 1], mid = 0.5 * (r0 + r1);
+      const CombinedMeasurement m = combine({measure_region(sim, annular_ring(c, r0, r1))});
+      if (m.tt > peak_st) peak_st = m.tt, peak_r = mid;
+      fmt::format_to(std::back_inserter(out), "{:.4f},{:.6f},{:.6f},{:.6f}", mid * 1e3, m.rr / 1e6, m.tt / 1e6,
+                     m.zz / 1e6);
+      if (analytic) {
+        CylindricalStress a{};
+        if (kirsch) {
+          a = annulus_average([&](double r, double t) { return kirsch_stress(*kirsch, r, t); }, r0, r1, 0.0, 360.0);
+        } else {
+          // Risnes is defined on [R_i, R_o] only; a ring reaching past it is averaged over its part inside.
+          const double lo = std::max(r0, risnes->inner_radius), hi = std::min(r1, risnes->outer_radius);
+          if (hi > lo)
+            a = annulus_average(
+                [&](double r, double) {
+                  const AxisymmetricStress s = cyl->stress(r);
+                  return CylindricalStress{s.r, s.theta, 0.0, s.z};
+                },
+                lo, hi, 0.0, 360.0);
+          // Within 10 % of the profile beyond r = 2 R_i, where it hardly depends on C and φ (§8b).
+          if (r0 >= 2.0 * risnes->inner_radius && hi > lo) {
+            const double dr = std::abs(m.rr - a.rr) / std::abs(a.rr), dt = std::abs(m.tt - a.tt) / std::abs(a.tt);
+            worst_far = std::max({worst_far, dr, dt});
+          }
+        }
+        fmt::format_to(std::back_inserter(out), ",{:.6f},{:.6f},{:.6f}", a.rr / 1e6, a.tt / 1e6, a.zz / 1e6);
+      }
+      fmt::format_to(std::back_inserter(out), ",{:.6f},{:.6e},{:.6e},{},{:.6f},{:.4f}\n", m.rt / 1e6, r0, r1,
+                     static_cast<std::size_t>(m.n), m.porosity, m.coordination);
+    }
+    write_file_atomically(ctx.out_dir / file, out);
+    std::string curve_file;
+    if (cyl) {
+      // The continuous profile for the figure, beside the ring averages.
+      const std::filesystem::path f(file);
+      curve_file = (f.parent_path() / (f.stem().string() + "_analytic" + f.extension().string())).string();
+      std::string curve = "r_mm,sr,st,sz\n";
+      constexpr int points = 400;
+      std::vector<double> radii{cyl->plastic_radius()};  // exactly on R_c, where σ_θ peaks
+      for (int q = 0; q <= points; ++q)
+        radii.push_back(std::lerp(risnes->inner_radius, risnes->outer_radius, static_cast<double>(q) / points));
+      std::sort(radii.begin(), radii.end());
+      for (const double r : radii) {
+        const AxisymmetricStress st = cyl->stress(r);
+        fmt::format_to(std::back_inserter(curve), "{:.4f},{:.6f},{:.6f},{:.6f}\n", r * 1e3, st.r / 1e6,
+                       st.theta / 1e6, st.z / 1e6);
+      }
+      write_file_atomically(ctx.out_dir / curve_file, curve);
+    }
+    nlohmann::json result{{"file", file},
+                          {"regions", "rings"},
+                          {"rings", ring_edges.size() - 1},
+                          {"peak_st_Pa", peak_st},
+                          {"peak_st_radius_m", peak_r}};
+    if (cyl) {
+      result["risnes"] = {{"profile_file", curve_file},
+                          {"plastic_radius_m", cyl->plastic_radius()},
+                          {"peak_st_radius_minus_plastic_radius_m", peak_r - cyl->plastic_radius()},
+                          {"max_relative_difference_beyond_2Ri", worst_far}};
+    }
+    return result;
+  }
+
+  nlohmann::json run_cartesian(StageContext& ctx) const {
+    const Simulation& sim = ctx.sim;
+    const bool spheres = set == RegionSet::spheres;
+    std::string out = spheres ? "x_m,y_m,z_m,radius_m" : "x_lo_m,y_lo_m,x_hi_m,y_hi_m";
+    out += ",sxx,syy,szz,sxy,sxz,syz,particles,porosity,coordination_number\n";
+    double mean_porosity = 0.0;
+    for (const Region& r : regions) {
+      const RegionMeasurement m = measure_region(sim, r);
+      if (const auto* s = std::get_if<SphereRegion>(&r))
+        fmt::format_to(std::back_inserter(out), "{:.6e},{:.6e},{:.6e},{:.6e}", s->centre.x, s->centre.y, s->centre.z,
+                       s->radius);
+      else if (const auto* d = std::get_if<DiscColumn>(&r))
+        fmt::format_to(std::back_inserter(out), "{:.6e},{:.6e},{:.6e},{:.6e}", d->x - d->radius, d->y - d->radius,
+                       d->x + d->radius, d->y + d->radius);
+      else if (const auto* q = std::get_if<RectangleColumn>(&r))
+        fmt::format_to(std::back_inserter(out), "{:.6e},{:.6e},{:.6e},{:.6e}", q->x_lo, q->y_lo, q->x_hi, q->y_hi);
+      const StressTensor& t = m.stress;
+      fmt::format_to(std::back_inserter(out), ",{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{},{:.6f},{:.4f}\n",
+                     t.xx / 1e6, t.yy / 1e6, t.zz / 1e6, t.xy / 1e6, t.xz / 1e6, t.yz / 1e6, m.particles, m.porosity,
+                     m.coordination_number);
+      mean_porosity += m.porosity / static_cast<double>(regions.size());
+    }
+    write_file_atomically(ctx.out_dir / file, out);
+    return {{"file", file},
+            {"regions", spheres ? "spheres" : "columns"},
+            {"count", regions.size()},
+            {"mean_porosity", mean_porosity}};
   }
 };
 
@@ -244,21 +550,82 @@ std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg,
     s->step_until_ratio = cfg.number("step_until_ratio", 0.01, Range::positive());
     s->final_cycles = static_cast<std::uint64_t>(cfg.integer("final_cycles", 200'000, 0, std::int64_t{1} << 40));
     s->final_until_ratio = cfg.number("until_ratio", 0.01, Range::positive());
+    s->min_rock_diameters = cfg.number("min_rock_diameters", 3.0, Range::non_negative());
     return s;
   }
   if (type == "measure") {
     auto s = std::make_unique<MeasureStage>();
-    s->file = cfg.string("file", "sectors.csv");
+    const std::string set = cfg.choice("regions", "sectors", {"sectors", "rings", "spheres", "columns"});
+    s->set = set == "sectors" ? RegionSet::sectors
+             : set == "rings" ? RegionSet::rings
+             : set == "spheres" ? RegionSet::spheres
+                                : RegionSet::columns;
+    s->file = cfg.string("file", set + ".csv");
     read_axis(s->axis);
-    s->inner_radius = cfg.quantity("inner_radius", Dimension::length, std::nullopt, Range::non_negative());
-    s->outer_radius = cfg.quantity("outer_radius", Dimension::length, std::nullopt, Range::positive());
-    if (!(s->outer_radius > s->inner_radius))
-      cfg.fail("outer_radius", fmt::format("{} m must exceed inner_radius = {} m", s->outer_radius, s->inner_radius));
-    s->sectors = static_cast<std::uint64_t>(cfg.integer("sectors", 36, 2, 3600));
-    s->sector_width_deg = cfg.quantity("sector_width", Dimension::angle, 0.0, {0.0, 360.0, false, false});
-    s->fold = cfg.boolean("fold", true);
-    if (s->fold && s->sectors % 2 != 0) cfg.fail("sectors", "must be even when fold = true");
+    if (s->set == RegionSet::sectors || (s->set == RegionSet::rings && !cfg.has("radii"))) {
+      s->inner_radius = cfg.quantity("inner_radius", Dimension::length, std::nullopt, Range::non_negative());
+      s->outer_radius = cfg.quantity("outer_radius", Dimension::length, std::nullopt, Range::positive());
+      if (!(s->outer_radius > s->inner_radius))
+        cfg.fail("outer_radius", fmt::format("{} m must exceed inner_radius = {} m", s->outer_radius, s->inner_radius));
+    }
+    if (s->set == RegionSet::sectors) {
+      s->sectors = static_cast<std::uint64_t>(cfg.integer("sectors", 36, 2, 3600));
+      s->sector_width_deg = cfg.quantity("sector_width", Dimension::angle, 0.0, {0.0, 360.0, false, false});
+      s->fold = cfg.boolean("fold", true);
+      if (s->fold && s->sectors % 2 != 0) cfg.fail("sectors", "must be even when fold = true");
+    } else if (s->set == RegionSet::rings) {
+      if (cfg.has("radii")) {
+        s->ring_edges = cfg.quantity_list("radii", Dimension::length, Range::non_negative());
+        if (s->ring_edges.size() < 2) cfg.fail("radii", "needs at least two radii (the edges of one ring)");
+        for (std::size_t k = 1; k < s->ring_edges.size(); ++k)
+          if (!(s->ring_edges[k] > s->ring_edges[k - 1]))
+            cfg.fail("radii", fmt::format("must increase: element {} = {} m follows {} m", k, s->ring_edges[k],
+                                          s->ring_edges[k - 1]));
+      } else {
+        const auto n = static_cast<std::size_t>(cfg.integer("rings", 10, 1, 10000));
+        for (std::size_t k = 0; k <= n; ++k)
+          s->ring_edges.push_back(s->inner_radius +
+                                  (s->outer_radius - s->inner_radius) * static_cast<double>(k) / static_cast<double>(n));
+      }
+      s->inner_radius = s->ring_edges.front();
+      s->outer_radius = s->ring_edges.back();
+    } else {
+      const bool spheres = s->set == RegionSet::spheres;
+      if (!spheres && cfg.is_table("grid")) {
+        // Rectangle columns tiling [lo, hi] in x–y, `cells` = [n_x, n_y] (porosity maps, §9).
+        // span = "walls" tiles the current box between the planar x and y walls instead.
+        Config g = cfg.table("grid");
+        const std::vector<double> cells = g.quantity_list("cells", Dimension::dimensionless, Range::closed(1, 10000));
+        if (cells.size() != 2 || cells[0] != std::floor(cells[0]) || cells[1] != std::floor(cells[1]))
+          g.fail("cells", "expected two whole numbers [n_x, n_y]");
+        s->grid_cells = {static_cast<int>(cells[0]), static_cast<int>(cells[1])};
+        if (g.choice("span", "corners", {"corners", "walls"}) == "walls") {
+          s->grid_spans_walls = true;
+        } else {
+          const std::vector<double> lo = g.quantity_list("lo", Dimension::length);
+          const std::vector<double> hi = g.quantity_list("hi", Dimension::length);
+          if (lo.size() != 2) g.fail("lo", "expected [x, y]");
+          if (hi.size() != 2) g.fail("hi", "expected [x, y]");
+          if (!(hi[0] > lo[0] && hi[1] > lo[1])) g.fail("hi", "must exceed lo in x and y");
+          s->regions = rectangle_grid(lo[0], lo[1], hi[0], hi[1], s->grid_cells);
+        }
+        g.finish();
+      } else {
+        const double radius = cfg.quantity("radius", Dimension::length, std::nullopt, Range::positive());
+        for (const Vec3& p : cfg.point_list("centres", Dimension::length, spheres ? 3 : 2)) {
+          if (spheres) s->regions.emplace_back(SphereRegion{p, radius});
+          else s->regions.emplace_back(DiscColumn{p.x, p.y, radius});
+        }
+      }
+    }
+    auto analytic_in_hole = [&](const char* key, double hole) {
+      if (s->inner_radius < hole)
+        cfg.fail(s->set == RegionSet::rings && cfg.has("radii") ? "radii" : "inner_radius",
+                 fmt::format("{} m is inside the hole: {}'s field is defined for r ≥ {} m", s->inner_radius, key, hole));
+    };
     if (cfg.is_table("kirsch")) {
+      if (s->set == RegionSet::spheres || s->set == RegionSet::columns)
+        cfg.fail("kirsch", "the analytic comparison needs regions = \"sectors\" or \"rings\"");
       Config k = cfg.table("kirsch");
       KirschProblem p{};
       p.sigma_H = k.quantity("sigma_H", Dimension::stress, std::nullopt);
@@ -267,15 +634,39 @@ std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg,
       p.poisson_ratio = k.number("poisson_ratio", 0.2, {-1.0, 0.5, true, true});
       p.hole_radius = k.quantity("hole_radius", Dimension::length, std::nullopt, Range::positive());
       k.finish();
-      if (s->inner_radius < p.hole_radius)
-        cfg.fail("inner_radius", "must not be smaller than kirsch.hole_radius (the field is defined outside the hole)");
+      analytic_in_hole("kirsch", p.hole_radius);
       s->kirsch = p;
+    }
+    if (cfg.is_table("risnes")) {
+      if (s->set != RegionSet::rings) cfg.fail("risnes", "the Risnes profile needs regions = \"rings\"");
+      if (s->kirsch) cfg.fail("risnes", "give either kirsch or risnes, not both");
+      Config k = cfg.table("risnes");
+      RisnesProblem p{};
+      p.inner_radius = k.quantity("inner_radius", Dimension::length, std::nullopt, Range::positive());
+      p.outer_radius = k.quantity("outer_radius", Dimension::length, std::nullopt, Range::positive());
+      p.cohesion = k.quantity("cohesion", Dimension::stress, 4.3e6, Range::positive());
+      p.friction_angle = k.quantity("friction_angle", Dimension::angle, 46.5, {0.0, 90.0, true, true});
+      p.poisson_ratio = k.number("poisson_ratio", 0.2, {-1.0, 0.5, true, true});
+      p.outer_stress = k.quantity("outer_stress", Dimension::stress, std::nullopt, Range::non_negative());
+      if (!(p.outer_radius > p.inner_radius))
+        k.fail("outer_radius", fmt::format("{} m must exceed inner_radius = {} m", p.outer_radius, p.inner_radius));
+      const double collapse = risnes_collapse_stress(p);
+      if (p.outer_stress > collapse)
+        k.fail("outer_stress", fmt::format("{:.6g} MPa exceeds the collapse load {:.6g} MPa of this cylinder (the "
+                                           "whole wall would be plastic; physics.md §8b)",
+                                           p.outer_stress / 1e6, collapse / 1e6));
+      k.finish();
+      analytic_in_hole("risnes", p.inner_radius);
+      if (s->outer_radius > p.outer_radius * (1.0 + 1e-9))
+        cfg.fail("outer_radius", fmt::format("{} m lies beyond risnes.outer_radius = {} m", s->outer_radius,
+                                             p.outer_radius));
+      s->risnes = p;
     }
     return s;
   }
   if (type == "figure") {
     auto s = std::make_unique<FigureStage>();
-    s->script = cfg.choice("script", std::nullopt, {"wall_stress"});
+    s->script = cfg.choice("script", std::nullopt, {"wall_stress", "radial_profile"});
     s->input = cfg.string("input", std::nullopt);
     s->output = cfg.string("output", std::nullopt);
     s->title = cfg.string("title", "");

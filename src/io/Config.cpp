@@ -128,6 +128,39 @@ std::vector<std::string> Config::string_list(std::string_view key, std::vector<s
   return out;
 }
 
+std::vector<double> Config::quantity_list(std::string_view key, Dimension dim, Range range) {
+  const toml::node* n = get(key);
+  if (!n) fail(key, fmt::format("missing required key (array of values, {})", dimension_name(dim)));
+  const toml::array* a = n->as_array();
+  if (!a || a->empty()) fail(key, fmt::format("expected a non-empty array of values ({})", dimension_name(dim)));
+  std::vector<double> out;
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const double v = to_si(key, *a->get(k), dim);
+    if (!range.contains(v)) fail(key, fmt::format("element {} = {} is out of range {}", k, v, range.describe()));
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<Vec3> Config::point_list(std::string_view key, Dimension dim, int components) {
+  const toml::node* n = get(key);
+  const std::string shape = fmt::format("array of [{}] points ({})", components == 2 ? "x, y" : "x, y, z",
+                                        dimension_name(dim));
+  if (!n) fail(key, "missing required key (" + shape + ")");
+  const toml::array* a = n->as_array();
+  if (!a || a->empty()) fail(key, "expected a non-empty " + shape);
+  std::vector<Vec3> out;
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const toml::array* e = a->get(k)->as_array();
+    if (!e || e->size() != static_cast<std::size_t>(components))
+      fail(key, fmt::format("element {} is not an array of {} values; expected an {}", k, components, shape));
+    Vec3 v{};
+    for (int c = 0; c < components; ++c) v[c] = to_si(key, *e->get(static_cast<std::size_t>(c)), dim);
+    out.push_back(v);
+  }
+  return out;
+}
+
 std::vector<std::string> Config::keys() const {
   std::vector<std::string> out;
   for (const auto& [k, v] : *table_) out.emplace_back(k.str());

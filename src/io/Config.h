@@ -51,6 +51,10 @@ class Config {
   std::array<bool, 3> bool3(std::string_view key, std::array<bool, 3> fallback);
   /// An array of strings (absent = `fallback`).
   std::vector<std::string> string_list(std::string_view key, std::vector<std::string> fallback);
+  /// A required non-empty array of quantities, each converted to SI and checked against `range`.
+  std::vector<double> quantity_list(std::string_view key, Dimension dim, Range range = {});
+  /// A required non-empty array of points, each an array of `components` (2 or 3) quantities.
+  std::vector<Vec3> point_list(std::string_view key, Dimension dim, int components);
   /// The keys present in this table, in key order (toml++ keeps tables sorted).
   std::vector<std::string> keys() const;
 

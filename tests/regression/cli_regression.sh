@@ -298,6 +298,26 @@ s = json.load(open(sys.argv[1]))
 assert all(abs(w["stress_Pa"] / 5e5 - 1) < 0.005 for w in s["walls"].values()), s["walls"]
 assert s["bonds"]["installed"] > 0' "$OUT/summary.json"
   fi
+  # Measurement and drilling on the saved 12 × 12 × 10 mm specimen: regions and holes that do
+  # not fit, analytic cases outside their range.
+  on_specimen() {  # on_specimen NAME STAGE-TOML: a scenario of one stage on the saved specimen
+    printf 'specimen = "%s"\n[[stages]]\n%b\n' "$WORK/genesis.a/mid.ckpt" "$2" >"$WORK/$1.toml"
+  }
+  on_specimen sphere_outside 'type = "measure"\nname = "m"\nregions = "spheres"\ncentres = [["6 mm", "6 mm", "5 mm"]]\nradius = "8 mm"'
+  expect_input_error sphere_outside "stage 'm': measurement region outside the specimen: region 0 .*beyond wall" \
+    "$WORK/sphere_outside.toml"
+  on_specimen ring_outside 'type = "measure"\nname = "m"\nregions = "rings"\nradii = ["1 mm", "3 mm", "7 mm"]'
+  expect_input_error ring_outside "stage 'm': measurement region outside the specimen: the outermost ring" \
+    "$WORK/ring_outside.toml"
+  on_specimen hole_too_large 'type = "drill"\nname = "d"\nradius = "4 mm"'
+  expect_input_error hole_too_large "stage 'd': radius = 0.004 m leaves .* of rock to wall .*min_rock_diameters" \
+    "$WORK/hole_too_large.toml"
+  on_specimen risnes_collapse 'type = "measure"\nname = "m"\nregions = "rings"\nradii = ["2 mm", "4 mm"]\nrisnes = { inner_radius = "2 mm", outer_radius = "5 mm", outer_stress = "2000 MPa" }'
+  expect_input_error risnes_collapse "$(loc risnes_collapse stages\\.0\\.risnes\\.outer_stress):.*collapse load" \
+    "$WORK/risnes_collapse.toml"
+  on_specimen kirsch_in_hole 'type = "measure"\nname = "m"\ninner_radius = "1 mm"\nouter_radius = "3 mm"\nkirsch = { sigma_H = "40 MPa", sigma_h = "20 MPa", sigma_v = "30 MPa", hole_radius = "2 mm" }'
+  expect_input_error kirsch_in_hole "$(loc kirsch_in_hole stages\\.0\\.inner_radius):.*inside the hole" \
+    "$WORK/kirsch_in_hole.toml"
   printf '[material]\ncontact_modulus = 1e9\n' >>"$WORK/from_specimen.toml"
   expect_input_error specimen_with_material "from_specimen\.toml:[0-9]+:[0-9]+: material: comes from the specimen" \
     "$WORK/from_specimen.toml"
