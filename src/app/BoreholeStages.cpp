@@ -221,12 +221,15 @@ CylindricalStress annulus_average(Field field, double r0, double r1, double thet
 /// Particle-weighted mean of the cylindrical stresses of several regions (each a Love–Weber
 /// average), with their porosity and coordination number.
 struct CombinedMeasurement {
-  double n = 0, rr = 0, tt = 0, zz = 0, rt = 0, porosity = 0, coordination = 0;
+  double n = 0, rr = 0, tt = 0, zz = 0, rt = 0, porosity = 0, coordination = 0, sliding_fraction = 0;
 };
 CombinedMeasurement combine(const std::vector<RegionMeasurement>& parts) {
   CombinedMeasurement c;
   double volume = 0.0, solid = 0.0;
+  std::size_t frictional = 0, sliding = 0;
   for (const auto& m : parts) {
+    frictional += m.frictional_contacts;
+    sliding += m.sliding_contacts;
     const double w = static_cast<double>(m.particles);
     c.n += w;
     c.rr += w * m.cylindrical_stress.rr;
@@ -239,6 +242,7 @@ CombinedMeasurement combine(const std::vector<RegionMeasurement>& parts) {
   }
   if (c.n > 0) c.rr /= c.n, c.tt /= c.n, c.zz /= c.n, c.rt /= c.n, c.coordination /= c.n;
   c.porosity = volume > 0.0 ? 1.0 - solid / volume : 0.0;
+  c.sliding_fraction = frictional > 0 ? static_cast<double>(sliding) / static_cast<double>(frictional) : 0.0;
   return c;
 }
 
@@ -357,7 +361,7 @@ class MeasureStage final : public Stage {
     if (kirsch) out += ",srr_analytic,stt_analytic,szz_analytic";
     out += ",srt_dem";
     if (kirsch) out += ",srt_analytic";
-    out += ",r_inner_m,r_outer_m,particles,porosity,coordination_number\n";
+    out += ",r_inner_m,r_outer_m,particles,porosity,coordination_number,sliding_fraction\n";
     const std::uint64_t bins = fold ? sectors / 2 : sectors;
     double max_stt = 0.0;
     std::vector<double> thetas, stt_dem, stt_an, szz_dem, szz_an;
@@ -382,8 +386,8 @@ class MeasureStage final : public Stage {
       }
       fmt::format_to(std::back_inserter(out), ",{:.6f}", m.rt / 1e6);
       if (kirsch) fmt::format_to(std::back_inserter(out), ",{:.6f}", a.rt / 1e6);
-      fmt::format_to(std::back_inserter(out), ",{:.6e},{:.6e},{},{:.6f},{:.4f}\n", inner_radius, outer_radius,
-                     static_cast<std::size_t>(m.n), m.porosity, m.coordination);
+      fmt::format_to(std::back_inserter(out), ",{:.6e},{:.6e},{},{:.6f},{:.4f},{:.4f}\n", inner_radius, outer_radius,
+                     static_cast<std::size_t>(m.n), m.porosity, m.coordination, m.sliding_fraction);
     }
     write_file_atomically(ctx.out_dir / file, out);
     nlohmann::json result{{"file", file},           {"regions", "sectors"},
@@ -409,7 +413,7 @@ class MeasureStage final : public Stage {
     const bool analytic = kirsch || risnes;
     std::string out = "r_mm,sr_dem,st_dem,sz_dem";
     if (analytic) out += ",sr_analytic,st_analytic,sz_analytic";
-    out += ",srt_dem,r_inner_m,r_outer_m,particles,porosity,coordination_number\n";
+    out += ",srt_dem,r_inner_m,r_outer_m,particles,porosity,coordination_number,sliding_fraction\n";
     double peak_st = -INFINITY, peak_r = 0.0, worst_far = 0.0;
     nlohmann::json far = nlohmann::json::array();
     for (std::size_t k = 0; k + 1 < ring_edges.size(); ++k) {
@@ -440,8 +444,8 @@ class MeasureStage final : public Stage {
         }
         fmt::format_to(std::back_inserter(out), ",{:.6f},{:.6f},{:.6f}", a.rr / 1e6, a.tt / 1e6, a.zz / 1e6);
       }
-      fmt::format_to(std::back_inserter(out), ",{:.6f},{:.6e},{:.6e},{},{:.6f},{:.4f}\n", m.rt / 1e6, r0, r1,
-                     static_cast<std::size_t>(m.n), m.porosity, m.coordination);
+      fmt::format_to(std::back_inserter(out), ",{:.6f},{:.6e},{:.6e},{},{:.6f},{:.4f},{:.4f}\n", m.rt / 1e6, r0, r1,
+                     static_cast<std::size_t>(m.n), m.porosity, m.coordination, m.sliding_fraction);
     }
     write_file_atomically(ctx.out_dir / file, out);
     std::string curve_file;

@@ -132,6 +132,11 @@ RegionMeasurement measure_region(const Simulation& sim, const Region& region, co
     const Vec3 n = d / dist;
     const double overlap = p.radius[a] + p.radius[b] - dist;
     const Vec3& force_on_b = cs.force_on_b[c];
+    if (cs.bond[c] < 0 && (cs.state[c] & bits(ContactState::touching)) != 0) {
+      const std::size_t ends = (member[a] != not_in_s ? 1u : 0u) + (member[b] != not_in_s ? 1u : 0u);
+      m.frictional_contacts += ends;
+      if ((cs.state[c] & bits(ContactState::sliding)) != 0) m.sliding_contacts += ends;
+    }
     // x_c − x_A = (R_A − U_n/2) n, f on A = −F; x_c − x_B = −(R_B − U_n/2) n, f on B = F.
     if (member[a] != not_in_s) {
       add_dyad(moment[member[a]], (p.radius[a] - 0.5 * overlap) * n, -force_on_b);
@@ -153,6 +158,9 @@ RegionMeasurement measure_region(const Simulation& sim, const Region& region, co
       ++m.contacts;
       ++m.wall_contacts;
     }
+  m.sliding_fraction = m.frictional_contacts > 0 ? static_cast<double>(m.sliding_contacts) /
+                                                        static_cast<double>(m.frictional_contacts)
+                                                  : 0.0;
   m.coordination_number = members.empty() ? 0.0 : static_cast<double>(m.contacts) / static_cast<double>(members.size());
   if (members.empty()) return m;
 

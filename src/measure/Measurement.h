@@ -40,6 +40,10 @@ struct RegionMeasurement {
   /// in S, ball–wall contacts once (as PFC's measurement sphere counts them).
   std::size_t contacts = 0;
   std::size_t wall_contacts = 0;     ///< the ball–wall part of `contacts`
+  /// Unbonded touching ball–ball contacts of S (once per end in S), and those of them at the
+  /// Coulomb limit |F_s| = μ F_n (physics.md §1.1): where an "elastic" specimen yields.
+  std::size_t frictional_contacts = 0, sliding_contacts = 0;
+  double sliding_fraction = 0.0;  ///< sliding_contacts / frictional_contacts (0 if none)
   double coordination_number = 0.0;  ///< contacts / particles (0 for an empty region)
   double region_volume = 0.0;        ///< sphere volume, or cross-section area × specimen height
   double solid_volume = 0.0;         ///< Σ_p V(p ∩ region), every particle reaching into it
