@@ -55,6 +55,7 @@ add_library(dembreak_lib
   src/app/Analytic.cpp
   src/analytic/Kirsch.cpp
   src/analytic/Risnes.cpp
+  src/triaxial/TriaxialAnalysis.cpp
   src/measure/Region.cpp
   src/measure/Measurement.cpp
 )

@@ -253,7 +253,9 @@ double pearson(const std::vector<double>& a, const std::vector<double>& b) {
   double sab = 0, saa = 0, sbb = 0;
   for (std::size_t i = 0; i < a.size(); ++i)
     sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma), sbb += (b[i] - mb) * (b[i] - mb);
-  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
+  // Undefined (NaN, null in JSON) when either series is constant, e.g. two bins at 45° and 135°.
+  const double floor = 1e-12 * (std::abs(ma) + std::abs(mb) + 1.0) * (std::abs(ma) + std::abs(mb) + 1.0) * n;
+  return saa > floor && sbb > floor ? sab / std::sqrt(saa * sbb) : NAN;
 }
 
 /// Least-squares amplitude c of f(θ) ≈ m + c cos 2θ over the bins (θ in degrees).
@@ -266,7 +268,8 @@ double cos2theta_amplitude(const std::vector<double>& theta_deg, const std::vect
     const double c = std::cos(2 * theta_deg[i] * std::numbers::pi / 180) - mc;
     scf += c * (f[i] - mf), scc += c * c;
   }
-  return scc > 0 ? scf / scc : 0.0;
+  // Undefined (NaN, null in JSON) when the bins do not sample cos 2θ (e.g. only 45° and 135°).
+  return scc > 1e-9 * n ? scf / scc : NAN;
 }
 
 enum class RegionSet { sectors, rings, spheres, columns };
