@@ -57,6 +57,7 @@ add_library(dembreak_lib
   src/analytic/Risnes.cpp
   src/measure/Region.cpp
   src/measure/Measurement.cpp
+  src/breakout/BreakoutAnalysis.cpp
 )
 target_include_directories(dembreak_lib PUBLIC src)
 # The figure stage runs the plotting scripts of tools/ from the source tree.
