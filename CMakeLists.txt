@@ -58,6 +58,11 @@ add_library(dembreak_lib
   src/measure/Region.cpp
   src/measure/Measurement.cpp
   src/breakout/BreakoutAnalysis.cpp
+  src/vtk/VtkWriter.cpp
+  src/vtk/VtkSnapshot.cpp
+  src/app/DamageEvents.cpp
+  src/app/BreakoutStage.cpp
+  src/app/VtkStage.cpp
 )
 target_include_directories(dembreak_lib PUBLIC src)
 # The figure stage runs the plotting scripts of tools/ from the source tree.

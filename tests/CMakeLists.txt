@@ -87,3 +87,25 @@ set_tests_properties(study.verify_risnes PROPERTIES FIXTURES_SETUP verify_risnes
 add_test(NAME study.verify_risnes.checks
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_radial_profile.py ${CMAKE_BINARY_DIR}/fixtures/verify-risnes 0.10)
 set_tests_properties(study.verify_risnes.checks PROPERTIES FIXTURES_REQUIRED verify_risnes TIMEOUT 60 LABELS study)
+
+# Breakout analysis (physics.md §9), VTK output and the Fig. 6/7 pictures on the shared quick
+# specimen: with weakened bonds (damage after drilling) and, as §9's control run, unbreakable ones.
+foreach(variant damaged control)
+  if(variant STREQUAL "control")
+    set(BREAKOUT_SET --set stages.0.factor=1000)
+  else()
+    set(BREAKOUT_SET)
+  endif()
+  add_test(NAME specimen.quick.breakout_${variant}
+           COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
+                   $<TARGET_FILE:dembreak> run ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-breakout.toml
+                   --set specimen=${QUICK_SPECIMEN_DIR}/specimen.ckpt ${BREAKOUT_SET}
+                   --out ${CMAKE_BINARY_DIR}/fixtures/quick-breakout-${variant} --quiet)
+  set_tests_properties(specimen.quick.breakout_${variant} PROPERTIES FIXTURES_REQUIRED quick_specimen
+                       FIXTURES_SETUP quick_breakout_${variant} TIMEOUT 300 LABELS specimen)
+  add_test(NAME specimen.quick.breakout_${variant}_checks
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_breakout.py
+                   ${CMAKE_BINARY_DIR}/fixtures/quick-breakout-${variant} ${variant})
+  set_tests_properties(specimen.quick.breakout_${variant}_checks PROPERTIES FIXTURES_REQUIRED quick_breakout_${variant}
+                       TIMEOUT 60 LABELS specimen)
+endforeach()

@@ -387,6 +387,9 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       {"specimen", specimen_summary(sim, stages)},
       {"stages", stages},
   };
+  // The last breakout analysis (physics.md §9) also at the top level.
+  for (const auto& st : stages)
+    if (st.contains("breakout")) summary["breakout"] = st["breakout"];
   write_file_atomically(options.out_dir / "summary.json", summary.dump(2) + "\n");
   return summary;
 }

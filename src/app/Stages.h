@@ -31,6 +31,9 @@ EquilibriumCriteria read_equilibrium(Config& cfg, std::uint64_t default_max_cycl
 std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, const Simulation& sim);
 /// drill, measure; nullptr for other types.
 std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg, const Simulation& sim);
+/// breakout (BreakoutStage.cpp), vtk (VtkStage.cpp); nullptr for other types.
+std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg, const Simulation& sim);
+std::unique_ptr<Stage> make_vtk_stage(const std::string& type, Config& cfg, const Simulation& sim);
 
 /// Cycles `steps` (or until R_unb < until_ratio), recording history and progress.
 /// Returns the cycles run.

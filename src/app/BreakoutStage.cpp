@@ -1,0 +1,292 @@
+// The `breakout` stage: physics.md §9 on the pre-drilling state P (a checkpoint saved earlier in
+// the run) and the current state F, with its summary block and the files for the figures.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <unordered_set>
+
+#include "app/DamageEvents.h"
+#include "app/Stages.h"
+#include "breakout/BreakoutAnalysis.h"
+#include "core/Error.h"
+#include "io/AtomicFile.h"
+#include "io/Checkpoint.h"
+#include "measure/Measurement.h"
+#include "specimen/SpecimenMetrics.h"
+
+namespace dembreak {
+
+namespace {
+
+using breakout::BreakoutParameters;
+using breakout::BreakoutResult;
+
+/// [x_lo, y_lo, x_hi, y_hi] the lateral walls enclose: planes facing ±x and ±y, else a vertical
+/// cylinder around the specimen (its bounding square), else the domain.
+std::array<double, 4> lateral_extent(const Simulation& sim) {
+  std::array<double, 4> box{sim.domain.lo.x, sim.domain.lo.y, sim.domain.hi.x, sim.domain.hi.y};
+  for (const auto& w : sim.walls) {
+    if (w.is_plane()) {
+      for (int k = 0; k < 2; ++k) {
+        if (w.normal[k] > 1.0 - 1e-12) box[static_cast<std::size_t>(k)] = w.point[k];
+        if (w.normal[k] < -1.0 + 1e-12) box[static_cast<std::size_t>(k + 2)] = w.point[k];
+      }
+    } else if (w.inside && std::abs(w.normal.z) > 1.0 - 1e-12) {
+      box = {w.point.x - w.radius, w.point.y - w.radius, w.point.x + w.radius, w.point.y + w.radius};
+    }
+  }
+  return box;
+}
+
+/// The hole axis when none is given: midway between the lateral walls (as the drill stage takes it).
+VerticalAxis lateral_centre(const Simulation& sim) {
+  const auto b = lateral_extent(sim);
+  return {0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3])};
+}
+
+/// Mid-plane between the platens (walls facing ±z), or of the domain.
+double mid_height(const Simulation& sim) {
+  double lo = sim.domain.lo.z, hi = sim.domain.hi.z;
+  for (const auto& w : sim.walls) {
+    if (!w.is_plane()) continue;
+    if (w.normal.z > 1.0 - 1e-12) lo = w.point.z;
+    if (w.normal.z < -1.0 + 1e-12) hi = w.point.z;
+  }
+  return 0.5 * (lo + hi);
+}
+
+breakout::StateInput state_of(const Simulation& sim) {
+  breakout::StateInput s;
+  const auto& p = sim.particles;
+  s.particles.reserve(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) s.particles.push_back({p.id[i], p.position[i], p.radius[i]});
+  s.height = specimen_height(sim);
+  return s;
+}
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+class BreakoutStage final : public Stage {
+ public:
+  std::string pre_drill;
+  double radius = 0.0;
+  std::optional<VerticalAxis> axis;
+  std::optional<double> initial_porosity;
+  std::optional<double> section_z;
+  BreakoutParameters params;
+  std::string density_file, cells_file, section_file, damage_file, report_file;
+
+  std::string type() const override { return "breakout"; }
+
+  nlohmann::json run(StageContext& ctx) override {
+    const Simulation& sim = ctx.sim;
+    const std::filesystem::path path = ctx.out_dir / pre_drill;
+    if (!std::filesystem::exists(path))
+      throw InputError(fmt::format(
+          "stage '{}': pre_drill = \"{}\": no such file ({}); save the pre-drilling state earlier in this run with a "
+          "`save` stage, file = \"{}\", after the far-field servo and before `drill` (physics.md §9 step 0)",
+          name, pre_drill, path.string(), pre_drill));
+    Simulation pre;
+    RunPosition ignored;
+    try {
+      read_checkpoint(path, pre, ignored);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("stage '{}': pre_drill = \"{}\": cannot read the pre-drilling state: {}", name,
+                                   pre_drill, e.what()));
+    }
+    const VerticalAxis c = axis ? *axis : lateral_centre(sim);
+
+    breakout::BreakoutInput in;
+    in.axis = c;
+    in.hole_radius = radius;
+    // Cells inside both states' lateral walls, so every cell is rock in P and in F.
+    const auto bp = lateral_extent(pre), bf = lateral_extent(sim);
+    in.x_lo = std::max(bp[0], bf[0]);
+    in.y_lo = std::max(bp[1], bf[1]);
+    in.x_hi = std::min(bp[2], bf[2]);
+    in.y_hi = std::min(bp[3], bf[3]);
+    in.pre_drill = state_of(pre);
+    in.final_state = state_of(sim);
+    in.bond_breaks = bond_break_events(sim);
+    in.crushing = crushing_events(sim);
+    in.pre_drill_step = pre.step;
+    in.stage_names = sim.stage_names;
+    BreakoutResult r;
+    try {
+      r = breakout::analyse_breakout(in, params);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("stage '{}': radius = {} m, pre_drill = \"{}\": {}", name, radius, pre_drill,
+                                   e.what()));
+    }
+    const double phi0 = initial_porosity ? *initial_porosity : specimen_porosity(pre);
+
+    write_cells(ctx, r);
+    write_density(ctx, r);
+    const double z_section = section_z ? *section_z : mid_height(sim);
+    write_section(ctx, in, z_section);
+    write_damage(ctx, in);
+
+    nlohmann::json block = report(r, in, phi0);
+    nlohmann::json file_report = block;
+    file_report["geometry"] = {{"axis_m", {c.x, c.y}},
+                               {"hole_radius_m", radius},
+                               {"extent_m", {in.x_lo, in.y_lo, in.x_hi, in.y_hi}},
+                               {"section_z_m", z_section},
+                               {"cell_size_m", params.cell_size},
+                               {"window_half_width_deg", params.window_half_width_deg}};
+    file_report["files"] = {{"bond_density", density_file},
+                            {"porosity_cells", cells_file},
+                            {"cross_section", section_file},
+                            {"damage", damage_file}};
+    write_file_atomically(ctx.out_dir / report_file, file_report.dump(2) + "\n");
+    return {{"breakout", block},
+            {"files",
+             {{"report", report_file},
+              {"bond_density", density_file},
+              {"porosity_cells", cells_file},
+              {"cross_section", section_file},
+              {"damage", damage_file}}}};
+  }
+
+ private:
+  nlohmann::json report(const BreakoutResult& r, const breakout::BreakoutInput& in, double phi0) const {
+    const auto& b = r.band;
+    nlohmann::json j;
+    j["band_found"] = b.found;
+    if (!b.found) j["band_reason"] = b.reason;
+    const auto length_or_null = [&](bool found, double v) { return found ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    j["length_m"] = length_or_null(b.found, b.length);
+    j["length_plus_m"] = length_or_null(b.plus.found, b.plus.length);
+    j["length_minus_m"] = length_or_null(b.minus.found, b.minus.length);
+    j["length_over_radius"] = length_or_null(b.found, b.length / radius);
+    j["width_mean_m"] = b.found ? number_or_null(b.width_mean) : nullptr;
+    j["width_sd_m"] = b.found ? number_or_null(b.width_sd) : nullptr;
+    j["width_stations"] = b.stations.size();
+    j["band_cells"] = b.plus.cells.size() + b.minus.cells.size();
+    j["components_touching_wall"] = {{"plus", b.plus.components_touching_wall},
+                                     {"minus", b.minus.components_touching_wall}};
+    j["band_porosity"] = b.found ? number_or_null(b.porosity_final) : nullptr;
+    j["band_porosity_before"] = b.found ? number_or_null(b.porosity_pre) : nullptr;
+    j["initial_porosity"] = number_or_null(phi0);
+    j["orientation_deg"] = r.orientation.defined ? nlohmann::json(r.orientation.angle_deg) : nullptr;
+    j["orientation_eigenvalue_ratio"] = r.orientation.defined ? nlohmann::json(r.orientation.eigenvalue_ratio) : nullptr;
+    j["broken_bonds_tension"] = r.tension_after;
+    j["broken_bonds_shear"] = r.shear_after;
+    j["crushed_total"] = r.crushed_after;
+    j["crushed_in_band"] = r.crushed_in_band;
+    j["broken_bonds_in_band"] = r.bonds_in_band;
+    j["broken_bonds_near_band"] = r.bonds_in_band_dilated;
+    j["threshold"] = params.threshold;
+    j["max_delta_porosity_in_window"] = number_or_null(b.max_delta_porosity_in_window);
+    j["band_rule"] = params.band_rule == breakout::BandRule::porosity ? "porosity" : "porosity_or_crushed";
+    j["pre_drill_step"] = in.pre_drill_step;
+    j["particles_deleted"] = r.deleted_particles;
+    j["whole_run"] = {{"tension", r.whole_run.tension}, {"shear", r.whole_run.shear}, {"crushed", r.whole_run.crushed}};
+    nlohmann::json by_stage = nlohmann::json::object();
+    for (std::size_t s = 0; s < r.by_stage.size(); ++s) {
+      const auto& n = r.by_stage[s];
+      const std::string stage = s < in.stage_names.size() ? in.stage_names[s] : fmt::format("stage-{}", s);
+      by_stage[stage] = {{"tension", n.tension}, {"shear", n.shear}, {"crushed", n.crushed}};
+    }
+    j["by_stage"] = by_stage;
+    return j;
+  }
+
+  void write_cells(const StageContext& ctx, const BreakoutResult& r) const {
+    const auto& f = r.field;
+    const auto& g = f.grid;
+    std::string out = "x_mm,y_mm,phi_s_pre,phi_s_final,delta_phi,compacted,band,side\n";
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const std::size_t c = g.index(i, j);
+        if (f.excluded[c]) continue;  // inside the hole (§9 step 1)
+        const int side = r.band.found ? r.band.band_side[c] : 0;
+        fmt::format_to(std::back_inserter(out), "{:.4f},{:.4f},{:.6f},{:.6f},{:.6f},{},{},{}\n", g.centre_x(i) * 1e3,
+                       g.centre_y(j) * 1e3, f.porosity_pre[c], f.porosity_final[c],
+                       f.porosity_pre[c] - f.porosity_final[c], int{r.band.compacted[c]}, side != 0 ? 1 : 0, side);
+      }
+    write_file_atomically(ctx.out_dir / cells_file, out);
+  }
+
+  void write_density(const StageContext& ctx, const BreakoutResult& r) const {
+    std::string out = "s_mm,s_lo_mm,s_hi_mm,bonds,density_per_m,bonds_plus,bonds_minus\n";
+    for (const auto& bin : r.density)
+      fmt::format_to(std::back_inserter(out), "{:.4f},{:.4f},{:.4f},{},{:.6f},{},{}\n", 0.5 * (bin.s_lo + bin.s_hi) * 1e3,
+                     bin.s_lo * 1e3, bin.s_hi * 1e3, bin.bonds, bin.density, bin.bonds_plus, bin.bonds_minus);
+    write_file_atomically(ctx.out_dir / density_file, out);
+  }
+
+  /// Particles whose sphere cuts the plane z = z_section (Fig. 6's cross-section).
+  void write_section(const StageContext& ctx, const breakout::BreakoutInput& in, double z_section) const {
+    std::unordered_set<std::uint64_t> crushed;
+    for (const auto& e : in.crushing) crushed.insert(e.particle_id);
+    std::string out = "id,x,y,z,radius,crushed\n";
+    for (const auto& p : in.final_state.particles)
+      if (std::abs(p.position.z - z_section) < p.radius)
+        fmt::format_to(std::back_inserter(out), "{},{:.9e},{:.9e},{:.9e},{:.9e},{}\n", p.id, p.position.x, p.position.y,
+                       p.position.z, p.radius, crushed.count(p.id) ? 1 : 0);
+    write_file_atomically(ctx.out_dir / section_file, out);
+  }
+
+  /// The damage after P: bond failures at their contact points and crushed grains at their centroids.
+  void write_damage(const StageContext& ctx, const breakout::BreakoutInput& in) const {
+    std::string out = "step,stage,kind,x,y,z\n";
+    for (const auto& e : in.bond_breaks)
+      if (e.step > in.pre_drill_step)
+        fmt::format_to(std::back_inserter(out), "{},{},{},{:.9e},{:.9e},{:.9e}\n", e.step, in.stage_names.at(e.stage),
+                       e.mode == breakout::BreakMode::tension ? "tension" : "shear", e.point.x, e.point.y, e.point.z);
+    for (const auto& e : in.crushing)
+      if (e.step > in.pre_drill_step)
+        fmt::format_to(std::back_inserter(out), "{},{},crushed,{:.9e},{:.9e},{:.9e}\n", e.step,
+                       in.stage_names.at(e.stage), e.position.x, e.position.y, e.position.z);
+    write_file_atomically(ctx.out_dir / damage_file, out);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg, const Simulation&) {
+  if (type != "breakout") return nullptr;
+  auto s = std::make_unique<BreakoutStage>();
+  s->pre_drill = cfg.string("pre_drill", "pre_drill.ckpt");
+  if (s->pre_drill.empty()) cfg.fail("pre_drill", "must name the checkpoint of the pre-drilling state");
+  s->radius = cfg.quantity("radius", Dimension::length, std::nullopt, Range::positive());
+  if (cfg.has("axis")) {
+    const Vec3 v = cfg.vec3("axis", Dimension::length, std::nullopt);
+    s->axis = VerticalAxis{v.x, v.y};
+  }
+  if (cfg.has("initial_porosity")) s->initial_porosity = cfg.number("initial_porosity", std::nullopt, {0.0, 1.0, true, true});
+  if (cfg.has("section_z")) s->section_z = cfg.quantity("section_z", Dimension::length, std::nullopt);
+  // The §9 table.
+  auto& p = s->params;
+  p.cell_size = cfg.quantity("cell_size", Dimension::length, 1e-3, Range::positive());
+  p.smoothing_radius = cfg.quantity("smoothing_radius", Dimension::length, 2e-3, Range::non_negative());
+  p.threshold = cfg.number("threshold", 0.005, Range::positive());
+  p.window_half_width_deg = cfg.quantity("window", Dimension::angle, 30.0, {0.0, 90.0, true, false});
+  p.station_spacing = cfg.quantity("station_spacing", Dimension::length, 1e-3, Range::positive());
+  p.station_first_offset = cfg.quantity("station_from_wall", Dimension::length, 2e-3, Range::non_negative());
+  p.station_last_offset = cfg.quantity("station_before_tip", Dimension::length, 2e-3, Range::non_negative());
+  p.arc_sampling = cfg.quantity("arc_sampling", Dimension::length, 1e-4, Range::positive());
+  p.bin_width = cfg.quantity("bin_width", Dimension::length, 2.5e-3, Range::positive());
+  p.band_rule = cfg.choice("band_rule", "porosity", {"porosity", "porosity_or_crushed"}) == "porosity"
+                    ? breakout::BandRule::porosity
+                    : breakout::BandRule::porosity_or_crushed;
+  p.wall_touch_distance = cfg.quantity("wall_touch", Dimension::length, 3e-3, Range::non_negative());
+  p.lattice_spacing = cfg.quantity("lattice_spacing", Dimension::length, 1e-4, Range::positive());
+  if (p.lattice_spacing > 0.25 * p.cell_size)
+    cfg.fail("lattice_spacing", fmt::format("{} m is coarser than a quarter of cell_size = {} m: the column partition "
+                                            "(physics.md §7.3) would not resolve a cell",
+                                            p.lattice_spacing, p.cell_size));
+  s->density_file = cfg.string("density_file", "bond_density.csv");
+  s->cells_file = cfg.string("cells_file", "porosity_cells.csv");
+  s->section_file = cfg.string("section_file", "cross_section.csv");
+  s->damage_file = cfg.string("damage_file", "breakout_damage.csv");
+  s->report_file = cfg.string("report_file", "breakout.json");
+  return s;
+}
+
+}  // namespace dembreak
