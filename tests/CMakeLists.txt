@@ -109,3 +109,9 @@ foreach(variant damaged control)
   set_tests_properties(specimen.quick.breakout_${variant}_checks PROPERTIES FIXTURES_REQUIRED quick_breakout_${variant}
                        TIMEOUT 60 LABELS specimen)
 endforeach()
+add_test(NAME specimen.quick.breakout_bad_input
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_breakout_errors.py $<TARGET_FILE:dembreak>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/bad/breakout_not_drilled.toml
+                 ${QUICK_SPECIMEN_DIR}/specimen.ckpt ${CMAKE_BINARY_DIR}/fixtures/quick-breakout-bad)
+set_tests_properties(specimen.quick.breakout_bad_input PROPERTIES FIXTURES_REQUIRED quick_specimen TIMEOUT 120
+                     LABELS specimen)
