@@ -276,6 +276,7 @@ std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg,
                     ? breakout::BandRule::porosity
                     : breakout::BandRule::porosity_or_crushed;
   p.wall_touch_distance = cfg.quantity("wall_touch", Dimension::length, 3e-3, Range::non_negative());
+  p.exclude_cells_overlapping_hole = cfg.choice("hole_cells", "centre", {"centre", "overlap"}) == "overlap";
   p.lattice_spacing = cfg.quantity("lattice_spacing", Dimension::length, 1e-4, Range::positive());
   if (p.lattice_spacing > 0.25 * p.cell_size)
     cfg.fail("lattice_spacing", fmt::format("{} m is coarser than a quarter of cell_size = {} m: the column partition "

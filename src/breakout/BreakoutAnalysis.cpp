@@ -384,7 +384,19 @@ BreakoutResult analyse_breakout(const BreakoutInput& in, const BreakoutParameter
   f.grid = make_grid(in.axis, in.x_lo, in.y_lo, in.x_hi, in.y_hi, p.cell_size);
   const CellGrid& g = f.grid;
   f.excluded.assign(g.size(), 0);
-  for (std::size_t c = 0; c < g.size(); ++c) f.excluded[c] = polar_of_centre(g, c, in.axis).rho < a ? 1 : 0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const std::size_t c = g.index(i, j);
+      double rho = polar_of_centre(g, c, in.axis).rho;
+      if (p.exclude_cells_overlapping_hole) {
+        // Nearest point of the cell's square to the axis.
+        const double x_lo = g.x0 + i * g.h, y_lo = g.y0 + j * g.h;
+        const double dx = std::max({x_lo - in.axis.x, 0.0, in.axis.x - (x_lo + g.h)});
+        const double dy = std::max({y_lo - in.axis.y, 0.0, in.axis.y - (y_lo + g.h)});
+        rho = std::hypot(dx, dy);
+      }
+      f.excluded[c] = rho < a ? 1 : 0;
+    }
   f.height_pre = in.pre_drill.height;
   f.height_final = in.final_state.height;
   f.solid_pre = cell_solid_volumes(g, survivors, p.lattice_spacing);

@@ -58,6 +58,10 @@ struct BreakoutParameters {
   BandRule band_rule = BandRule::porosity;
   double wall_touch_distance = 3e-3;      ///< a band touches the wall with a cell at ρ ≤ a + this
   double lattice_spacing = 1e-4;          ///< δ of the column partition (§7.3)
+  /// §9 step 1 excludes the cells whose centre lies in the hole. A cell straddling the wall
+  /// then fills as the wall converges, which reads as compaction even in an elastic control
+  /// run; true also excludes every cell reaching into ρ < a.
+  bool exclude_cells_overlapping_hole = false;
 };
 
 /// The state of the specimen at P or F: particles and the platen separation H.
