@@ -317,3 +317,29 @@ TEST(unitBreakout, HoleRadiusMustFitTheStates) {
 }
 
 }  // namespace
+
+TEST(unitBreakout, OverlapRuleExcludesTheCellsStraddlingTheHoleWall) {
+  // a = 4.5 mm with 1 mm cells anchored on the axis: the cell [4, 5) × [0, 1) has its centre at
+  // ρ = 4.53 mm (kept by the §9 centre rule) but reaches to ρ = 4 mm (dropped by `overlap`).
+  BreakoutInput in = lattice_input(4 * mm);
+  in.hole_radius = 4.5 * mm;
+  BreakoutParameters p;
+  const BreakoutResult centre = analyse_breakout(in, p);
+  p.exclude_cells_overlapping_hole = true;
+  const BreakoutResult overlap = analyse_breakout(in, p);
+  const CellGrid& g = centre.field.grid;
+  const auto cell = g.cell_of(4.5 * mm, 0.5 * mm);
+  ASSERT_TRUE(cell.has_value());
+  EXPECT_EQ(centre.field.excluded[*cell], 0);
+  EXPECT_EQ(overlap.field.excluded[*cell], 1);
+  // Every cell the centre rule drops, the overlap rule drops too, and the one cell more.
+  std::size_t n_centre = 0, n_overlap = 0;
+  for (std::size_t c = 0; c < g.size(); ++c) {
+    n_centre += centre.field.excluded[c];
+    n_overlap += overlap.field.excluded[c];
+    if (centre.field.excluded[c]) {
+      EXPECT_EQ(overlap.field.excluded[c], 1);
+    }
+  }
+  EXPECT_GT(n_overlap, n_centre);
+}
