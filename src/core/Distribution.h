@@ -12,6 +12,7 @@ struct Distribution {
   Kind kind = Kind::constant;
   double a = 0.0;  ///< constant value; uniform lower bound (exclusive); normal and Weibull mean
   double b = 0.0;  ///< uniform upper bound (inclusive); normal standard deviation; Weibull modulus m
+  double lower = 0.0;  ///< normal only: the truncation point, draws below it are redrawn
 
   static Distribution constant(double v) { return {Kind::constant, v, 0.0}; }
 
@@ -31,12 +32,12 @@ struct Distribution {
       case Kind::uniform:
         return a + (b - a) * rng.uniform_open_closed();  // on (a, b]
       case Kind::normal: {
-        // Box–Muller; truncated at zero by redrawing negative values.
+        // Box–Muller; truncated at `lower` (zero unless set) by redrawing the values below it.
         for (;;) {
           const double u1 = rng.uniform_open_closed(), u2 = rng.uniform();
           const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
           const double v = a + b * z;
-          if (v >= 0.0) return v;
+          if (v >= lower) return v;
         }
       }
       case Kind::weibull: {
