@@ -35,6 +35,7 @@ add_library(dembreak_lib
   src/integrate/Leapfrog.cpp
   src/engine/Simulation.cpp
   src/engine/SimulationState.cpp
+  src/crushing/CrushingModel.cpp
   src/specimen/RandomPacking.cpp
   src/specimen/DensePacking.cpp
   src/specimen/SpecimenMetrics.cpp

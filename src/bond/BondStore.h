@@ -26,6 +26,8 @@ class BondStore {
   std::vector<ParallelBond> bonds;
   std::vector<BondBreak> breaks;
   double moment_factor = 1.0;  ///< β of physics.md §2.4
+  /// false: bonds that reach their strength keep carrying load (a control run without bond failure).
+  bool failure_enabled = true;
 
   std::size_t intact_count() const;
   /// (pair key, bond index) of the intact bonds, sorted by key.

@@ -374,6 +374,7 @@ void Simulation::compute_ball_forces_impl() {
   std::int32_t* bond_of = contacts.bond.data();
   ParallelBond* bond_data = bonds.bonds.data();
   const double moment_factor = bonds.moment_factor;
+  const bool failure_enabled = bonds.failure_enabled;
   const std::uint64_t step_now = step;
   const double time_now = time;
   const std::uint32_t stage_now = stage_index;
@@ -414,7 +415,7 @@ void Simulation::compute_ball_forces_impl() {
                 BondStresses st;
                 const BondState result = update_parallel_bond(bd, n, scratch.spin[k] * n, scratch.vn[k] * h, vs * h,
                                                               (w[j] - w[i]) * h, moment_factor, st);
-                if (result == BondState::intact) {
+                if (result == BondState::intact || !failure_enabled) {
                   out_f[b] += bd.fn * n + bd.fs;
                   // M̄ on B, −M̄ on A, plus the moments of the bond's shear force at the contact.
                   const Vec3 moment_b = bd.mt * n + bd.mb;
@@ -668,6 +669,11 @@ void Simulation::cycle_once() {
   compute_wall_forces();
   apply_servo();
   lap(t, counters.wall_forces_s);
+  if (crushing.settings.enabled) {
+    // On this cycle's contact forces; a crushed grain's softer springs act from the next cycle.
+    crushing.check(*this);
+    lap(t, counters.crushing_s);
+  }
   gather_forces();
   lap(t, counters.gather_s);
   max_move_since_rebuild_ = leapfrog_step(particles, integration, dt, ref_position_, ref_radius_);
@@ -675,6 +681,12 @@ void Simulation::cycle_once() {
   ++step;
   time += dt;
   lap(t, counters.integrate_s);
+  const std::uint64_t every = crushing.settings.check_interval;
+  if (crushing.settings.enabled && every > 0 && step % every == 0) {
+    // A recovered grain is stiffer: check Δt against it at once, not at the next scheduled estimate.
+    if (crushing.update_recovery(*this)) update_time_step();
+    lap(t, counters.crushing_s);
+  }
   if (integration.timestep_interval > 0 && step % static_cast<std::uint64_t>(integration.timestep_interval) == 0) {
     update_time_step();
     lap(t, counters.timestep_s);

@@ -13,6 +13,7 @@
 #include "contact/LinearContact.h"
 #include "core/Domain.h"
 #include "core/ParticleStore.h"
+#include "crushing/CrushingModel.h"
 #include "integrate/Leapfrog.h"
 #include "wall/Wall.h"
 
@@ -31,7 +32,7 @@ struct CycleCounters {
   std::uint64_t sorts = 0;
   // Wall-clock seconds spent in each phase of the cycle (for `bench`'s profile).
   double neighbor_s = 0.0, ball_forces_s = 0.0, wall_forces_s = 0.0, gather_s = 0.0, integrate_s = 0.0,
-         timestep_s = 0.0;
+         timestep_s = 0.0, crushing_s = 0.0;
 };
 
 class Simulation {
@@ -44,6 +45,7 @@ class Simulation {
   LinearContact contact_law;
   IntegrationSettings integration;
   NeighborSettings neighbor;
+  CrushingModel crushing;  ///< grain crushing (physics.md §6); off unless settings.enabled
 
   std::uint64_t step = 0;
   double time = 0.0;
@@ -99,7 +101,8 @@ class Simulation {
   /// Writes every field the next cycle depends on (checkpoints); load_state restores it, so
   /// that the restored model continues bit-identically.
   void save_state(BinaryWriter& out) const;
-  void load_state(BinaryReader& in);
+  /// `format_version` is the checkpoint's: fields added in later versions take their defaults.
+  void load_state(BinaryReader& in, std::uint32_t format_version);
   /// Smallest ball radius at the last neighbour build.
   double min_radius() const { return rmin_at_rebuild_; }
 

@@ -3,6 +3,7 @@
 // members once (`members`); the same list writes and reads. Records are written member by
 // member, never as raw structs, so the bytes never depend on padding and equal states give
 // equal files.
+#include <limits>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -61,6 +62,23 @@ template <class V, Is<ParticleStore> P>
 void members(V& v, P& p) {
   v(p.position), v(p.velocity), v(p.angular_velocity), v(p.force), v(p.torque), v(p.radius), v(p.density), v(p.mass),
       v(p.inertia), v(p.inv_mass), v(p.inv_inertia), v(p.friction), v(p.stiffness_factor), v(p.id), v(p.flags);
+  v.since(3, p.crush_strength), v.since(3, p.crush_porosity), v.since(3, p.crush_factor);
+}
+template <class V, Is<CrushingSettings> S>
+void members(V& v, S& s) {
+  v(s.enabled), v(s.distribution), v(s.mean_strength), v(s.weibull_modulus), v(s.strength_sd), v(s.strength_min),
+      v(s.size_effect), v(s.reference_diameter), v(s.force), v(s.crushed_stiffness_factor), v(s.recovery),
+      v(s.recovery_porosity_drop), v(s.recovery_porosity_initial), v(s.recovery_porosity_min),
+      v(s.local_porosity_radius), v(s.lattice_spacing), v(s.check_interval), v(s.scales_bonds), v(s.breaks_bonds),
+      v(s.seed);
+}
+template <class V, Is<CrushEvent> E>
+void members(V& v, E& e) {
+  v(e.step), v(e.time), v(e.stage), v(e.id), v(e.position), v(e.radius), v(e.sigma_ch), v(e.strength);
+}
+template <class V, Is<CrushingModel> C>
+void members(V& v, C& c) {
+  v(c.settings), v(c.events), v(c.strengths_assigned_below);
 }
 template <class V, Is<ContactStore> C>
 void members(V& v, C& c) {
@@ -70,6 +88,7 @@ void members(V& v, C& c) {
 template <class V, Is<BondStore> B>
 void members(V& v, B& b) {
   v(b.bonds), v(b.breaks), v(b.moment_factor);
+  v.since(3, b.failure_enabled);
 }
 template <class V, Is<Wall> W>
 void members(V& v, W& w) {
@@ -97,6 +116,11 @@ concept Listed = requires(Put& p, const T& x) { members(p, x); };
 struct Put {
   BinaryWriter& out;
   void id_counter(const ParticleStore& p) { out.put(p.next_id()); }
+  /// A field added in format `version`: always written.
+  template <class T>
+  void since(std::uint32_t, const T& x) {
+    (*this)(x);
+  }
   template <class T>
   void operator()(const T& x) {
     if constexpr (Listed<T>) {
@@ -124,7 +148,14 @@ struct Put {
 
 struct Get {
   BinaryReader& in;
+  std::uint32_t format_version;
   void id_counter(ParticleStore& p) { p.set_next_id(in.get<std::uint64_t>()); }
+  /// A field added in format `version`: read from files of that version on; older files leave
+  /// the field as it is (its default, or the fill-in of load_state).
+  template <class T>
+  void since(std::uint32_t version, T& x) {
+    if (format_version >= version) (*this)(x);
+  }
   template <class T>
   void operator()(T& x) {
     if constexpr (Listed<T>) {
@@ -166,6 +197,7 @@ void simulation_members(V& v, S& s) {
       v(s.stage_index), v(s.rebuild_requested_), v(s.last_sort_step_), v(s.ref_position_), v(s.ref_radius_),
       v(s.affine_strain_since_rebuild_), v(s.max_move_since_rebuild_), v(s.skin_at_rebuild_), v(s.rmax_at_rebuild_),
       v(s.rmin_at_rebuild_);
+  v.since(3, s.crushing);
 }
 
 void Simulation::save_state(BinaryWriter& out) const {
@@ -173,19 +205,27 @@ void Simulation::save_state(BinaryWriter& out) const {
   simulation_members(put, *this);
 }
 
-void Simulation::load_state(BinaryReader& in) {
-  counters = CycleCounters{};
-  Get get{in};
+void Simulation::load_state(BinaryReader& in, std::uint32_t format_version) {
+  *this = Simulation{};
+  Get get{in, format_version};
   simulation_members(get, *this);
   pending_breaks_.clear();
   wall_stash_.clear();
-  // The file passed its checksum; these checks refuse a consistent file that is not a model.
-  const auto& p = particles;
+  auto& p = particles;
   const std::size_t n = p.id.size();
+  if (format_version < 3) {
+    // Before grain crushing (format 2): no grain has crushed, strengths are drawn when crushing
+    // is first enabled, and the stiffness factors stay as stored.
+    p.crush_strength.assign(n, std::numeric_limits<double>::quiet_NaN());
+    p.crush_porosity.assign(n, std::numeric_limits<double>::quiet_NaN());
+    p.crush_factor.assign(n, 1.0);
+    for (auto& f : p.flags) f &= static_cast<std::uint8_t>(~static_cast<std::uint8_t>(ParticleFlag::crushed));
+  }
+  // The file passed its checksum; these checks refuse a consistent file that is not a model.
   for (std::size_t s : {p.position.size(), p.velocity.size(), p.angular_velocity.size(), p.force.size(),
                         p.torque.size(), p.radius.size(), p.density.size(), p.mass.size(), p.inertia.size(),
                         p.inv_mass.size(), p.inv_inertia.size(), p.friction.size(), p.stiffness_factor.size(),
-                        p.flags.size()})
+                        p.flags.size(), p.crush_strength.size(), p.crush_porosity.size(), p.crush_factor.size()})
     if (s != n) throw BinaryFormatError("particle arrays of different lengths");
   const auto& c = contacts;
   const std::size_t nc = c.a.size();

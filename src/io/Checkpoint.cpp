@@ -66,10 +66,10 @@ void read_checkpoint(const std::filesystem::path& path, Simulation& sim, RunPosi
   const auto bom = header.get<std::uint32_t>();
   const auto size = header.get<std::uint64_t>();
   if (bom != byte_order_mark) throw refuse("written on a machine of another byte order");
-  if (version != checkpoint_format_version)
-    throw refuse(fmt::format("format version {}, but this dembreak reads version {}; regenerate it with this "
-                             "dembreak (or run the dembreak that wrote it)",
-                             version, checkpoint_format_version));
+  if (version < oldest_readable_checkpoint_version || version > checkpoint_format_version)
+    throw refuse(fmt::format("format version {}, but this dembreak reads versions {} to {}; regenerate it with "
+                             "this dembreak (or run the dembreak that wrote it)",
+                             version, oldest_readable_checkpoint_version, checkpoint_format_version));
   if (data.size() != header_size + size + 8)
     throw refuse(fmt::format("truncated or padded: {} bytes, the header announces {}", data.size(),
                              header_size + size + 8));
@@ -88,7 +88,7 @@ void read_checkpoint(const std::filesystem::path& path, Simulation& sim, RunPosi
     pos.reports_json = r.get_string();
     pos.history_csv = r.get_string();
     Simulation restored;
-    restored.load_state(r);
+    restored.load_state(r, version);
     if (r.remaining() != 0) throw BinaryFormatError(fmt::format("{} unread bytes at the end", r.remaining()));
     sim = std::move(restored);
     run = std::move(pos);

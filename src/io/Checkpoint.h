@@ -3,7 +3,7 @@
 // position, with a checksum. Layout:
 //   magic "DEMBREAK-CKPT\n\0\0" (16 B) | format version u32 | byte-order mark u32 |
 //   payload size u64 | payload | FNV-1a-64 of the payload u64
-// A truncated, corrupted, foreign or other-version file is refused with InputError.
+// A truncated, corrupted or foreign file, or one of an unknown version, is refused with InputError.
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -13,7 +13,10 @@
 
 namespace dembreak {
 
-inline constexpr std::uint32_t checkpoint_format_version = 2;  // 2: contact history as arrays
+// 2: contact history as arrays; 3: grain crushing state, bond failure switch.
+inline constexpr std::uint32_t checkpoint_format_version = 3;
+/// Oldest version read_checkpoint still reads (its missing fields take their defaults).
+inline constexpr std::uint32_t oldest_readable_checkpoint_version = 2;
 
 /// Where the scenario runner stands when the checkpoint is written.
 struct RunPosition {

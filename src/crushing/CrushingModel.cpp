@@ -1,0 +1,327 @@
+#include "crushing/CrushingModel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/Distribution.h"
+#include "core/Parallel.h"
+#include "core/Random.h"
+#include "engine/Simulation.h"
+#include "measure/Measurement.h"
+#include "measure/Region.h"
+
+namespace dembreak {
+
+namespace {
+
+/// SplitMix64 finaliser: turns (seed, id) into well-mixed, independent generator seeds.
+std::uint64_t mix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+/// Fixed-size chunks of contacts, so that the candidate lists do not depend on the thread count.
+constexpr std::size_t check_chunk = 4096;
+
+}  // namespace
+
+double crushing_strength(const CrushingSettings& s, std::uint64_t id, double radius) {
+  Random rng(mix64(s.seed ^ mix64(id)));
+  switch (s.distribution) {
+    case CrushStrengthDistribution::constant:
+      return s.mean_strength;
+    case CrushStrengthDistribution::normal: {
+      Distribution d{Distribution::Kind::normal, s.mean_strength, s.strength_sd};
+      d.lower = s.strength_min;
+      return d.draw(rng);
+    }
+    case CrushStrengthDistribution::weibull:
+      break;
+  }
+  // P(σ ≤ x) = 1 − exp(−(x/σ_0)^m), σ_0 = mean/Γ(1 + 1/m) (physics.md §6.2); with the size
+  // effect σ_0 ∝ D^(−3/m), the mean applies at D_ref.
+  const Distribution d{Distribution::Kind::weibull, s.mean_strength, s.weibull_modulus};
+  const double v = d.draw(rng);
+  if (!s.size_effect) return v;
+  return v * std::pow(2.0 * radius / s.reference_diameter, -3.0 / s.weibull_modulus);
+}
+
+double recovered_crush_factor(const CrushingSettings& s, double crush_porosity, double local_porosity) {
+  const double fc = s.crushed_stiffness_factor;
+  double phi0 = crush_porosity, drop = s.recovery_porosity_drop;
+  switch (s.recovery) {
+    case CrushRecovery::none:
+      return fc;
+    case CrushRecovery::absolute:
+      phi0 = s.recovery_porosity_initial;
+      drop = s.recovery_porosity_initial - s.recovery_porosity_min;
+      break;
+    case CrushRecovery::relative:
+      break;
+  }
+  // f = f_c + (1 − f_c) clamp((φ0 − φ_loc)/(φ0 − φ_min), 0, 1)         (physics.md §6.4)
+  return fc + (1.0 - fc) * std::clamp((phi0 - local_porosity) / drop, 0.0, 1.0);
+}
+
+std::vector<double> local_column_porosity(const Simulation& sim, std::span<const std::uint32_t> slots,
+                                          double column_radius, double spacing) {
+  std::vector<double> porosity(slots.size(), 0.0);
+  if (slots.empty()) return porosity;
+  const ParticleStore& p = sim.particles;
+  const std::size_t n = p.size();
+  const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
+  // A particle reaches into a column when its centre lies within R_loc + R of the column axis:
+  // a 2-D cell list in x-y with cells at least R_loc + R_max wide finds them in the 3 × 3 cells
+  // around the column's cell.
+  const double reach = column_radius + rmax;
+  struct Axis {
+    double lo = 0.0, width = 1.0;
+    long cells = 1;
+    bool periodic = false;
+    long cell(double x) const {
+      const long c = static_cast<long>(std::floor((x - lo) / width));
+      if (periodic) return ((c % cells) + cells) % cells;
+      return std::clamp(c, 0L, cells - 1);
+    }
+  };
+  Axis axes[2];
+  for (int k = 0; k < 2; ++k) {
+    Axis& a = axes[k];
+    a.periodic = sim.domain.periodic[k];
+    double lo = sim.domain.lo[k], hi = sim.domain.hi[k];
+    if (!a.periodic) {
+      // Walls need not sit on the domain faces: bin over the particles' own extent.
+      lo = hi = p.position[0][k];
+      for (const Vec3& x : p.position) {
+        lo = std::min(lo, x[k]);
+        hi = std::max(hi, x[k]);
+      }
+    }
+    a.lo = lo;
+    a.cells = std::max(1L, static_cast<long>(std::floor((hi - lo) / reach)));
+    a.width = hi > lo ? (hi - lo) / static_cast<double>(a.cells) : 1.0;
+  }
+  const std::size_t cells = static_cast<std::size_t>(axes[0].cells * axes[1].cells);
+  std::vector<std::uint32_t> offset(cells + 1, 0), members(n);
+  std::vector<std::uint32_t> cell_of(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell_of[i] = static_cast<std::uint32_t>(axes[0].cell(p.position[i].x) * axes[1].cells + axes[1].cell(p.position[i].y));
+    ++offset[cell_of[i] + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) offset[c + 1] += offset[c];
+  {
+    std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
+    for (std::uint32_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = i;
+  }
+  // Neighbour cells of cell c along one axis: c − 1 … c + 1, wrapped or clipped; every cell when
+  // there are fewer than three (no cell visited twice).
+  auto neighbours = [](const Axis& a, long c, long out[3]) {
+    if (a.cells < 3) {
+      for (long k = 0; k < a.cells; ++k) out[k] = k;
+      return static_cast<int>(a.cells);
+    }
+    int m = 0;
+    for (long d = -1; d <= 1; ++d) {
+      long q = c + d;
+      if (a.periodic)
+        q = (q + a.cells) % a.cells;
+      else if (q < 0 || q >= a.cells)
+        continue;
+      out[m++] = q;
+    }
+    return m;
+  };
+  // Column volume = area × current platen separation (physics.md §7.3).
+  const double volume = std::numbers::pi * column_radius * column_radius * specimen_height(sim);
+  // Lattice points of a particle lie within its radius of its centre (its centre's cell point,
+  // for one too small to cover a point, within δ): with this margin a particle wholly inside or
+  // outside the column is decided without visiting its points, to the same value bit for bit.
+  const double safety = 1e-9 * column_radius;
+  const std::size_t count = slots.size();
+#pragma omp parallel for schedule(dynamic, 4) if (count > 1)  // a column costs ~1 ms
+  for (std::size_t t = 0; t < count; ++t) {
+    const Vec3 centre = p.position[slots[t]];
+    const Region column = DiscColumn{centre.x, centre.y, column_radius};
+    long nx[3], ny[3];
+    const int mx = neighbours(axes[0], axes[0].cell(centre.x), nx);
+    const int my = neighbours(axes[1], axes[1].cell(centre.y), ny);
+    double solid = 0.0;
+    for (int ix = 0; ix < mx; ++ix)
+      for (int iy = 0; iy < my; ++iy) {
+        const std::size_t c = static_cast<std::size_t>(nx[ix] * axes[1].cells + ny[iy]);
+        for (std::uint32_t e = offset[c]; e < offset[c + 1]; ++e) {
+          const std::uint32_t q = members[e];
+          // The periodic image nearest the column, as measure_region takes it.
+          Vec3 d = p.position[q] - centre;
+          sim.domain.minimum_image(d);
+          const double rq = p.radius[q], margin = std::max(rq, spacing), s = std::hypot(d.x, d.y);
+          if (s >= column_radius + margin + safety) continue;
+          if (s + margin < column_radius - safety) {
+            solid += 4.0 / 3.0 * std::numbers::pi * rq * rq * rq;  // as column_partial_volume computes it
+            continue;
+          }
+          solid += column_partial_volume(column, centre.x + d.x, centre.y + d.y, rq, spacing);
+        }
+      }
+    porosity[t] = 1.0 - solid / volume;
+  }
+  return porosity;
+}
+
+void CrushingModel::assign_strengths(ParticleStore& particles) {
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    if (std::isnan(particles.crush_strength[i]))
+      particles.crush_strength[i] = crushing_strength(settings, particles.id[i], particles.radius[i]);
+  strengths_assigned_below = particles.next_id();
+}
+
+void CrushingModel::set_factors(Simulation& sim, std::span<const std::uint32_t> slots,
+                                std::span<const double> factors) {
+  ParticleStore& p = sim.particles;
+  std::vector<double> bond_ratio;
+  if (settings.scales_bonds) bond_ratio.assign(p.size(), 1.0);
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    const std::uint32_t q = slots[k];
+    const double before = p.crush_factor[q];
+    // stiffness_factor = f_p × (drilling factor): replace the f_p part. For a grain outside the
+    // hole the quotient is exactly 1, so stiffness_factor equals f_p bit for bit.
+    p.stiffness_factor[q] = p.stiffness_factor[q] / before * factors[k];
+    p.crush_factor[q] = factors[k];
+    if (settings.scales_bonds) bond_ratio[q] = factors[k] / before;
+  }
+  if (!settings.scales_bonds) return;
+  // crush_scales_bonds (physics.md §6.3 option): k̄_n, k̄_s of each bond follow its grains' f_p.
+  ContactStore& cs = sim.contacts;
+  for (std::size_t c = 0; c < cs.size(); ++c) {
+    if (cs.bond[c] < 0) continue;
+    const double ratio = bond_ratio[cs.a[c]] * bond_ratio[cs.b[c]];
+    if (ratio != 1.0) sim.bonds.bonds[static_cast<std::size_t>(cs.bond[c])].stiffness_scale *= ratio;
+  }
+}
+
+void CrushingModel::check(Simulation& sim) {
+  ParticleStore& p = sim.particles;
+  if (strengths_assigned_below < p.next_id()) assign_strengths(p);
+  const ContactStore& cs = sim.contacts;
+  const std::size_t nc = cs.size();
+  const std::size_t chunks = (nc + check_chunk - 1) / check_chunk;
+  candidates_.resize(chunks + sim.walls.size());
+  const Vec3* x = p.position.data();
+  const double* r = p.radius.data();
+  const double* sf = p.stiffness_factor.data();
+  const double* strength = p.crush_strength.data();
+  const std::uint8_t* flags = p.flags.data();
+  const Vec3* force_on_b = cs.force_on_b.data();
+  const std::uint32_t* ca = cs.a.data();
+  const std::uint32_t* cb = cs.b.data();
+  const std::uint8_t* state = cs.state.data();
+  const LinearContact& law = sim.contact_law;
+  const Domain& domain = sim.domain;
+  const bool periodic = domain.any_periodic();
+  const bool linear_only = settings.force == CrushForce::linear_only;
+  // A grain crushes when one contact's compressive normal force reaches σ_crush,p D_p²; F_max is
+  // then the largest of those candidates (physics.md §6.1). No per-grain reduction is needed
+  // in the parallel pass, only a per-contact test of both ends.
+#pragma omp parallel for schedule(static) if (nc > parallel_min_items)
+  for (std::size_t ch = 0; ch < chunks; ++ch) {
+    auto& out = candidates_[ch];
+    out.clear();
+    const std::size_t end = std::min(nc, (ch + 1) * check_chunk);
+    for (std::size_t c = ch * check_chunk; c < end; ++c) {
+      if (!(state[c] & bits(ContactState::touching)) && (linear_only || cs.bond[c] < 0)) continue;
+      const std::uint32_t i = ca[c], j = cb[c];
+      Vec3 d = x[j] - x[i];
+      if (periodic) domain.minimum_image(d);
+      const double dist = std::sqrt(norm2(d));
+      double fn = 0.0;
+      if (linear_only) {
+        // F_n = K_n U_n of physics.md §1.1, as the force loop computed it.
+        fn = law.pair(r[i], r[j], sf[i], sf[j]).kn * (r[i] + r[j] - dist);
+      } else {
+        // F is the force on B and n points from A to B: F·n = F_n + F̄_n, compression positive.
+        fn = dot(force_on_b[c], d) / dist;
+      }
+      if (!(fn > 0.0)) continue;
+      for (const std::uint32_t q : {i, j})
+        if (!has_flag(flags[q], ParticleFlag::crushed) && fn >= strength[q] * 4.0 * r[q] * r[q])
+          out.push_back({q, fn});
+    }
+  }
+  for (std::size_t w = 0; w < sim.walls.size(); ++w) {
+    auto& out = candidates_[chunks + w];
+    out.clear();
+    for (const WallContact& wc : sim.walls[w].contacts) {
+      const std::uint32_t q = wc.slot;
+      if (wc.fn > 0.0 && !has_flag(flags[q], ParticleFlag::crushed) && wc.fn >= strength[q] * 4.0 * r[q] * r[q])
+        out.push_back({q, wc.fn});
+    }
+  }
+  std::vector<Candidate> hits;
+  for (const auto& list : candidates_) hits.insert(hits.end(), list.begin(), list.end());
+  if (hits.empty()) return;
+  // By particle id, largest force first: the first entry of each grain is its F_max.
+  std::sort(hits.begin(), hits.end(), [&](const Candidate& l, const Candidate& rr) {
+    return p.id[l.slot] != p.id[rr.slot] ? p.id[l.slot] < p.id[rr.slot] : l.force > rr.force;
+  });
+  std::vector<std::uint32_t> slots;
+  std::vector<double> f_max;
+  for (const Candidate& h : hits)
+    if (slots.empty() || slots.back() != h.slot) {
+      slots.push_back(h.slot);
+      f_max.push_back(h.force);
+    }
+  // φ_c,p is the local porosity at the moment of crushing (physics.md §6.4).
+  const std::vector<double> phi =
+      local_column_porosity(sim, slots, settings.local_porosity_radius, settings.lattice_spacing);
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    const std::uint32_t q = slots[k];
+    const double diameter = 2.0 * r[q];
+    p.flags[q] |= static_cast<std::uint8_t>(ParticleFlag::crushed);
+    p.crush_porosity[q] = phi[k];
+    events.push_back({sim.step, sim.time, sim.stage_index, p.id[q], x[q], r[q], f_max[k] / (diameter * diameter),
+                      strength[q]});
+  }
+  // f_p = f_c (physics.md §6.3). The stored shear forces are kept; the Coulomb limit re-applies
+  // in the next force evaluation.
+  set_factors(sim, slots, std::vector<double>(slots.size(), settings.crushed_stiffness_factor));
+  if (settings.breaks_bonds) {
+    // crush_breaks_bonds: the grain's intact bonds are released (state `removed`: not cracks).
+    std::vector<std::uint8_t> crushed_now(p.size(), 0);
+    for (const std::uint32_t q : slots) crushed_now[q] = 1;
+    ContactStore& contacts = sim.contacts;
+    for (std::size_t c = 0; c < contacts.size(); ++c) {
+      if (contacts.bond[c] < 0 || !(crushed_now[contacts.a[c]] || crushed_now[contacts.b[c]])) continue;
+      sim.bonds.bonds[static_cast<std::size_t>(contacts.bond[c])].state = BondState::removed;
+      contacts.bond[c] = -1;
+    }
+  }
+}
+
+bool CrushingModel::update_recovery(Simulation& sim) {
+  if (settings.recovery == CrushRecovery::none) return false;
+  const ParticleStore& p = sim.particles;
+  std::vector<std::uint32_t> slots;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    if (has_flag(p.flags[i], ParticleFlag::crushed) && p.crush_factor[i] < 1.0) slots.push_back(i);
+  if (slots.empty()) return false;
+  const std::vector<double> phi =
+      local_column_porosity(sim, slots, settings.local_porosity_radius, settings.lattice_spacing);
+  std::vector<std::uint32_t> rising;
+  std::vector<double> factors;
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    const std::uint32_t q = slots[k];
+    // Ratchet f_p ← max(f_p, f_p,previous) (physics.md §6.4).
+    const double f = recovered_crush_factor(settings, p.crush_porosity[q], phi[k]);
+    if (f > p.crush_factor[q]) {
+      rising.push_back(q);
+      factors.push_back(f);
+    }
+  }
+  set_factors(sim, rising, factors);
+  return !rising.empty();
+}
+
+}  // namespace dembreak

@@ -1,0 +1,110 @@
+#pragma once
+// Grain crushing (physics.md §6): the characteristic-stress criterion σ_ch = F_max/D² ≥ σ_crush
+// (§6.1), per-grain strengths from a seeded distribution (§6.2), the stiffness reduction of a
+// crushed grain (§6.3) and its recovery as the local porosity falls (§6.4), and the crushing log.
+//
+// The state a grain carries lives in ParticleStore (crush_strength, crush_porosity,
+// crush_factor, the `crushed` flag), so that it follows re-sorting and deletion with the ball.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/Vec3.h"
+
+namespace dembreak {
+
+class Simulation;
+class ParticleStore;
+
+enum class CrushStrengthDistribution : std::uint8_t { weibull, constant, normal };
+/// Which normal force enters F_max (physics.md §6.1).
+enum class CrushForce : std::uint8_t {
+  total,        ///< F_n + F̄_n (linear + bond), compressive part only
+  linear_only,  ///< the linear F_n, as a PFC 4 FISH loop over c_nforce sees it
+};
+/// Stiffness recovery law (physics.md §6.4).
+enum class CrushRecovery : std::uint8_t {
+  relative,  ///< φ0 = φ_c,p, φ_min = φ_c,p − Δφ_rec
+  absolute,  ///< fixed φ0 and φ_min for every grain (e.g. 0.34 and 0.325)
+  none,      ///< a crushed grain keeps its reduced stiffness
+};
+
+struct CrushingSettings {
+  bool enabled = false;
+  CrushStrengthDistribution distribution = CrushStrengthDistribution::weibull;
+  double mean_strength = 60e6;      ///< mean σ_crush [Pa] (Nakata et al. 2001, quartz)
+  double weibull_modulus = 3.0;     ///< m; σ_0 = mean/Γ(1 + 1/m)
+  double strength_sd = 15e6;        ///< normal: standard deviation [Pa]
+  double strength_min = 5e6;        ///< normal: truncation point [Pa]
+  bool size_effect = false;         ///< Weibull: σ_0 ∝ (D/D_ref)^(−3/m)
+  double reference_diameter = 1.7e-3;  ///< D_ref of the size effect [m] (mean D of U(0.4, 1.3) mm radii)
+  CrushForce force = CrushForce::total;
+  double crushed_stiffness_factor = 0.5;  ///< f_p set on crushing (§6.3)
+  CrushRecovery recovery = CrushRecovery::relative;
+  double recovery_porosity_drop = 0.015;     ///< Δφ_rec (relative law)
+  double recovery_porosity_initial = 0.34;   ///< φ0 (absolute law)
+  double recovery_porosity_min = 0.325;      ///< φ_min (absolute law)
+  double local_porosity_radius = 3e-3;       ///< R_loc of the vertical column [m]
+  double lattice_spacing = 1e-4;             ///< δ of the column partition (§7.3) [m]
+  std::uint64_t check_interval = 500;        ///< cycles between local-porosity updates
+  bool scales_bonds = false;  ///< crush_scales_bonds: a grain's bonds follow its factor f_p
+  bool breaks_bonds = false;  ///< crush_breaks_bonds: crushing releases the grain's intact bonds
+  std::uint64_t seed = 1;     ///< strengths are drawn from (seed, particle id)
+};
+
+/// One crushing event (the row of crushing.csv).
+struct CrushEvent {
+  std::uint64_t step = 0;
+  double time = 0.0;
+  std::uint32_t stage = 0;  ///< index into Simulation::stage_names
+  std::uint64_t id = 0;
+  Vec3 position{};
+  double radius = 0.0;
+  double sigma_ch = 0.0;  ///< F_max/D² at crushing [Pa]
+  double strength = 0.0;  ///< σ_crush,p [Pa]
+};
+
+/// σ_crush of the particle with this id and radius: a draw from the settings' distribution with
+/// a generator seeded by (seed, id), so that it depends on neither slot order nor the moment of
+/// assignment (physics.md §6.2).
+double crushing_strength(const CrushingSettings& s, std::uint64_t id, double radius);
+
+/// f_p before the ratchet (physics.md §6.4):
+/// f_c + (1 − f_c) clamp((φ0 − φ_loc)/(φ0 − φ_min), 0, 1), f_c the crushed factor (f_c for
+/// recovery `none`).
+double recovered_crush_factor(const CrushingSettings& s, double crush_porosity, double local_porosity);
+
+/// Porosity of the vertical column of radius `column_radius` about (x_p, y_p) of each slot,
+/// spanning the platen-to-platen height, with the exact column partition of physics.md §7.3
+/// (lattice spacing `spacing`). Same value as measure_region(DiscColumn) up to summation order.
+std::vector<double> local_column_porosity(const Simulation& sim, std::span<const std::uint32_t> slots,
+                                          double column_radius, double spacing);
+
+class CrushingModel {
+ public:
+  CrushingSettings settings;
+  std::vector<CrushEvent> events;
+  /// Every particle with an id below this has its strength (a new id triggers assign_strengths).
+  std::uint64_t strengths_assigned_below = 0;
+
+  /// Draws σ_crush of the particles that have none yet.
+  void assign_strengths(ParticleStore& particles);
+  /// The §6.1 test on the contact forces of the current cycle (ball–ball from
+  /// ContactStore::force_on_b, ball–wall from WallContact::fn); crushes and logs every grain
+  /// that reaches its strength. Call after the forces of the cycle, before the law of motion.
+  void check(Simulation& sim);
+  /// Recovery of §6.4 for every crushed grain not yet back to f = 1, from its current local
+  /// porosity. Returns whether any factor rose (the time step must then be re-checked).
+  bool update_recovery(Simulation& sim);
+
+ private:
+  struct Candidate {
+    std::uint32_t slot;
+    double force;
+  };
+  std::vector<std::vector<Candidate>> candidates_;  ///< per chunk of contacts, then per wall
+  /// Sets f_p of slot p to `factor` (stiffness_factor and bonds follow, §6.3).
+  void set_factors(Simulation& sim, std::span<const std::uint32_t> slots, std::span<const double> factors);
+};
+
+}  // namespace dembreak
