@@ -52,6 +52,7 @@ add_library(dembreak_lib
   src/app/Interrupt.cpp
   src/app/GenesisStages.cpp
   src/app/BoreholeStages.cpp
+  src/app/CrushingStage.cpp
   src/app/Bench.cpp
   src/app/Analytic.cpp
   src/analytic/Kirsch.cpp

@@ -74,6 +74,7 @@ nlohmann::json run_benchmark(const BenchOptions& o) {
     sim.update_time_step();
   }
   sim.cycle(o.warmup);
+  sim.crushing.settings.enabled = o.crushing;
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
 
   const std::uint64_t rebuilds0 = sim.counters.rebuilds;
@@ -90,7 +91,8 @@ nlohmann::json run_benchmark(const BenchOptions& o) {
   const nlohmann::json profile{
       {"neighbor", c1.neighbor_s - c0.neighbor_s},          {"ball_forces", c1.ball_forces_s - c0.ball_forces_s},
       {"wall_forces", c1.wall_forces_s - c0.wall_forces_s}, {"gather", c1.gather_s - c0.gather_s},
-      {"integrate", c1.integrate_s - c0.integrate_s},       {"timestep", c1.timestep_s - c0.timestep_s}};
+      {"integrate", c1.integrate_s - c0.integrate_s},       {"timestep", c1.timestep_s - c0.timestep_s},
+      {"crushing", c1.crushing_s - c0.crushing_s}};
   return {
       {"benchmark", o.packing ? "packing" : "dense"},
       {"profile_seconds", profile},
@@ -106,6 +108,8 @@ nlohmann::json run_benchmark(const BenchOptions& o) {
       {"neighbor_rebuilds", sim.counters.rebuilds - rebuilds0},
       {"bonded_fraction", o.bonded_fraction},
       {"bonds_intact", sim.bonds.intact_count()},
+      {"crushing", o.crushing},
+      {"crushed", sim.crushing.events.size()},
       {"timestep_s", sim.dt},
       {"particle_steps_per_s", n * steps / seconds},
       {"contact_steps_per_s", contacts * steps / seconds},

@@ -220,8 +220,10 @@ class BondStrengthStage final : public Stage {
  public:
   double factor = 1.0;
   std::optional<double> tensile, shear;
+  std::optional<bool> failure;  ///< bond failure on or off (a control run without it); absent: unchanged
   std::string type() const override { return "bond_strength"; }
   nlohmann::json run(StageContext& ctx) override {
+    if (failure) ctx.sim.bonds.failure_enabled = *failure;
     std::size_t n = 0;
     for (auto& b : ctx.sim.bonds.bonds) {
       if (b.state != BondState::intact) continue;
@@ -229,7 +231,7 @@ class BondStrengthStage final : public Stage {
       b.cohesion = shear ? *shear : b.cohesion * factor;
       ++n;
     }
-    return {{"bonds", n}};
+    return {{"bonds", n}, {"failure", ctx.sim.bonds.failure_enabled}};
   }
 };
 
@@ -325,6 +327,7 @@ std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, 
       s->tensile = cfg.quantity("tensile_strength", Dimension::stress, std::nullopt, Range::non_negative());
     if (cfg.has("shear_strength"))
       s->shear = cfg.quantity("shear_strength", Dimension::stress, std::nullopt, Range::non_negative());
+    if (cfg.has("failure")) s->failure = cfg.boolean("failure", true);
     return s;
   }
   if (type == "save") {

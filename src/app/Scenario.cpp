@@ -189,6 +189,8 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
     sim.neighbor.sort_interval = static_cast<std::uint64_t>(cfg.integer("sort_interval", 2000, 0));
     cfg.finish();
   }
+  if (!from_specimen || root.has("crushing")) parse_crushing(root.table("crushing"), sim.crushing.settings);
+  sim.crushing.settings.seed = sc.seed;
   {
     Config cfg = root.table("output");
     sc.history_interval = static_cast<std::uint64_t>(cfg.integer("history_interval", 100, 0));
@@ -354,6 +356,7 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
   }
   history.commit();
   write_crack_log(options.out_dir / "cracks.csv", sim);
+  write_crushing_log(options.out_dir / "crushing.csv", sim);
 
   nlohmann::json walls = nlohmann::json::object();
   for (std::size_t w = 0; w < sim.walls.size(); ++w) {
@@ -384,6 +387,7 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       {"spatial_sorts", sim.counters.sorts},
       {"walls", walls},
       {"bonds", bond_summary(sim)},
+      {"crushing", crushing_summary(sim)},
       {"specimen", specimen_summary(sim, stages)},
       {"stages", stages},
   };

@@ -32,6 +32,14 @@ std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, 
 /// drill, measure; nullptr for other types.
 std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg, const Simulation& sim);
 
+/// crushing; nullptr for other types.
+std::unique_ptr<Stage> make_crushing_stage(const std::string& type, Config& cfg);
+/// The [crushing] table (physics.md §6); every key has a default.
+void parse_crushing(Config cfg, CrushingSettings& settings);
+/// crushing.csv: one row per crushing event (step,stage,particle_id,x,y,z,radius,sigma_ch,strength; SI).
+void write_crushing_log(const std::filesystem::path& path, const Simulation& sim);
+nlohmann::json crushing_summary(const Simulation& sim);
+
 /// Cycles `steps` (or until R_unb < until_ratio), recording history and progress.
 /// Returns the cycles run.
 std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ratio);
