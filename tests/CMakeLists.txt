@@ -17,6 +17,8 @@ if(UNIT_TESTS)
 endif()
 if(VERIFICATION_TESTS)
   dembreak_test_exe(verification_tests ${VERIFICATION_TESTS})
+  # Stored files the tests read (e.g. a checkpoint of an older format).
+  target_compile_definitions(verification_tests PRIVATE DEMBREAK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/verification/data")
 endif()
 
 # Command-line regression tests: determinism and bad input, through the real binary.

@@ -236,6 +236,44 @@ expect_input_error bond_strength "$(loc bond_bad_tensile_strength stages\\.2\\.t
 expect_input_error bond_modulus "$(loc bond_bad_cement_modulus stages\\.2\\.cement_modulus):.*> 0" "$BAD/bond_bad_cement_modulus.toml"
 expect_input_error bond_multiplier "$(loc bond_bad_radius_multiplier stages\\.2\\.radius_multiplier):.*\\(0, 1\\]" "$BAD/bond_bad_radius_multiplier.toml"
 
+# ---------------------------------------------------------------- grain crushing ----------
+CRUSHING="$SCEN/crushing.toml"
+crushing_log_matches_summary() {  # crushing.csv: one row per crushed grain, each at or above its strength
+  python3 - "$1" <<'PY'
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/crushing.csv")))
+s = json.load(open(sys.argv[1] + "/summary.json"))["crushing"]
+assert s["crushed"] == len(rows) > 0, (s, len(rows))
+assert len({r["particle_id"] for r in rows}) == len(rows), "a grain crushed twice"
+assert all(float(r["sigma_ch"]) >= float(r["strength"]) > 0 for r in rows)
+assert sum(s["crushed_by_stage"].values()) == len(rows)
+PY
+}
+if run_ok crushing.a "$CRUSHING" --threads 2; then
+  check "crushing.csv has the header step,stage,particle_id,x,y,z,radius,sigma_ch,strength" \
+    bash -c 'head -1 "$1/crushing.csv" | grep -qx "step,stage,particle_id,x,y,z,radius,sigma_ch,strength"' _ "$WORK/crushing.a"
+  check "crushing run: crushing.csv rows match summary.json, each grain once, sigma_ch >= strength" \
+    crushing_log_matches_summary "$WORK/crushing.a"
+  if run_ok crushing.b "$CRUSHING" --threads 1; then
+    check "crushing run: identical crushing.csv, cracks.csv and summary with 1 and 2 threads" \
+      bash -c 'cmp -s "$1/crushing.csv" "$2/crushing.csv" && cmp -s "$1/cracks.csv" "$2/cracks.csv" &&
+               cmp -s "$1/summary.json" "$2/summary.json"' _ "$WORK/crushing.a" "$WORK/crushing.b"
+  fi
+  if run_ok crushing.control "$CRUSHING" --threads 2 --set stages.3.enabled=false --set stages.4.failure=false; then
+    check "control run (crushing and bond failure off): no crushed grain, no broken bond" python3 -c '
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["crushing"]["crushed"] == 0 and not s["crushing"]["enabled"], s["crushing"]
+assert s["bonds"]["broken_tension"] == 0 and s["bonds"]["broken_shear"] == 0, s["bonds"]
+assert open(sys.argv[2]).read() == "step,stage,particle_id,x,y,z,radius,sigma_ch,strength\n"' \
+      "$OUT/summary.json" "$OUT/crushing.csv"
+  fi
+fi
+expect_input_error crushing_strength "$(loc crushing_negative_strength crushing\\.mean_strength):.*out of range" \
+  "$BAD/crushing_negative_strength.toml"
+expect_input_error crushing_unknown_key "$(loc crushing_unknown_key crushing\\.crushed_stiffnes_factor): unknown key" \
+  "$BAD/crushing_unknown_key.toml"
+
 # ---------------------------------------------------------------- genesis, checkpoints -----
 GENESIS="$SCEN/genesis.toml"
 same_run() { cmp -s "$1/summary.json" "$2/summary.json" && cmp -s "$1/history.csv" "$2/history.csv" &&

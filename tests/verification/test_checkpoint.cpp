@@ -1,7 +1,11 @@
-// Checkpoints: a run of N + M cycles equals N cycles, save, load, M cycles, byte for byte; a
-// truncated, corrupted, foreign or other-version file is refused.
+// Checkpoints: a run of N + M cycles equals N cycles, save, load, M cycles, byte for byte (also
+// with grain crushing and recovery under way); a format-2 file (before crushing) still loads; a
+// truncated, corrupted, foreign or unknown-version file is refused.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -94,6 +98,93 @@ TEST_F(CheckpointTest, ResumeContinuesBitIdentically) {
   EXPECT_EQ(resumed.step, straight.step);
   EXPECT_GT(straight.counters.rebuilds, 1u);
   EXPECT_SAME_STATE(resumed, straight);
+}
+
+TEST_F(CheckpointTest, ResumeWithCrushingContinuesBitIdentically) {
+  // The packing (at ~130 MPa) loaded further by the servo: crushing events and recoveries on both
+  // sides of the save.
+  auto crushing_model = [] {
+    Simulation sim = loaded_model();
+    const std::size_t top = sim.wall_index("zmax");
+    sim.walls[top].servo.start_ramp(sim.wall_stress(top), 250e6, 1500);
+    sim.crushing.settings.enabled = true;
+    sim.crushing.settings.mean_strength = 800e6;
+    sim.crushing.settings.check_interval = 100;
+    sim.bonds.failure_enabled = false;
+    return sim;
+  };
+  const std::uint64_t n = 700, m = 900;
+  Simulation straight = crushing_model();
+  straight.cycle(n + m);
+
+  Simulation first = crushing_model();
+  first.cycle(n);
+  const std::size_t crushed_at_save = first.crushing.events.size();
+  write_checkpoint(dir / "mid.ckpt", first, RunPosition{});
+  Simulation resumed;
+  RunPosition back;
+  read_checkpoint(dir / "mid.ckpt", resumed, back);
+  EXPECT_SAME_STATE(resumed, first);
+  EXPECT_TRUE(resumed.crushing.settings.enabled);
+  EXPECT_FALSE(resumed.bonds.failure_enabled);
+  resumed.cycle(m);
+  std::size_t recovered = 0;
+  for (std::size_t i = 0; i < straight.particles.size(); ++i)
+    recovered += has_flag(straight.particles.flags[i], ParticleFlag::crushed) && straight.particles.crush_factor[i] > 0.5;
+  std::printf("  %zu grains crushed before the save, %zu in all, %zu of them stiffer again\n", crushed_at_save,
+              straight.crushing.events.size(), recovered);
+  EXPECT_GT(recovered, 0u);
+  EXPECT_GT(crushed_at_save, 0u);
+  EXPECT_GT(straight.crushing.events.size(), crushed_at_save);
+  EXPECT_SAME_STATE(resumed, straight);
+  ASSERT_EQ(resumed.crushing.events.size(), straight.crushing.events.size());
+  for (std::size_t k = 0; k < straight.crushing.events.size(); ++k) {
+    EXPECT_EQ(resumed.crushing.events[k].id, straight.crushing.events[k].id);
+    EXPECT_EQ(resumed.crushing.events[k].sigma_ch, straight.crushing.events[k].sigma_ch);
+  }
+}
+
+TEST_F(CheckpointTest, FormatTwoFileLoadsWithoutCrushingState) {
+  // Written by dembreak before grain crushing (checkpoint-v2.toml in the same folder).
+  const std::filesystem::path v2 = std::filesystem::path(DEMBREAK_TEST_DATA) / "checkpoint-v2.ckpt";
+  const std::string bytes = read_bytes(v2);
+  ASSERT_GT(bytes.size(), 20u) << v2;
+  std::uint32_t version = 0;
+  std::memcpy(&version, bytes.data() + 16, sizeof version);
+  ASSERT_EQ(version, 2u);
+  Simulation sim;
+  RunPosition pos;
+  read_checkpoint(v2, sim, pos);
+  const auto& p = sim.particles;
+  ASSERT_EQ(p.size(), 60u);
+  EXPECT_EQ(sim.bonds.intact_count(), 35u);
+  EXPECT_FALSE(sim.crushing.settings.enabled);
+  EXPECT_TRUE(sim.bonds.failure_enabled);
+  EXPECT_TRUE(sim.crushing.events.empty());
+  EXPECT_EQ(sim.crushing.strengths_assigned_below, 0u);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_FALSE(has_flag(p.flags[i], ParticleFlag::crushed));
+    EXPECT_TRUE(std::isnan(p.crush_strength[i]));
+    EXPECT_TRUE(std::isnan(p.crush_porosity[i]));
+    EXPECT_EQ(p.crush_factor[i], 1.0);
+    EXPECT_EQ(p.stiffness_factor[i], 1.0);
+  }
+  // Crushing switched on for the loaded specimen draws every strength once, from the seed.
+  sim.crushing.settings.enabled = true;
+  sim.crushing.settings.seed = 3;
+  sim.cycle(10);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    EXPECT_EQ(p.crush_strength[i], crushing_strength(sim.crushing.settings, p.id[i], p.radius[i]));
+  // Saved again, it is a current-format file that reads back to the same state.
+  write_checkpoint(dir / "v3.ckpt", sim, pos);
+  std::memcpy(&version, read_bytes(dir / "v3.ckpt").data() + 16, sizeof version);
+  EXPECT_EQ(version, checkpoint_format_version);
+  Simulation again;
+  read_checkpoint(dir / "v3.ckpt", again, pos);
+  EXPECT_SAME_STATE(again, sim);
+  again.cycle(20);
+  sim.cycle(20);
+  EXPECT_SAME_STATE(again, sim);
 }
 
 TEST_F(CheckpointTest, DamagedFilesAreRefusedWithTheirFault) {

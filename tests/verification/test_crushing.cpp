@@ -1,0 +1,336 @@
+// Grain crushing (physics.md §6): a grain between two closing platens crushes when its largest
+// contact force reaches σ_crush D² (§6.1) and its wall springs halve (§6.3, mirror wall of §1.2);
+// a crushed–intact pair of equal balls keeps 2/3 of its normal stiffness, a crushed–crushed pair
+// 1/2 (series rule); the stored shear force is kept; the recovery law follows the local column
+// porosity and ratchets (§6.4); the crushing log is independent of the thread count.
+//
+// Suite names start with "verification" so that `ctest -R verification` selects them.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include "crushing/CrushingModel.h"
+#include "engine/Simulation.h"
+#include "measure/Measurement.h"
+#include "measure/Region.h"
+#include "specimen/DensePacking.h"
+#include "verification_helpers.h"
+
+namespace {
+
+using namespace dembreak;
+constexpr double mm = 1e-3;
+constexpr double ec = 7e9;  // Table 1 contact modulus
+
+LinearContact pfc4_law() {
+  LinearContact law;
+  law.convention = StiffnessConvention::pfc4;
+  law.modulus = ec;
+  law.kn_over_ks = 5.0;
+  return law;
+}
+
+ParticleInit fixed_ball(const Vec3& x, double r) {
+  ParticleInit p;
+  p.position = x;
+  p.radius = r;
+  p.density = 2650.0;
+  p.friction = 0.5;
+  p.flags = static_cast<std::uint8_t>(ParticleFlag::fixed_velocity);
+  return p;
+}
+
+CrushingSettings constant_strength(double strength) {
+  CrushingSettings s;
+  s.enabled = true;
+  s.distribution = CrushStrengthDistribution::constant;
+  s.mean_strength = strength;
+  s.recovery = CrushRecovery::none;
+  return s;
+}
+
+// ------------------------------------------------------------ single grain, platens ---------
+
+TEST(verificationCrushing, GrainBetweenPlatensCrushesAtStrengthTimesDiameterSquared) {
+  const dembreak::verification::SingleThread one_thread;
+  const double r = 0.85 * mm, strength = 60e6, dt = 1e-7, v = 0.05;
+  Simulation sim;
+  sim.contact_law = pfc4_law();
+  sim.integration.local_damping = 0.0;
+  sim.integration.fixed_timestep = dt;
+  sim.domain.lo = Vec3{-5 * mm, -5 * mm, -5 * mm};
+  sim.domain.hi = Vec3{5 * mm, 5 * mm, 5 * mm};
+  // Two platens closing on a fixed grain at the same speed: both carry the same force.
+  sim.walls.emplace_back("bottom", Vec3{0, 0, -r - 1e-6}, Vec3{0, 0, 1});
+  sim.walls.emplace_back("top", Vec3{0, 0, r + 1e-6}, Vec3{0, 0, -1});
+  for (auto& w : sim.walls) w.velocity = v;
+  sim.particles.add(fixed_ball(Vec3{}, r));
+  sim.crushing.settings = constant_strength(strength);
+
+  const double threshold = strength * (2 * r) * (2 * r);  // 173.4 N (physics.md §6.1)
+  const double k_intact = 2.0 * ec * r;                   // mirror wall, K = 2 E_c R (§1.2)
+  const double df_step = k_intact * v * dt;               // force increment of one step
+  auto overlap = [&](std::size_t w) { return r - sim.walls[w].distance(sim.particles.position[0]); };
+  auto contact = [&](std::size_t w) -> const WallContact& { return sim.walls[w].contacts.at(0); };
+
+  double f_before = 0.0, k_before = 0.0;
+  for (int k = 0; k < 20000 && sim.crushing.events.empty(); ++k) {
+    f_before = sim.walls.empty() || sim.walls[0].contacts.empty() ? 0.0 : contact(0).fn;
+    const double u = overlap(0);  // the overlap this cycle's forces see (walls move after them)
+    sim.cycle_once();
+    if (contact(0).fn > 0.0) k_before = contact(0).fn / u;
+  }
+  ASSERT_EQ(sim.crushing.events.size(), 1u) << "the grain did not crush";
+  const CrushEvent& e = sim.crushing.events[0];
+  const double f_crush = e.sigma_ch * (2 * r) * (2 * r);
+  std::printf("  crushed at step %llu: F = %.4f N, σ_crush D² = %.4f N, one step adds %.4f N\n",
+              static_cast<unsigned long long>(e.step), f_crush, threshold, df_step);
+  EXPECT_LT(f_before, threshold) << "the grain should have crushed a step earlier";
+  EXPECT_GE(f_crush, threshold);
+  EXPECT_LE(f_crush - threshold, df_step * (1 + 1e-9));
+  EXPECT_NEAR(f_crush, contact(0).fn, 1e-12 * f_crush) << "F_max is the wall contact force";
+  EXPECT_EQ(e.strength, strength);
+  EXPECT_EQ(e.radius, r);
+  EXPECT_NEAR(k_before, k_intact, 1e-9 * k_intact);
+
+  // §6.3: f_p = 0.5, and the ball's wall contacts halve (the mirror wall uses its current spring).
+  EXPECT_EQ(sim.particles.stiffness_factor[0], 0.5);
+  EXPECT_EQ(sim.particles.crush_factor[0], 0.5);
+  EXPECT_TRUE(has_flag(sim.particles.flags[0], ParticleFlag::crushed));
+  for (std::size_t w = 0; w < 2; ++w) {
+    const double u = overlap(w);
+    sim.cycle_once();
+    const double k_after = contact(w).fn / u;
+    EXPECT_NEAR(k_after / k_before, 0.5, 1e-9) << "wall " << sim.walls[w].name;
+  }
+  // Each grain crushes at most once (§6.1), however far the platens close.
+  sim.cycle(10000);
+  EXPECT_GT(contact(0).fn, 2.0 * threshold);
+  EXPECT_EQ(sim.crushing.events.size(), 1u);
+}
+
+// ------------------------------------------------------------ two balls, series rule --------
+
+/// Normal force of an overlapping fixed pair of equal balls before and after crushing.
+struct PairForces {
+  double before = 0.0, after = 0.0;
+  std::size_t crushed = 0;
+};
+
+PairForces press_pair(bool both_crush) {
+  const dembreak::verification::SingleThread one_thread;
+  const double r = 0.85 * mm, overlap = 20e-6;
+  Simulation sim;
+  sim.contact_law = pfc4_law();
+  sim.integration.local_damping = 0.0;
+  sim.domain.lo = Vec3{-5 * mm, -5 * mm, -5 * mm};
+  sim.domain.hi = Vec3{5 * mm, 5 * mm, 5 * mm};
+  sim.particles.add(fixed_ball(Vec3{-(r - 0.5 * overlap), 0, 0}, r));
+  sim.particles.add(fixed_ball(Vec3{r - 0.5 * overlap, 0, 0}, r));
+  sim.crushing.settings = constant_strength(60e6);  // K U / D² = 82 MPa: above it
+  sim.crushing.assign_strengths(sim.particles);
+  if (!both_crush) sim.particles.crush_strength[1] = std::numeric_limits<double>::infinity();
+  PairForces out;
+  sim.cycle_once();
+  out.before = sim.contacts.force_on_b.at(0).x;  // n = +x, F·n = F_n
+  out.crushed = sim.crushing.events.size();
+  sim.cycle_once();
+  out.after = sim.contacts.force_on_b.at(0).x;
+  EXPECT_NEAR(out.before, 2.0 * ec * r * overlap, 1e-9 * out.before) << "intact K_n = 2 E_c R (§1.2)";
+  return out;
+}
+
+TEST(verificationCrushing, CrushedIntactPairKeepsTwoThirdsOfItsStiffness) {
+  const PairForces f = press_pair(false);
+  ASSERT_EQ(f.crushed, 1u);
+  // k_A = 0.5 k, k_B = k in series: 0.5k·k/(1.5k) = (2/3)(k/2)   (physics.md §6.3)
+  EXPECT_NEAR(f.after / f.before, 2.0 / 3.0, 1e-12);
+}
+
+TEST(verificationCrushing, CrushedCrushedPairKeepsHalfItsStiffness) {
+  const PairForces f = press_pair(true);
+  ASSERT_EQ(f.crushed, 2u);
+  EXPECT_NEAR(f.after / f.before, 0.5, 1e-12);
+}
+
+TEST(verificationCrushing, StoredShearForceIsKeptAndLaterIncrementsUseTheSofterSpring) {
+  // B slides tangentially past a fixed A (fixed velocity, sticking: μ = 10): F_s grows by
+  // K_s v Δt per step. Crushing A keeps the stored F_s (§6.3, unlike the drill's scaling) and
+  // the next increment uses (2/3) K_s.
+  const dembreak::verification::SingleThread one_thread;
+  const double r = 0.85 * mm, overlap = 20e-6, v = 1e-3, dt = 1e-8;
+  Simulation sim;
+  sim.contact_law = pfc4_law();
+  sim.integration.local_damping = 0.0;
+  sim.integration.fixed_timestep = dt;
+  sim.domain.lo = Vec3{-5 * mm, -5 * mm, -5 * mm};
+  sim.domain.hi = Vec3{5 * mm, 5 * mm, 5 * mm};
+  ParticleInit a = fixed_ball(Vec3{-(r - 0.5 * overlap), 0, 0}, r), b = fixed_ball(Vec3{r - 0.5 * overlap, 0, 0}, r);
+  a.friction = b.friction = 10.0;
+  b.velocity = Vec3{0, v, 0};
+  sim.particles.add(a);
+  sim.particles.add(b);
+  sim.cycle(20);
+  CrushingSettings s = constant_strength(60e6);
+  sim.crushing.settings = s;
+  sim.crushing.assign_strengths(sim.particles);
+  sim.particles.crush_strength[1] = std::numeric_limits<double>::infinity();
+  const Vec3 fs_stored = sim.contacts.shear_force.at(0);
+  ASSERT_GT(norm(fs_stored), 0.0);
+  sim.crushing.check(sim);  // on the forces of the last cycle
+  ASSERT_EQ(sim.crushing.events.size(), 1u);
+  EXPECT_EQ(sim.particles.stiffness_factor[0], 0.5);
+  EXPECT_EQ(sim.contacts.shear_force[0].x, fs_stored.x);
+  EXPECT_EQ(sim.contacts.shear_force[0].y, fs_stored.y);
+  EXPECT_EQ(sim.contacts.shear_force[0].z, fs_stored.z);
+  sim.crushing.settings.enabled = false;  // no second check needed; B cannot crush anyway
+  sim.cycle_once();
+  const double ks_intact = 2.0 * ec * r / 5.0;
+  const double increment = norm(sim.contacts.shear_force[0]) - norm(fs_stored);
+  EXPECT_NEAR(increment, (2.0 / 3.0) * ks_intact * v * dt, 1e-3 * ks_intact * v * dt);
+}
+
+// ------------------------------------------------------------ recovery (§6.4) ---------------
+
+TEST(verificationCrushing, RecoveryFollowsLocalColumnPorosityAndRatchets) {
+  const dembreak::verification::SingleThread one_thread;
+  // One layer of fixed balls (R = 0.5 mm on a 1.2 mm square lattice) between platens 2 mm apart.
+  Simulation sim;
+  sim.contact_law = pfc4_law();
+  sim.domain.lo = Vec3{0, 0, 0};
+  sim.domain.hi = Vec3{12 * mm, 12 * mm, 2 * mm};
+  sim.walls.emplace_back("zmin", Vec3{0, 0, 0}, Vec3{0, 0, 1});
+  sim.walls.emplace_back("zmax", Vec3{0, 0, 2 * mm}, Vec3{0, 0, -1});
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j)
+      sim.particles.add(fixed_ball(Vec3{(0.6 + 1.2 * i) * mm, (0.6 + 1.2 * j) * mm, 1 * mm}, 0.5 * mm));
+  CrushingSettings s = constant_strength(1e15);  // nothing crushes by force here
+  s.recovery = CrushRecovery::relative;
+  s.recovery_porosity_drop = 0.015;
+  s.check_interval = 10;
+  sim.crushing.settings = s;
+  sim.refresh_neighbors();  // the first build re-sorts the balls: slots are final after it
+  const std::uint64_t target_id = 44;  // the ball at (5.4, 5.4) mm, its column well inside the layer
+  auto slot_of_target = [&] { return sim.slot_of_id()[target_id]; };
+  const std::uint32_t target = slot_of_target();
+  const Vec3 centre = sim.particles.position[target];
+  ASSERT_NEAR(centre.x, 5.4 * mm, 1e-12);
+  ASSERT_NEAR(centre.y, 5.4 * mm, 1e-12);
+  const DiscColumn column{centre.x, centre.y, s.local_porosity_radius};
+  auto porosity = [&] { return measure_region(sim, column).porosity; };
+
+  // The grid pass of the model equals the measurement of §7.3 (up to summation order).
+  const std::vector<std::uint32_t> slots{target};
+  const double phi0 = porosity();
+  EXPECT_NEAR(local_column_porosity(sim, slots, s.local_porosity_radius, s.lattice_spacing)[0], phi0, 1e-12);
+  EXPECT_GT(phi0, 0.5);
+  EXPECT_LT(phi0, 0.95);
+
+  // Crushed at φ_c = φ0 + Δφ/2: the next update sets f = 0.5 + 0.5·0.5 = 0.75.
+  auto& p = sim.particles;
+  p.flags[target] |= static_cast<std::uint8_t>(ParticleFlag::crushed);
+  p.crush_factor[target] = p.stiffness_factor[target] = 0.5;
+  p.crush_porosity[target] = phi0 + 0.5 * s.recovery_porosity_drop;
+  sim.cycle(10);
+  EXPECT_NEAR(p.crush_factor[target], 0.75, 1e-9);
+  EXPECT_EQ(p.stiffness_factor[target], p.crush_factor[target]);
+
+  // Grains added inside the column lower φ_loc: f rises along the law.
+  const double phi_c = p.crush_porosity[target];
+  for (const Vec3 offset : {Vec3{1.2 * mm, 0.6 * mm, 0}, Vec3{-0.6 * mm, -1.2 * mm, 0}})
+    p.add(fixed_ball(centre + offset, 0.3 * mm));
+  const double phi1 = porosity();
+  const double expected1 = 0.5 + 0.5 * std::clamp((phi_c - phi1) / s.recovery_porosity_drop, 0.0, 1.0);
+  ASSERT_GT(expected1, 0.76);
+  ASSERT_LT(expected1, 0.99);
+  sim.cycle(10);
+  EXPECT_NEAR(p.crush_factor[slot_of_target()], expected1, 1e-9);
+
+  // Removing them raises φ_loc again: the law alone would give 0.75, the ratchet keeps f.
+  std::vector<std::uint8_t> remove(p.size(), 0);
+  for (std::size_t i = 0; i < p.size(); ++i) remove[i] = p.radius[i] < 0.4 * mm ? 1 : 0;
+  sim.remove_particles(remove);
+  EXPECT_NEAR(porosity(), phi0, 1e-12);
+  sim.cycle(10);
+  EXPECT_NEAR(p.crush_factor[slot_of_target()], expected1, 1e-9);
+
+  // Enough solid to pass φ_c − Δφ: f is back to 1 and stays there.
+  for (const Vec3 offset : {Vec3{1.2 * mm, 0.6 * mm, 0}, Vec3{-0.6 * mm, -1.2 * mm, 0}, Vec3{0.6 * mm, 1.2 * mm, 0},
+                            Vec3{-1.2 * mm, 0.6 * mm, 0}, Vec3{0.6 * mm, -0.6 * mm, 0}})
+    p.add(fixed_ball(centre + offset, 0.3 * mm));
+  ASSERT_LT(porosity(), phi_c - s.recovery_porosity_drop);
+  sim.cycle(10);
+  EXPECT_EQ(p.crush_factor[slot_of_target()], 1.0);
+  EXPECT_EQ(p.stiffness_factor[slot_of_target()], 1.0);
+  EXPECT_TRUE(sim.crushing.events.empty());
+}
+
+// ------------------------------------------------------------ determinism -------------------
+
+/// The dense packing (at ~130 MPa) compressed by its top wall: many grains crush.
+Simulation crushing_packing() {
+  Simulation sim;
+  {
+    const dembreak::verification::SingleThread one_thread;
+    build_dense_packing(sim, 3000, 7);
+  }
+  CrushingSettings s;
+  s.enabled = true;
+  s.mean_strength = 250e6;
+  s.check_interval = 100;
+  s.seed = 11;
+  sim.crushing.settings = s;
+  sim.walls[sim.wall_index("zmax")].velocity = 1.0;
+  return sim;
+}
+
+TEST(verificationCrushing, CrushingLogIsIndependentOfTheThreadCount) {
+  Simulation one = crushing_packing();
+  Simulation two = one;
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  one.cycle(600);
+  omp_set_num_threads(2);
+  two.cycle(600);
+  omp_set_num_threads(saved);
+  const auto& a = one.crushing.events;
+  const auto& b = two.crushing.events;
+  std::size_t recovered = 0;
+  for (double f : one.particles.crush_factor) recovered += f > 0.5 && f < 1.0 ? 1 : 0;
+  std::printf("  %zu of %zu grains crushed, %zu partly recovered\n", a.size(), one.particles.size(), recovered);
+  ASSERT_GT(a.size(), 20u) << "too few crushing events to test anything";
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].step, b[k].step) << k;
+    EXPECT_EQ(a[k].id, b[k].id) << k;
+    EXPECT_TRUE(a[k].position == b[k].position) << k;
+    EXPECT_EQ(a[k].sigma_ch, b[k].sigma_ch) << k;
+    EXPECT_EQ(a[k].strength, b[k].strength) << k;
+  }
+  EXPECT_EQ(one.particles.crush_factor, two.particles.crush_factor);
+  EXPECT_EQ(one.particles.stiffness_factor, two.particles.stiffness_factor);
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < one.particles.size(); ++i)
+    differing += !(one.particles.position[i] == two.particles.position[i]);
+  EXPECT_EQ(differing, 0u);
+  // Every logged grain is crushed, once, and had reached its strength.
+  std::vector<std::uint64_t> ids;
+  for (const auto& e : a) {
+    ids.push_back(e.id);
+    EXPECT_GE(e.sigma_ch, e.strength);
+  }
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end()) << "a grain crushed twice";
+  std::size_t flagged = 0;
+  for (auto f : one.particles.flags) flagged += has_flag(f, ParticleFlag::crushed) ? 1 : 0;
+  EXPECT_EQ(flagged, a.size());
+}
+
+}  // namespace
