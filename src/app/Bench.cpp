@@ -74,7 +74,14 @@ nlohmann::json run_benchmark(const BenchOptions& o) {
     sim.update_time_step();
   }
   sim.cycle(o.warmup);
-  sim.crushing.settings.enabled = o.crushing;
+  if (o.crushing) {
+    // The test of physics.md §6.1 every step, with strengths far above the packing's ~130 MPa so
+    // that no grain crushes: the timing shows the cost of the test itself.
+    sim.crushing.settings.enabled = true;
+    sim.crushing.settings.distribution = CrushStrengthDistribution::constant;
+    sim.crushing.settings.mean_strength = 1e15;
+    sim.crushing.assign_strengths(sim.particles);
+  }
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
 
   const std::uint64_t rebuilds0 = sim.counters.rebuilds;

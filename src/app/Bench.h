@@ -16,7 +16,7 @@ struct BenchOptions {
   std::uint64_t seed = 1;
   std::optional<std::filesystem::path> packing;
   double bonded_fraction = 0.0;  ///< fraction of contacts given a parallel bond before timing
-  bool crushing = false;         ///< grain crushing (default [crushing] settings) on while timing
+  bool crushing = false;         ///< the crushing test every step (no grain strong enough to crush)
   bool quiet = false;
 };
 

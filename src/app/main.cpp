@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   bench->add_option("--packing", packing, "packing file '# Lx Ly Lz N' + 'x y z r' (periodic, peers' setup)");
   bench->add_option("--bonded-fraction", bo.bonded_fraction, "fraction of contacts bonded (Table 1 cement)")
       ->check(CLI::Range(0.0, 1.0));
-  bench->add_flag("--crushing", bo.crushing, "grain crushing on (default [crushing] settings) while timing");
+  bench->add_flag("--crushing", bo.crushing, "run the grain-crushing test every step (strengths too high to crush)");
   bench->add_flag("--json", bench_json, "print one JSON object");
   add_analytic_command(app);
 

@@ -103,6 +103,7 @@ class CrushingModel {
     double force;
   };
   std::vector<std::vector<Candidate>> candidates_;  ///< per chunk of contacts, then per wall
+  std::vector<double> threshold_;                   ///< σ_crush D² per slot, +∞ if it cannot crush
   /// Sets f_p of slot p to `factor` (stiffness_factor and bonds follow, §6.3).
   void set_factors(Simulation& sim, std::span<const std::uint32_t> slots, std::span<const double> factors);
 };
