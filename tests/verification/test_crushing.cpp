@@ -21,6 +21,7 @@
 #include "measure/Measurement.h"
 #include "measure/Region.h"
 #include "specimen/DensePacking.h"
+#include "bond_helpers.h"
 #include "verification_helpers.h"
 
 namespace {
@@ -195,6 +196,81 @@ TEST(verificationCrushing, StoredShearForceIsKeptAndLaterIncrementsUseTheSofterS
   const double ks_intact = 2.0 * ec * r / 5.0;
   const double increment = norm(sim.contacts.shear_force[0]) - norm(fs_stored);
   EXPECT_NEAR(increment, (2.0 / 3.0) * ks_intact * v * dt, 1e-3 * ks_intact * v * dt);
+}
+
+// ------------------------------------------------------------ bonded pair options ---------
+
+struct BondedCrush {
+  std::uint64_t step = 0;
+  double f_max = 0.0;       ///< σ_ch D² logged
+  double f_total = 0.0;     ///< F·n of the contact at the crushing step (linear + bond)
+  double f_bond = 0.0;      ///< F̄_n at the crushing step
+  BondState bond_state = BondState::intact;
+  double bond_scale = 0.0;  ///< stiffness_scale after crushing
+  std::size_t cracks = 0;
+};
+
+/// B pushed onto a fixed A at 0.1 m/s through an unbreakable bond; B cannot crush.
+BondedCrush crush_bonded_pair(CrushForce force, bool breaks, bool scales) {
+  const dembreak::verification::SingleThread one_thread;
+  Simulation sim;
+  verification::PairSpec ps;
+  ps.fix_b = true;
+  verification::build_bonded_pair(sim, ps, verification::constant_bond(20e9, 5.0, 1.0, 1e12, 1e12));
+  EXPECT_EQ(sim.bonds.bonds.size(), 1u);
+  sim.particles.velocity[1] = -0.1 * verification::unit(ps.normal);
+  CrushingSettings s = constant_strength(20e6);  // σ D² = 80 N for D = 2 mm
+  s.force = force;
+  s.breaks_bonds = breaks;
+  s.scales_bonds = scales;
+  sim.crushing.settings = s;
+  sim.crushing.assign_strengths(sim.particles);
+  sim.particles.crush_strength[sim.slot_of_id()[1]] = std::numeric_limits<double>::infinity();
+  BondedCrush out;
+  for (int k = 0; k < 20000 && sim.crushing.events.empty(); ++k) sim.cycle_once();
+  EXPECT_EQ(sim.crushing.events.size(), 1u);
+  if (sim.crushing.events.empty()) return out;
+  const CrushEvent& e = sim.crushing.events[0];
+  EXPECT_EQ(e.id, 0u);
+  out.step = e.step;
+  out.f_max = e.sigma_ch * 4.0 * ps.radius * ps.radius;
+  out.f_total = dot(sim.contacts.force_on_b.at(0), verification::unit(ps.normal));
+  out.f_bond = sim.bonds.bonds[0].fn;
+  out.bond_state = sim.bonds.bonds[0].state;
+  out.bond_scale = sim.bonds.bonds[0].stiffness_scale;
+  out.cracks = sim.bonds.breaks.size();
+  return out;
+}
+
+TEST(verificationCrushing, CrushForceTotalCountsTheBondAndLinearOnlyDoesNot) {
+  const double threshold = 20e6 * 4e-6;
+  const BondedCrush total = crush_bonded_pair(CrushForce::total, false, false);
+  const BondedCrush linear = crush_bonded_pair(CrushForce::linear_only, false, false);
+  std::printf("  total: step %llu (F̄_n = %.2f N); linear_only: step %llu (F̄_n = %.2f N)\n",
+              static_cast<unsigned long long>(total.step), total.f_bond, static_cast<unsigned long long>(linear.step),
+              linear.f_bond);
+  // total: F_max = F_n + F̄_n at the crushing step.
+  EXPECT_NEAR(total.f_max, total.f_total, 1e-9 * total.f_max);
+  EXPECT_GE(total.f_max, threshold);
+  EXPECT_GT(total.f_bond, 0.5 * threshold);
+  // linear_only: F_max = F_n alone, reached later, while the bond carries more on top.
+  EXPECT_GT(linear.step, total.step);
+  EXPECT_GE(linear.f_max, threshold);
+  EXPECT_NEAR(linear.f_max, linear.f_total - linear.f_bond, 1e-6 * linear.f_max);
+  EXPECT_LT(linear.f_max - threshold, 1e-2 * threshold);
+  // Bonds are unchanged by default (§6.3), and no crack is logged.
+  EXPECT_EQ(total.bond_state, BondState::intact);
+  EXPECT_EQ(total.bond_scale, 1.0);
+  EXPECT_EQ(total.cracks, 0u);
+}
+
+TEST(verificationCrushing, BondOptionsScaleOrReleaseTheGrainsBonds) {
+  const BondedCrush scaled = crush_bonded_pair(CrushForce::total, false, true);
+  EXPECT_EQ(scaled.bond_state, BondState::intact);
+  EXPECT_EQ(scaled.bond_scale, 0.5);
+  const BondedCrush released = crush_bonded_pair(CrushForce::total, true, false);
+  EXPECT_EQ(released.bond_state, BondState::removed);
+  EXPECT_EQ(released.cracks, 0u) << "a bond released by crushing is not a crack";
 }
 
 // ------------------------------------------------------------ recovery (§6.4) ---------------
