@@ -24,9 +24,6 @@ std::uint64_t mix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-/// Fixed-size chunks of contacts, so that the candidate lists do not depend on the thread count.
-constexpr std::size_t check_chunk = 4096;
-
 }  // namespace
 
 double crushing_strength(const CrushingSettings& s, std::uint64_t id, double radius) {
@@ -203,89 +200,45 @@ void CrushingModel::set_factors(Simulation& sim, std::span<const std::uint32_t> 
   }
 }
 
-void CrushingModel::check(Simulation& sim) {
-  ParticleStore& p = sim.particles;
+const double* CrushingModel::begin_cycle(ParticleStore& p, std::size_t blocks) {
   if (strengths_assigned_below < p.next_id()) assign_strengths(p);
-  const ContactStore& cs = sim.contacts;
-  const std::size_t n = p.size(), nc = cs.size();
-  const std::size_t chunks = (nc + check_chunk - 1) / check_chunk;
-  candidates_.resize(chunks + sim.walls.size());
-  const Vec3* x = p.position.data();
-  const double* r = p.radius.data();
-  const double* sf = p.stiffness_factor.data();
-  // Crushing force σ_crush,p D_p² of each grain; +∞ once crushed (at most once, §6.1) or while
-  // it has no strength.
+  const std::size_t n = p.size();
   threshold_.resize(n);
   double* threshold = threshold_.data();
-  {
-    const double* strength = p.crush_strength.data();
-    const std::uint8_t* flags = p.flags.data();
-    constexpr double never = std::numeric_limits<double>::infinity();
-#pragma omp parallel for schedule(static) if (n > parallel_min_items)
-    for (std::size_t q = 0; q < n; ++q) {
-      const double t = strength[q] * 4.0 * r[q] * r[q];
-      threshold[q] = has_flag(flags[q], ParticleFlag::crushed) || !(t >= 0.0) ? never : t;
-    }
+  const double* strength = p.crush_strength.data();
+  const double* r = p.radius.data();
+  const std::uint8_t* flags = p.flags.data();
+  constexpr double never = std::numeric_limits<double>::infinity();
+  // Crushing force σ_crush,p D_p² of each grain (physics.md §6.1); +∞ once crushed (at most
+  // once) or while it has no strength.
+  for (std::size_t q = 0; q < n; ++q) {
+    const double t = strength[q] * 4.0 * r[q] * r[q];
+    threshold[q] = has_flag(flags[q], ParticleFlag::crushed) || !(t >= 0.0) ? never : t;
   }
-  const Vec3* force_on_b = cs.force_on_b.data();
-  const std::uint32_t* ca = cs.a.data();
-  const std::uint32_t* cb = cs.b.data();
-  const LinearContact& law = sim.contact_law;
-  const Domain& domain = sim.domain;
-  const bool linear_only = settings.force == CrushForce::linear_only;
-  Vec3 period{}, half{};
-  for (int k = 0; k < 3; ++k) {
-    period[k] = domain.periodic[k] ? domain.hi[k] - domain.lo[k] : 0.0;
-    half[k] = domain.periodic[k] ? 0.5 * period[k] : std::numeric_limits<double>::infinity();
-  }
-  // Minimum image as selects (Domain::minimum_image), so that the filter below vectorises.
-  auto wrap = [](double v, double len, double h) { return v > h ? v - len : (v < -h ? v + len : v); };
-  // A grain crushes when one contact's compressive normal force reaches σ_crush,p D_p²; F_max is
-  // then the largest of those contacts' forces (physics.md §6.1). So no per-grain reduction is
-  // needed in the parallel pass, only a per-contact test of both ends. A branch-free filter,
-  // F·d ≥ min(T_A, T_B) |d| without a square root (squared, with a little slack so that the
-  // exact test decides), selects the few contacts for the exact test.
-#pragma omp parallel for schedule(static) if (nc > parallel_min_items)
-  for (std::size_t ch = 0; ch < chunks; ++ch) {
-    auto& out = candidates_[ch];
-    out.clear();
-    const std::size_t begin = ch * check_chunk, end = std::min(nc, begin + check_chunk);
-    std::uint8_t maybe[check_chunk];
-    if (!linear_only) {
-#pragma omp simd
-      for (std::size_t c = begin; c < end; ++c) {
-        const std::uint32_t i = ca[c], j = cb[c];
-        const Vec3 dx = x[j] - x[i];
-        const Vec3 d{wrap(dx.x, period.x, half.x), wrap(dx.y, period.y, half.y), wrap(dx.z, period.z, half.z)};
-        const double t = std::min(threshold[i], threshold[j]);
-        // F is the force on B and n points from A to B: F·d = (F_n + F̄_n)|d|, compression positive.
-        const double fd = dot(force_on_b[c], d);
-        maybe[c - begin] = fd > 0.0 && fd * fd >= (1.0 - 1e-9) * (t * t) * norm2(d);
-      }
-    }
-    for (std::size_t c = begin; c < end; ++c) {
-      if (!linear_only && !maybe[c - begin]) continue;
-      const std::uint32_t i = ca[c], j = cb[c];
-      if (linear_only && !(cs.state[c] & bits(ContactState::touching))) continue;
-      Vec3 d = x[j] - x[i];
-      domain.minimum_image(d);
-      const double dist = std::sqrt(norm2(d));
-      // F_n + F̄_n; or F_n = K_n U_n of physics.md §1.1, as the force loop computed it.
-      const double fn = linear_only ? law.pair(r[i], r[j], sf[i], sf[j]).kn * (r[i] + r[j] - dist)
-                                    : dot(force_on_b[c], d) / dist;
-      if (!(fn > 0.0)) continue;
-      if (fn >= threshold[i]) out.push_back({i, fn});
-      if (fn >= threshold[j]) out.push_back({j, fn});
-    }
-  }
+  force_blocks_ = blocks;
+  hits_.resize(blocks);
+  for (auto& list : hits_) list.clear();
+  return threshold;
+}
+
+void CrushingModel::check(Simulation& sim) {
+  ParticleStore& p = sim.particles;
+  const double* r = p.radius.data();
+  const Vec3* x = p.position.data();
+  const double* threshold = threshold_.data();
+  const std::size_t blocks = force_blocks_;
+  hits_.resize(blocks + sim.walls.size());
   for (std::size_t w = 0; w < sim.walls.size(); ++w) {
-    auto& out = candidates_[chunks + w];
+    auto& out = hits_[blocks + w];
     out.clear();
     for (const WallContact& wc : sim.walls[w].contacts)
       if (wc.fn > 0.0 && wc.fn >= threshold[wc.slot]) out.push_back({wc.slot, wc.fn});
   }
+  // A grain crushes when one contact's compressive normal force reaches σ_crush,p D_p²; F_max is
+  // then the largest of those contacts' forces (physics.md §6.1), so the force loop need only
+  // test each contact against both ends, in its fixed blocks.
   std::vector<Candidate> hits;
-  for (const auto& list : candidates_) hits.insert(hits.end(), list.begin(), list.end());
+  for (const auto& list : hits_) hits.insert(hits.end(), list.begin(), list.end());
   if (hits.empty()) return;
   // By particle id, largest force first: the first entry of each grain is its F_max.
   std::sort(hits.begin(), hits.end(), [&](const Candidate& l, const Candidate& rr) {

@@ -89,21 +89,28 @@ class CrushingModel {
 
   /// Draws σ_crush of the particles that have none yet.
   void assign_strengths(ParticleStore& particles);
-  /// The §6.1 test on the contact forces of the current cycle (ball–ball from
-  /// ContactStore::force_on_b, ball–wall from WallContact::fn); crushes and logs every grain
-  /// that reaches its strength. Call after the forces of the cycle, before the law of motion.
+  /// A contact force that reached the crushing force σ_crush D² of the grain in `slot`.
+  struct Candidate {
+    std::uint32_t slot;
+    double force;
+  };
+  /// Before the ball–ball forces of a cycle: draws missing strengths, returns σ_crush D² per slot
+  /// (+∞ for a grain that cannot crush) and empties the hit list of each of `blocks` force blocks.
+  const double* begin_cycle(ParticleStore& particles, std::size_t blocks);
+  /// The force loop's hits of one block (the compressive normal force of each contact that
+  /// reached one of its grains' crushing force, physics.md §6.1), in contact order.
+  std::vector<Candidate>& block_hits(std::size_t block) { return hits_[block]; }
+  /// After the forces of the cycle: adds the ball–wall contacts (WallContact::fn), then crushes
+  /// and logs every grain that reached its strength, F_max being its largest such force.
   void check(Simulation& sim);
   /// Recovery of §6.4 for every crushed grain not yet back to f = 1, from its current local
   /// porosity. Returns whether any factor rose (the time step must then be re-checked).
   bool update_recovery(Simulation& sim);
 
  private:
-  struct Candidate {
-    std::uint32_t slot;
-    double force;
-  };
-  std::vector<std::vector<Candidate>> candidates_;  ///< per chunk of contacts, then per wall
-  std::vector<double> threshold_;                   ///< σ_crush D² per slot, +∞ if it cannot crush
+  std::vector<std::vector<Candidate>> hits_;  ///< per force block, then per wall
+  std::vector<double> threshold_;            ///< σ_crush D² per slot, +∞ if it cannot crush
+  std::size_t force_blocks_ = 0;             ///< force blocks of this cycle (the first lists of hits_)
   /// Sets f_p of slot p to `factor` (stiffness_factor and bonds follow, §6.3).
   void set_factors(Simulation& sim, std::span<const std::uint32_t> slots, std::span<const double> factors);
 };

@@ -218,7 +218,33 @@ struct alignas(64) ChunkScratch {
   double nx[chunk_contacts], ny[chunk_contacts], nz[chunk_contacts];
   double vsx[chunk_contacts], vsy[chunk_contacts], vsz[chunk_contacts];
   double vn[chunk_contacts], spin[chunk_contacts], arm_a[chunk_contacts], arm_b[chunk_contacts];
+  double fn[chunk_contacts];  ///< normal force F·n (compression positive), for the crushing test
+  std::int64_t crushes[chunk_contacts];  ///< F·n reaches σ_crush D² of A or B
 };
+
+/// The crushing test of physics.md §6.1 on contacts [c0, c1) of a chunk: appends (slot, F·n) for
+/// each end whose crushing force σ_crush D² (`threshold`) the compressive normal force reaches.
+/// A vector pass flags the contacts, a scalar pass takes the (rare) flagged ones.
+void crushing_candidates(ChunkScratch& s, std::uint32_t c0, std::uint32_t c1, const double* threshold,
+                         std::vector<CrushingModel::Candidate>& hits) {
+  std::int64_t* flags = s.crushes;
+  const std::int64_t nk = c1 - c0;
+  std::int64_t any = 0;
+#pragma GCC ivdep
+  for (std::int64_t k = 0; k < nk; ++k) {
+    const double ti = threshold[s.ia[k]], tj = threshold[s.ib[k]];
+    const double fc = s.fn[k];
+    flags[k] = static_cast<std::int64_t>((fc > 0.0) & (fc >= (ti < tj ? ti : tj)));
+    any |= flags[k];
+  }
+  if (!any) return;
+  for (std::int64_t k = 0; k < nk; ++k) {
+    if (!flags[k]) continue;
+    const auto i = static_cast<std::uint32_t>(s.ia[k]), j = static_cast<std::uint32_t>(s.ib[k]);
+    if (s.fn[k] >= threshold[i]) hits.push_back({i, s.fn[k]});
+    if (s.fn[k] >= threshold[j]) hits.push_back({j, s.fn[k]});
+  }
+}
 
 /// c ? a : b per component (an aggregate ?: would go through memory and stop vectorisation).
 inline Vec3 select(bool c, const Vec3& a, const Vec3& b) {
@@ -291,6 +317,7 @@ void linear_contacts(const ForceLoopInput& in, std::uint32_t c0, std::uint32_t c
     shear[c].x = fs.x;
     shear[c].y = fs.y;
     shear[c].z = fs.z;
+    s.fn[k] = touching ? fn : 0.0;
     s.state[k] = touching ? (slides ? std::int64_t{bits(ContactState::touching) | bits(ContactState::sliding)}
                                     : std::int64_t{bits(ContactState::touching)})
                           : std::int64_t{0};
@@ -383,12 +410,18 @@ void Simulation::compute_ball_forces_impl() {
 
   constexpr std::size_t block = ContactStore::force_block;
   const std::size_t blocks = (np + block - 1) / block;
+  // Grain crushing (physics.md §6.1): each contact's compressive normal force is tested against
+  // σ_crush D² of both its balls here, where it is at hand; CrushingModel::check takes it on.
+  const bool crush_check = crushing.settings.enabled;
+  const bool crush_with_bonds = crushing.settings.force == CrushForce::total;
+  const double* crush_threshold = crush_check ? crushing.begin_cycle(particles, blocks) : nullptr;
 #pragma omp parallel if (blocks > 1)
   {
     ChunkScratch scratch;
 #pragma omp for schedule(dynamic, 1)
     for (std::size_t blk = 0; blk < blocks; ++blk) {
       const std::size_t lo = blk * block, hi = std::min(np, lo + block);
+      std::vector<CrushingModel::Candidate>* crush_hits = crush_check ? &crushing.block_hits(blk) : nullptr;
       for (std::size_t q = lo; q < hi; ++q) {
         force[q] = Vec3{};
         torque[q] = Vec3{};
@@ -417,6 +450,7 @@ void Simulation::compute_ball_forces_impl() {
                                                               (w[j] - w[i]) * h, moment_factor, st);
                 if (result == BondState::intact || !failure_enabled) {
                   out_f[b] += bd.fn * n + bd.fs;
+                  if (crush_with_bonds) scratch.fn[k] += bd.fn;  // F_n + F̄_n (physics.md §6.1)
                   // M̄ on B, −M̄ on A, plus the moments of the bond's shear force at the contact.
                   const Vec3 moment_b = bd.mt * n + bd.mb;
                   const Vec3 nxfs = cross(n, bd.fs);
@@ -439,6 +473,8 @@ void Simulation::compute_ball_forces_impl() {
                 }
               }
             }
+            if (crush_check)
+              crushing_candidates(scratch, chunk_begin, chunk_end, crush_threshold, *crush_hits);
           }
           // Branch-free: whether the owner is A or B depends on id order, random in space.
           const std::uint32_t k = c - chunk_begin;
@@ -670,7 +706,8 @@ void Simulation::cycle_once() {
   apply_servo();
   lap(t, counters.wall_forces_s);
   if (crushing.settings.enabled) {
-    // On this cycle's contact forces; a crushed grain's softer springs act from the next cycle.
+    // On this cycle's contact forces (tested in the force loop, and the wall contacts); a crushed
+    // grain's softer springs act from the next cycle.
     crushing.check(*this);
     lap(t, counters.crushing_s);
   }

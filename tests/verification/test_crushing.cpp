@@ -163,8 +163,9 @@ TEST(verificationCrushing, CrushedCrushedPairKeepsHalfItsStiffness) {
 
 TEST(verificationCrushing, StoredShearForceIsKeptAndLaterIncrementsUseTheSofterSpring) {
   // B slides tangentially past a fixed A (fixed velocity, sticking: μ = 10): F_s grows by
-  // K_s v Δt per step. Crushing A keeps the stored F_s (§6.3, unlike the drill's scaling) and
-  // the next increment uses (2/3) K_s.
+  // K_s v Δt per step. A crushes at step 20 on that step's forces; the stored F_s is kept
+  // (physics.md §6.3; the drill would scale it by the stiffness ratio) and the next increment
+  // uses (2/3) K_s.
   const dembreak::verification::SingleThread one_thread;
   const double r = 0.85 * mm, overlap = 20e-6, v = 1e-3, dt = 1e-8;
   Simulation sim;
@@ -178,24 +179,20 @@ TEST(verificationCrushing, StoredShearForceIsKeptAndLaterIncrementsUseTheSofterS
   b.velocity = Vec3{0, v, 0};
   sim.particles.add(a);
   sim.particles.add(b);
-  sim.cycle(20);
-  CrushingSettings s = constant_strength(60e6);
-  sim.crushing.settings = s;
+  sim.crushing.settings = constant_strength(60e6);
   sim.crushing.assign_strengths(sim.particles);
-  sim.particles.crush_strength[1] = std::numeric_limits<double>::infinity();
-  const Vec3 fs_stored = sim.contacts.shear_force.at(0);
-  ASSERT_GT(norm(fs_stored), 0.0);
-  sim.crushing.check(sim);  // on the forces of the last cycle
-  ASSERT_EQ(sim.crushing.events.size(), 1u);
-  EXPECT_EQ(sim.particles.stiffness_factor[0], 0.5);
-  EXPECT_EQ(sim.contacts.shear_force[0].x, fs_stored.x);
-  EXPECT_EQ(sim.contacts.shear_force[0].y, fs_stored.y);
-  EXPECT_EQ(sim.contacts.shear_force[0].z, fs_stored.z);
-  sim.crushing.settings.enabled = false;  // no second check needed; B cannot crush anyway
+  auto& strength = sim.particles.crush_strength;
+  strength[0] = strength[1] = std::numeric_limits<double>::infinity();
+  sim.cycle(19);
+  const double ks_intact = 2.0 * ec * r / 5.0, step_increment = ks_intact * v * dt;
+  EXPECT_NEAR(norm(sim.contacts.shear_force.at(0)), 19 * step_increment, 1e-6 * step_increment);
+  strength[sim.slot_of_id()[0]] = 60e6;  // K_n U / D² = 82 MPa: A crushes on the next step
   sim.cycle_once();
-  const double ks_intact = 2.0 * ec * r / 5.0;
-  const double increment = norm(sim.contacts.shear_force[0]) - norm(fs_stored);
-  EXPECT_NEAR(increment, (2.0 / 3.0) * ks_intact * v * dt, 1e-3 * ks_intact * v * dt);
+  ASSERT_EQ(sim.crushing.events.size(), 1u);
+  EXPECT_EQ(sim.particles.stiffness_factor[sim.slot_of_id()[0]], 0.5);
+  EXPECT_NEAR(norm(sim.contacts.shear_force[0]), 20 * step_increment, 1e-6 * step_increment);
+  sim.cycle_once();
+  EXPECT_NEAR(norm(sim.contacts.shear_force[0]), (20 + 2.0 / 3.0) * step_increment, 1e-6 * step_increment);
 }
 
 // ------------------------------------------------------------ bonded pair options ---------
@@ -364,6 +361,7 @@ Simulation crushing_packing() {
   s.seed = 11;
   sim.crushing.settings = s;
   sim.walls[sim.wall_index("zmax")].velocity = 1.0;
+  sim.neighbor.sort_interval = 100;  // re-sorts after grains have crushed: their state must follow
   return sim;
 }
 
@@ -407,6 +405,25 @@ TEST(verificationCrushing, CrushingLogIsIndependentOfTheThreadCount) {
   std::size_t flagged = 0;
   for (auto f : one.particles.flags) flagged += has_flag(f, ParticleFlag::crushed) ? 1 : 0;
   EXPECT_EQ(flagged, a.size());
+  // The per-grain state moved with its ball through the re-sorts.
+  EXPECT_GT(one.counters.sorts, 2u);
+  const auto slot = one.slot_of_id();
+  const auto& p = one.particles;
+  for (const auto& e : a) {
+    const std::uint32_t q = slot[e.id];
+    EXPECT_TRUE(has_flag(p.flags[q], ParticleFlag::crushed)) << e.id;
+    EXPECT_EQ(p.crush_strength[q], e.strength) << e.id;
+    EXPECT_EQ(p.radius[q], e.radius) << e.id;
+    EXPECT_FALSE(std::isnan(p.crush_porosity[q])) << e.id;
+    EXPECT_GE(p.crush_factor[q], 0.5) << e.id;
+  }
+  for (std::size_t q = 0; q < p.size(); ++q) {
+    EXPECT_EQ(p.crush_strength[q], crushing_strength(one.crushing.settings, p.id[q], p.radius[q])) << q;
+    EXPECT_EQ(p.stiffness_factor[q], p.crush_factor[q]) << q;
+    if (!has_flag(p.flags[q], ParticleFlag::crushed)) {
+      EXPECT_EQ(p.crush_factor[q], 1.0) << q;
+    }
+  }
 }
 
 }  // namespace
