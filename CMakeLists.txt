@@ -35,6 +35,7 @@ add_library(dembreak_lib
   src/integrate/Leapfrog.cpp
   src/engine/Simulation.cpp
   src/engine/SimulationState.cpp
+  src/crushing/CrushingModel.cpp
   src/specimen/RandomPacking.cpp
   src/specimen/DensePacking.cpp
   src/specimen/SpecimenMetrics.cpp
@@ -51,6 +52,7 @@ add_library(dembreak_lib
   src/app/Interrupt.cpp
   src/app/GenesisStages.cpp
   src/app/BoreholeStages.cpp
+  src/app/CrushingStage.cpp
   src/app/Bench.cpp
   src/app/Analytic.cpp
   src/analytic/Kirsch.cpp

@@ -12,9 +12,12 @@ std::vector<breakout::BondBreakEvent> bond_break_events(const Simulation& sim) {
   return out;
 }
 
-std::vector<breakout::CrushEvent> crushing_events(const Simulation&) {
-  // The grain-crushing branch replaces this with its log: {step, stage, particle id, centroid}.
-  return {};
+std::vector<breakout::CrushEvent> crushing_events(const Simulation& sim) {
+  // The crushing log (physics.md §6.1): each grain once, at its centroid when it crushed.
+  std::vector<breakout::CrushEvent> out;
+  out.reserve(sim.crushing.events.size());
+  for (const CrushEvent& e : sim.crushing.events) out.push_back({e.step, e.stage, e.id, e.position});
+  return out;
 }
 
 }  // namespace dembreak

@@ -11,8 +11,8 @@ namespace dembreak {
 /// Every bond failure of the crack log, in log order.
 std::vector<breakout::BondBreakEvent> bond_break_events(const Simulation& sim);
 
-/// Every grain crushed so far. The single place crushing enters the breakout and VTK outputs:
-/// empty until the grain-crushing branch (physics.md §6) fills it from its event log.
+/// Every grain crushed so far, from the crushing log (physics.md §6.1): the single place
+/// crushing enters the breakout and VTK outputs.
 std::vector<breakout::CrushEvent> crushing_events(const Simulation& sim);
 
 }  // namespace dembreak

@@ -80,7 +80,7 @@ struct BreakoutInput {
   StateInput pre_drill;
   StateInput final_state;
   std::vector<BondBreakEvent> bond_breaks;
-  std::vector<CrushEvent> crushing;  ///< empty until grain crushing exists
+  std::vector<CrushEvent> crushing;  ///< the crushing log (physics.md §6.1)
   std::uint64_t pre_drill_step = 0;  ///< events with step > this are "after P"
   std::vector<std::string> stage_names;
 };
