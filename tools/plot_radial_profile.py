@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Figure like the study's Fig. 5: DEM ring averages of sigma_r, sigma_theta, sigma_z (points,
-horizontal bars = ring extent) against the Risnes et al. (1982) profile (lines) and its ring
-averages (open markers), from the radial_profile.csv a `measure` stage with regions = "rings"
-writes, and the continuous profile in <stem>_analytic.csv beside it.
+horizontal bars = ring extent) against the analytic field averaged over the same rings (open
+markers) and, for Risnes et al. (1982), its continuous profile (lines, <stem>_analytic.csv beside
+the CSV), from the CSV a `measure` stage with regions = "rings" writes.
 Usage: plot_radial_profile.py radial_profile.csv figure.png [title]"""
 import csv
 import os
@@ -19,7 +19,7 @@ curve_file = stem + "_analytic" + ext
 curve = list(csv.DictReader(open(curve_file))) if os.path.exists(curve_file) else []
 r = [float(x["r_mm"]) for x in rows]
 half = [0.5 * (float(x["r_outer_m"]) - float(x["r_inner_m"])) * 1e3 for x in rows]
-fig, ax = plt.subplots(figsize=(7, 4.5))
+fig, ax = plt.subplots(figsize=(9, 4.5))
 for key, label, colour, marker in (("st", r"$\sigma_\theta$", "tab:red", "o"),
                                    ("sr", r"$\sigma_r$", "tab:green", "^"),
                                    ("sz", r"$\sigma_z$", "tab:blue", "s")):
@@ -27,7 +27,7 @@ for key, label, colour, marker in (("st", r"$\sigma_\theta$", "tab:red", "o"),
                 capsize=2, label=label + " DEM (ring mean)")
     if key + "_analytic" in rows[0]:
         ax.plot(r, [float(x[key + "_analytic"]) for x in rows], marker, mfc="none", color=colour, alpha=0.6,
-                label=label + " Risnes (ring mean)" if key == "st" else None)
+                label="analytic (ring mean)" if key == "st" else None)
     if curve:
         ax.plot([float(c["r_mm"]) for c in curve], [float(c[key]) for c in curve], "-", color=colour,
                 label=label + " Risnes")
@@ -42,6 +42,6 @@ ax.set_ylabel("stress [MPa], compression positive")
 ax.set_xlim(0, max(float(x["r_outer_m"]) * 1e3 for x in rows) * 1.02)
 ax.grid(alpha=0.3)
 ax.set_title(sys.argv[3] if len(sys.argv) > 3 else "radial stress profile")
-ax.legend(fontsize=8, ncol=2)
+ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
 fig.tight_layout()
 fig.savefig(sys.argv[2], dpi=150)

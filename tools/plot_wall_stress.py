@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 rows = list(csv.DictReader(open(sys.argv[1])))
 theta = [float(r["theta_deg"]) for r in rows]
-fig, ax = plt.subplots(figsize=(7, 4.5))
+fig, ax = plt.subplots(figsize=(9, 4.5))
 for key, label, colour, marker in (("stt", r"$\sigma_{\theta\theta}$", "tab:red", "o"),
                                    ("szz", r"$\sigma_{zz}$", "tab:blue", "s"),
                                    ("srr", r"$\sigma_{rr}$", "tab:green", "^")):
@@ -27,6 +27,6 @@ ax.set_xlim(0, 180)
 ax.set_xticks(range(0, 181, 30))
 ax.grid(alpha=0.3)
 ax.set_title(sys.argv[3] if len(sys.argv) > 3 else f"stresses in {r_in:.1f}-{r_out:.1f} mm from the hole axis")
-ax.legend(fontsize=8, ncol=2)
+ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
 fig.tight_layout()
 fig.savefig(sys.argv[2], dpi=150)
