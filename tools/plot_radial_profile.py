@@ -7,6 +7,7 @@ Usage: plot_radial_profile.py radial_profile.csv figure.png [title]"""
 import csv
 import os
 import sys
+import textwrap
 
 import matplotlib
 
@@ -41,7 +42,7 @@ ax.set_xlabel("distance from the hole axis r [mm]")
 ax.set_ylabel("stress [MPa], compression positive")
 ax.set_xlim(0, max(float(x["r_outer_m"]) * 1e3 for x in rows) * 1.02)
 ax.grid(alpha=0.3)
-ax.set_title(sys.argv[3] if len(sys.argv) > 3 else "radial stress profile")
+ax.set_title("\n".join(textwrap.wrap(sys.argv[3] if len(sys.argv) > 3 else "radial stress profile", 70)), fontsize=10)
 ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
 fig.tight_layout()
 fig.savefig(sys.argv[2], dpi=150)

@@ -4,6 +4,7 @@ Kirsch solution (lines), from the wall_stress.csv a `measure` stage writes.
 Usage: plot_wall_stress.py wall_stress.csv figure.png [title]"""
 import csv
 import sys
+import textwrap
 
 import matplotlib
 
@@ -26,7 +27,7 @@ ax.set_ylabel("stress [MPa], compression positive")
 ax.set_xlim(0, 180)
 ax.set_xticks(range(0, 181, 30))
 ax.grid(alpha=0.3)
-ax.set_title(sys.argv[3] if len(sys.argv) > 3 else f"stresses in {r_in:.1f}-{r_out:.1f} mm from the hole axis")
+ax.set_title("\n".join(textwrap.wrap(sys.argv[3] if len(sys.argv) > 3 else f"stresses in {r_in:.1f}-{r_out:.1f} mm from the hole axis", 70)), fontsize=10)
 ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
 fig.tight_layout()
 fig.savefig(sys.argv[2], dpi=150)
