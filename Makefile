@@ -23,7 +23,7 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	$(BUILD)/dembreak run examples/demo.toml --out $(BUILD)/demo-out
+	$(BUILD)/dembreak run examples/quick-breakout.toml --out $(BUILD)/demo-out
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE study

@@ -117,3 +117,20 @@ add_test(NAME specimen.quick.breakout_bad_input
                  ${QUICK_SPECIMEN_DIR}/specimen.ckpt ${CMAKE_BINARY_DIR}/fixtures/quick-breakout-bad)
 set_tests_properties(specimen.quick.breakout_bad_input PROPERTIES FIXTURES_REQUIRED quick_specimen TIMEOUT 120
                      LABELS specimen)
+
+# The quick breakout of examples/quick-breakout.toml (genesis included; what `make demo` runs) and
+# its control run without bond failure or crushing (physics.md §9 step 2).
+add_test(NAME breakout.quick.run
+         COMMAND $<TARGET_FILE:dembreak> run ${PROJECT_SOURCE_DIR}/examples/quick-breakout.toml
+                 --out ${CMAKE_BINARY_DIR}/fixtures/quick-breakout --quiet)
+set_tests_properties(breakout.quick.run PROPERTIES FIXTURES_SETUP quick_breakout TIMEOUT 600 LABELS breakout)
+add_test(NAME breakout.quick.control
+         COMMAND $<TARGET_FILE:dembreak> run ${PROJECT_SOURCE_DIR}/examples/quick-breakout.toml
+                 --out ${CMAKE_BINARY_DIR}/fixtures/quick-breakout-control --quiet
+                 --set stages.7.enabled=false --set stages.8.failure=false)
+set_tests_properties(breakout.quick.control PROPERTIES FIXTURES_SETUP quick_breakout_control TIMEOUT 600 LABELS breakout)
+add_test(NAME breakout.quick.checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_quick_breakout.py
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-breakout ${CMAKE_BINARY_DIR}/fixtures/quick-breakout-control)
+set_tests_properties(breakout.quick.checks PROPERTIES FIXTURES_REQUIRED "quick_breakout;quick_breakout_control"
+                     TIMEOUT 60 LABELS breakout)
