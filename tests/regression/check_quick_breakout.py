@@ -10,15 +10,11 @@ import json
 import pathlib
 import sys
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from checks import expect, finish  # noqa: E402
+
 run = json.loads((pathlib.Path(sys.argv[1]) / "summary.json").read_text())["breakout"]
 control = json.loads((pathlib.Path(sys.argv[2]) / "summary.json").read_text())["breakout"]
-failures = []
-
-
-def expect(ok, what):
-    print(("PASS: " if ok else "FAIL: ") + what)
-    if not ok:
-        failures.append(what)
 
 
 orientation = run["orientation_deg"]
@@ -38,5 +34,4 @@ expect(not control["band_found"] or clr < 0.5 * lr,
        + ("" if control["band_found"] else f"; reason: {control['band_reason']}"))
 print(f"     band porosity {run['band_porosity']}, same cells before drilling {run['band_porosity_before']}, "
       f"specimen {run['initial_porosity']:.4f}")
-print(f"{len(failures)} failed")
-sys.exit(1 if failures else 0)
+finish()

@@ -10,18 +10,14 @@ import json
 import pathlib
 import sys
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from checks import expect, finish  # noqa: E402
+
 out = pathlib.Path(sys.argv[1])
 tolerance = float(sys.argv[2])
 rows = list(csv.DictReader(open(out / "radial_profile.csv")))
 s = json.loads((out / "summary.json").read_text())
 stage = [st for st in s["stages"] if st["type"] == "measure" and st.get("regions") == "rings"][0]
-failures = []
-
-
-def expect(ok, what):
-    print(("PASS: " if ok else "FAIL: ") + what)
-    if not ok:
-        failures.append(what)
 
 
 inner_m = float(rows[0]["r_inner_m"])
@@ -48,5 +44,4 @@ print(f"     σθ peaks at {max(st):.1f} MPa in the ring {float(rows[k]['r_inner
       f"{float(rows[k]['r_outer_m']) * 1e3:.1f} mm; Risnes R_c = {rc:.2f} mm")
 b = s["bonds"]
 print(f"     bonds broken: {b['broken_tension']} tension, {b['broken_shear']} shear")
-print(f"{len(failures)} failed")
-sys.exit(1 if failures else 0)
+finish()

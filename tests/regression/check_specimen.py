@@ -8,17 +8,13 @@ import math
 import pathlib
 import sys
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from checks import expect, finish  # noqa: E402
+
 out = pathlib.Path(sys.argv[1])
 lo, hi = (int(sys.argv[2]), int(sys.argv[3])) if len(sys.argv) > 3 else (1000, 10000)
 s = json.loads((out / "summary.json").read_text())
 stages = {st["name"]: st for st in s["stages"]}
-failures = []
-
-
-def expect(ok, what):
-    print(("PASS: " if ok else "FAIL: ") + what)
-    if not ok:
-        failures.append(what)
 
 
 sp = s["specimen"]
@@ -36,5 +32,4 @@ for name, w in s["walls"].items():
     expect(abs(w["stress_Pa"] / 2e5 - 1) <= 0.005, f"wall {name} at {w['stress_Pa'] / 1e6:.5f} MPa, within 0.5 % of 0.2 MPa")
 expect(stages["settle"]["unbalanced_ratio"] < 0.01, f"settled: R_unb {stages['settle']['unbalanced_ratio']:.4f} < 0.01")
 expect((out / "specimen.ckpt").stat().st_size > 1000, "specimen.ckpt written")
-print(f"{len(failures)} failed")
-sys.exit(1 if failures else 0)
+finish()

@@ -15,18 +15,14 @@ import math
 import pathlib
 import sys
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from checks import expect, finish  # noqa: E402
+
 out = pathlib.Path(sys.argv[1])
 rms_max = float(sys.argv[2])
 min_correlation = float(sys.argv[3])
 rows = list(csv.DictReader(open(out / "wall_stress.csv")))
 s = json.loads((out / "summary.json").read_text())
-failures = []
-
-
-def expect(ok, what):
-    print(("PASS: " if ok else "FAIL: ") + what)
-    if not ok:
-        failures.append(what)
 
 
 theta = [float(r["theta_deg"]) for r in rows]
@@ -85,5 +81,4 @@ if whole.exists():
         w = [int(c["particles"]) for c in cols]
         means = [sum(float(c["s" + a * 2]) * n for c, n in zip(cols, w)) / sum(w) for a in "xyz"]
         print("     interior columns: σxx, σyy, σzz = " + ", ".join(f"{m:.2f}" for m in means) + " MPa")
-print(f"{len(failures)} failed")
-sys.exit(1 if failures else 0)
+finish()

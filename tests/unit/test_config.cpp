@@ -18,6 +18,7 @@
 
 #include "core/Error.h"
 #include "io/Config.h"
+#include "input_error.h"
 
 using dembreak::apply_override;
 using dembreak::Config;
@@ -34,16 +35,7 @@ toml::table parse(std::string_view text) { return toml::parse(text, std::string_
 
 Config root_of(toml::table& t) { return Config(t, "", std::make_shared<const std::string>(kFile)); }
 
-/// The message of the InputError that `f` throws (a test failure when it throws none).
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return {};
-}
+using dembreak::testing::error_of;
 
 #define EXPECT_CONTAINS(text, part)                                                                  \
   do {                                                                                               \

@@ -17,6 +17,7 @@
 #include "contact/LinearContact.h"
 #include "core/Error.h"
 #include "crushing/CrushingModel.h"
+#include "input_error.h"
 
 namespace {
 
@@ -193,15 +194,7 @@ Scenario parse(const std::string& extra, const std::string& top = "") {
   return parse_scenario(toml::parse(top + kBase + extra, std::string_view{"crush.toml"}), "crush.toml");
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return {};
-}
+using dembreak::testing::error_of;
 
 #define EXPECT_ERROR(extra, part)                                                                   \
   do {                                                                                              \
