@@ -37,6 +37,9 @@ struct StageContext {
   /// Stage-specific progress kept in checkpoints (e.g. the floater pass), so a resumed stage
   /// continues where it stopped.
   std::array<std::uint64_t, 3> stage_aux{};
+  /// Largest inertial number seen in this stage's cycling (physics.md §3.5), sampled every 100
+  /// cycles; since the resume only, for a resumed stage.
+  double max_inertial_number = 0.0;
   bool resumed = false;
   /// Cycles between automatic checkpoints to out_dir/checkpoint.ckpt (0 = none).
   std::uint64_t checkpoint_interval = 0;

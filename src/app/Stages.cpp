@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "app/HistoryWriter.h"
 #include "app/Interrupt.h"
@@ -14,6 +15,39 @@
 #include "specimen/RandomPacking.h"
 
 namespace dembreak {
+
+double inertial_number(const Simulation& sim) {
+  const ParticleStore& p = sim.particles;
+  if (p.size() == 0) return 0.0;
+  double rate = 0.0, stress = 0.0;
+  std::size_t loaded = 0;
+  for (std::size_t w = 0; w < sim.walls.size(); ++w) {
+    const Wall& wall = sim.walls[w];
+    if (wall.touching > 0) {
+      stress += std::max(0.0, sim.wall_stress(w));
+      ++loaded;
+    }
+    if (wall.velocity == 0.0) continue;
+    double length = 0.0;
+    if (!wall.is_plane()) {
+      length = wall.radius;
+    } else {
+      for (const Wall& other : sim.walls)
+        if (other.is_plane() && dot(other.normal, wall.normal) < -1.0 + 1e-12)
+          length = std::max(length, dot(other.point - wall.point, wall.normal));
+      if (!(length > 0.0)) length = std::abs(dot(sim.domain.hi - sim.domain.lo, wall.normal));
+    }
+    if (length > 0.0) rate = std::max(rate, std::abs(wall.velocity) / length);
+  }
+  if (loaded == 0 || !(stress > 0.0) || rate == 0.0) return 0.0;
+  double diameter = 0.0, density = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    diameter += 2.0 * p.radius[i];
+    density += p.mass[i] / (4.0 / 3.0 * std::numbers::pi * p.radius[i] * p.radius[i] * p.radius[i]);
+  }
+  const auto n = static_cast<double>(p.size());
+  return rate * (diameter / n) * std::sqrt((density / n) / (stress / static_cast<double>(loaded)));
+}
 
 std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ratio) {
   const std::uint64_t history_interval = ctx.history_interval;
@@ -26,6 +60,8 @@ std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ra
     const bool record = history_interval > 0 && sim.step % history_interval == 0;
     // R_unb is checked every 100 cycles of the stage (physics.md §5.5), counted across resumes.
     const bool check = until_ratio > 0.0 && ctx.stage_cycles % ratio_check_interval == 0;
+    if (ctx.stage_cycles % ratio_check_interval == 0)
+      ctx.max_inertial_number = std::max(ctx.max_inertial_number, inertial_number(sim));
     if (record || check || ctx.progress.enabled()) {
       if (record || check) ratio = sim.unbalanced_force_ratio();
       if (record) ctx.history.record(sim, ctx.stage_name, ratio);
