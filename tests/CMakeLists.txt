@@ -122,15 +122,15 @@ set_tests_properties(specimen.quick.breakout_bad_input PROPERTIES FIXTURES_REQUI
 # its control run without bond failure or crushing (physics.md §9 step 2).
 add_test(NAME breakout.quick.run
          COMMAND $<TARGET_FILE:dembreak> run ${PROJECT_SOURCE_DIR}/examples/quick-breakout.toml
-                 --out ${CMAKE_BINARY_DIR}/fixtures/quick-breakout --quiet)
+                 --out ${CMAKE_BINARY_DIR}/fixtures/breakout-quick --quiet)
 set_tests_properties(breakout.quick.run PROPERTIES FIXTURES_SETUP breakout_quick_run TIMEOUT 600 LABELS breakout)
 add_test(NAME breakout.quick.control
          COMMAND $<TARGET_FILE:dembreak> run ${PROJECT_SOURCE_DIR}/examples/quick-breakout.toml
-                 --out ${CMAKE_BINARY_DIR}/fixtures/quick-breakout-control --quiet
+                 --out ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control --quiet
                  --set stages.7.enabled=false --set stages.8.failure=false)
 set_tests_properties(breakout.quick.control PROPERTIES FIXTURES_SETUP breakout_quick_control TIMEOUT 600 LABELS breakout)
 add_test(NAME breakout.quick.checks
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_quick_breakout.py
-                 ${CMAKE_BINARY_DIR}/fixtures/quick-breakout ${CMAKE_BINARY_DIR}/fixtures/quick-breakout-control)
+                 ${CMAKE_BINARY_DIR}/fixtures/breakout-quick ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control)
 set_tests_properties(breakout.quick.checks PROPERTIES FIXTURES_REQUIRED "breakout_quick_run;breakout_quick_control"
                      TIMEOUT 60 LABELS breakout)
