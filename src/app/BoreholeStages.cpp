@@ -20,22 +20,6 @@ namespace dembreak {
 
 namespace {
 
-/// Centre of the specimen in x–y: midway between the planar walls facing ±x and ±y, or the
-/// domain centre (physics.md §0.1 puts the hole axis there).
-VerticalAxis specimen_axis(const Simulation& sim) {
-  VerticalAxis a{0.5 * (sim.domain.lo.x + sim.domain.hi.x), 0.5 * (sim.domain.lo.y + sim.domain.hi.y)};
-  for (int k = 0; k < 2; ++k) {
-    double lo = NAN, hi = NAN;
-    for (const auto& w : sim.walls) {
-      if (!w.is_plane()) continue;
-      if (w.normal[k] > 1.0 - 1e-12) lo = w.point[k];
-      if (w.normal[k] < -1.0 + 1e-12) hi = w.point[k];
-    }
-    if (!std::isnan(lo) && !std::isnan(hi)) (k == 0 ? a.x : a.y) = 0.5 * (lo + hi);
-  }
-  return a;
-}
-
 class DrillStage final : public Stage {
  public:
   double radius = 0.0;
@@ -50,7 +34,7 @@ class DrillStage final : public Stage {
   std::string type() const override { return "drill"; }
   nlohmann::json run(StageContext& ctx) override {
     Simulation& sim = ctx.sim;
-    const VerticalAxis centre = axis ? *axis : specimen_axis(sim);
+    const VerticalAxis centre = axis ? *axis : lateral_extent(sim).centre();
     // stage_aux: [0] reductions applied, [1] stage cycle when the current cycling began.
     auto& done = ctx.stage_aux[0];
     auto& origin = ctx.stage_aux[1];
@@ -286,22 +270,6 @@ std::vector<Region> rectangle_grid(double x0, double y0, double x1, double y1, s
   return out;
 }
 
-/// The box between the planar walls facing ±x and ±y, for regions spanning the specimen.
-std::array<double, 4> lateral_wall_box(const Simulation& sim, const std::string& stage) {
-  std::array<double, 4> box{NAN, NAN, NAN, NAN};  // x_lo, y_lo, x_hi, y_hi
-  for (const auto& w : sim.walls) {
-    if (!w.is_plane()) continue;
-    for (int k = 0; k < 2; ++k) {
-      if (w.normal[k] > 1.0 - 1e-12) box[static_cast<std::size_t>(k)] = w.point[k];
-      if (w.normal[k] < -1.0 + 1e-12) box[static_cast<std::size_t>(k + 2)] = w.point[k];
-    }
-  }
-  for (const double v : box)
-    if (std::isnan(v))
-      throw InputError(fmt::format("stage '{}': grid span = \"walls\" needs planar walls facing +x, -x, +y and -y",
-                                   stage));
-  return box;
-}
 
 /// A set of measurement regions (physics.md §7.1) written as one CSV: annular sectors or rings
 /// about the hole axis in cylindrical components (§7.2), with the Kirsch (§8a) or Risnes (§8b)
@@ -328,10 +296,13 @@ class MeasureStage final : public Stage {
   std::string type() const override { return "measure"; }
   nlohmann::json run(StageContext& ctx) override {
     const Simulation& sim = ctx.sim;
-    const VerticalAxis c = axis ? *axis : specimen_axis(sim);
+    const VerticalAxis c = axis ? *axis : lateral_extent(sim).centre();
     if (grid_spans_walls) {
-      const auto b = lateral_wall_box(sim, name);
-      regions = rectangle_grid(b[0], b[1], b[2], b[3], grid_cells);
+      const LateralExtent e = lateral_extent(sim);
+      if (!e.planar_walls)
+        throw InputError(fmt::format("stage '{}': grid span = \"walls\" needs planar walls facing +x, -x, +y and -y",
+                                     name));
+      regions = rectangle_grid(e.box[0], e.box[1], e.box[2], e.box[3], grid_cells);
     }
     check_inside(sim, c);
     switch (set) {

@@ -25,29 +25,6 @@ namespace {
 using breakout::BreakoutParameters;
 using breakout::BreakoutResult;
 
-/// [x_lo, y_lo, x_hi, y_hi] the lateral walls enclose: planes facing ±x and ±y, else a vertical
-/// cylinder around the specimen (its bounding square), else the domain.
-std::array<double, 4> lateral_extent(const Simulation& sim) {
-  std::array<double, 4> box{sim.domain.lo.x, sim.domain.lo.y, sim.domain.hi.x, sim.domain.hi.y};
-  for (const auto& w : sim.walls) {
-    if (w.is_plane()) {
-      for (int k = 0; k < 2; ++k) {
-        if (w.normal[k] > 1.0 - 1e-12) box[static_cast<std::size_t>(k)] = w.point[k];
-        if (w.normal[k] < -1.0 + 1e-12) box[static_cast<std::size_t>(k + 2)] = w.point[k];
-      }
-    } else if (w.inside && std::abs(w.normal.z) > 1.0 - 1e-12) {
-      box = {w.point.x - w.radius, w.point.y - w.radius, w.point.x + w.radius, w.point.y + w.radius};
-    }
-  }
-  return box;
-}
-
-/// The hole axis when none is given: midway between the lateral walls (as the drill stage takes it).
-VerticalAxis lateral_centre(const Simulation& sim) {
-  const auto b = lateral_extent(sim);
-  return {0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3])};
-}
-
 /// Mid-plane between the platens (walls facing ±z), or of the domain.
 double mid_height(const Simulation& sim) {
   double lo = sim.domain.lo.z, hi = sim.domain.hi.z;
@@ -98,13 +75,13 @@ class BreakoutStage final : public Stage {
       throw InputError(fmt::format("stage '{}': pre_drill = \"{}\": cannot read the pre-drilling state: {}", name,
                                    pre_drill, e.what()));
     }
-    const VerticalAxis c = axis ? *axis : lateral_centre(sim);
+    const VerticalAxis c = axis ? *axis : lateral_extent(sim).centre();
 
     breakout::BreakoutInput in;
     in.axis = c;
     in.hole_radius = radius;
     // Cells inside both states' lateral walls, so every cell is rock in P and in F.
-    const auto bp = lateral_extent(pre), bf = lateral_extent(sim);
+    const auto bp = lateral_extent(pre).box, bf = lateral_extent(sim).box;
     in.x_lo = std::max(bp[0], bf[0]);
     in.y_lo = std::max(bp[1], bf[1]);
     in.x_hi = std::min(bp[2], bf[2]);

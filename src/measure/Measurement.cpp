@@ -75,6 +75,28 @@ double specimen_height(const Simulation& sim) {
   return top - bottom;
 }
 
+LateralExtent lateral_extent(const Simulation& sim) {
+  std::array<double, 4> planar{NAN, NAN, NAN, NAN};
+  std::array<double, 4> fallback{sim.domain.lo.x, sim.domain.lo.y, sim.domain.hi.x, sim.domain.hi.y};
+  for (const auto& w : sim.walls) {
+    if (w.is_plane()) {
+      for (int k = 0; k < 2; ++k) {
+        if (w.normal[k] > 1.0 - 1e-12) planar[static_cast<std::size_t>(k)] = w.point[k];
+        if (w.normal[k] < -1.0 + 1e-12) planar[static_cast<std::size_t>(k + 2)] = w.point[k];
+      }
+    } else if (w.inside && std::abs(w.normal.z) > 1.0 - 1e-12) {
+      fallback = {w.point.x - w.radius, w.point.y - w.radius, w.point.x + w.radius, w.point.y + w.radius};
+    }
+  }
+  LateralExtent e;
+  e.planar_walls = true;
+  for (std::size_t k = 0; k < 4; ++k) {
+    e.box[k] = std::isnan(planar[k]) ? fallback[k] : planar[k];
+    e.planar_walls = e.planar_walls && !std::isnan(planar[k]);
+  }
+  return e;
+}
+
 RegionMeasurement measure_region(const Simulation& sim, const Region& region, const MeasureSettings& settings) {
   if (!(settings.lattice_spacing > 0.0)) throw std::invalid_argument("measure_region: lattice spacing must be > 0");
   const ParticleStore& p = sim.particles;

@@ -3,6 +3,7 @@
 // average of the contact forces on the particles whose centroid lies in the region (§7.1),
 // cylindrical components about a vertical axis from per-particle rotation (§7.2), porosity from
 // the particles' volume inside the region (§7.3). Compression positive throughout.
+#include <array>
 #include <cstddef>
 #include <optional>
 
@@ -56,6 +57,17 @@ struct RegionMeasurement {
 /// Height of the vertical columns: the current separation of the walls with normals ±z (the
 /// platens, physics.md §4.3), or the domain's z-extent when there are none.
 double specimen_height(const Simulation& sim);
+
+/// The specimen's extent in x–y, [x_lo, y_lo, x_hi, y_hi]: each side from the planar wall facing
+/// ±x or ±y, else from the bounding square of a vertical cylinder wall around the specimen, else
+/// from the domain. `planar_walls` says whether all four sides came from planar walls.
+struct LateralExtent {
+  std::array<double, 4> box{};
+  bool planar_walls = false;
+  /// The hole axis by default (physics.md §0.1): the centre of the extent.
+  VerticalAxis centre() const { return {0.5 * (box[0] + box[2]), 0.5 * (box[1] + box[3])}; }
+};
+LateralExtent lateral_extent(const Simulation& sim);
 
 /// Measures one region on the forces of the last cycle (ContactStore::force_on_b, which holds
 /// the linear and the bond force, and the walls' force_on_ball). Bond moments are not included
