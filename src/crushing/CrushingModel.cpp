@@ -64,8 +64,12 @@ double recovered_crush_factor(const CrushingSettings& s, double crush_porosity, 
   return fc + (1.0 - fc) * std::clamp((phi0 - local_porosity) / drop, 0.0, 1.0);
 }
 
-std::vector<double> local_column_porosity(const Simulation& sim, std::span<const std::uint32_t> slots,
-                                          double column_radius, double spacing) {
+namespace {
+
+/// One column at a time, each visiting the particles of the 2-D cells around it: serves the
+/// periodic case, where the nearest image of a particle depends on the column.
+std::vector<double> column_porosity_by_cells(const Simulation& sim, std::span<const std::uint32_t> slots,
+                                             double column_radius, double spacing) {
   std::vector<double> porosity(slots.size(), 0.0);
   if (slots.empty()) return porosity;
   const ParticleStore& p = sim.particles;
@@ -167,6 +171,98 @@ std::vector<double> local_column_porosity(const Simulation& sim, std::span<const
     porosity[t] = 1.0 - solid / volume;
   }
   return porosity;
+}
+
+/// The §7.3 partition deposited once on the global lattice, then each column summed from it:
+/// every particle's rescaled chord weights V·w/Σw go to the lattice points of its disc (the
+/// point of its centre's cell for one too small to cover a point, as column_partial_volume),
+/// and a disc column is the sum over the lattice points inside it. The same terms as
+/// column_partial_volume, summed in another order. One pass over the particles' lattice points
+/// (~3e2 each) instead of a lattice walk per column over its ~2e2 neighbours, which made the
+/// recovery update of ~5e4 crushed grains cost seconds.
+std::vector<double> column_porosity_by_lattice(const Simulation& sim, std::span<const std::uint32_t> slots,
+                                               double column_radius, double spacing) {
+  const ParticleStore& p = sim.particles;
+  const std::size_t n = p.size();
+  // Lattice points (i + ½)δ, as column_partial_volume indexes them.
+  auto first = [&](double lo) { return static_cast<long>(std::ceil(lo / spacing - 0.5)); };
+  auto last = [&](double hi) { return static_cast<long>(std::floor(hi / spacing - 0.5)); };
+  auto point = [&](long i) { return (static_cast<double>(i) + 0.5) * spacing; };
+  long i_lo = std::numeric_limits<long>::max(), i_hi = std::numeric_limits<long>::min();
+  long j_lo = i_lo, j_hi = i_hi;
+  for (std::size_t q = 0; q < n; ++q) {
+    const Vec3& x = p.position[q];
+    const double r = std::max(p.radius[q], spacing);
+    i_lo = std::min(i_lo, first(x.x - r) - 1);
+    i_hi = std::max(i_hi, last(x.x + r) + 1);
+    j_lo = std::min(j_lo, first(x.y - r) - 1);
+    j_hi = std::max(j_hi, last(x.y + r) + 1);
+  }
+  const std::size_t nx = static_cast<std::size_t>(i_hi - i_lo + 1), ny = static_cast<std::size_t>(j_hi - j_lo + 1);
+  // Row j holds nx + 1 prefix sums of the solid volume deposited on its points.
+  std::vector<double> row_sum(ny * (nx + 1), 0.0);
+  auto cell = [&](long i, long j) -> double& {
+    return row_sum[static_cast<std::size_t>(j - j_lo) * (nx + 1) + static_cast<std::size_t>(i - i_lo) + 1];
+  };
+  for (std::size_t q = 0; q < n; ++q) {
+    const double x = p.position[q].x, y = p.position[q].y, r = p.radius[q];
+    const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    const long a0 = first(x - r), a1 = last(x + r), b0 = first(y - r), b1 = last(y + r);
+    double total = 0.0;
+    for (long i = a0; i <= a1; ++i)
+      for (long j = b0; j <= b1; ++j) {
+        const double s2 = (point(i) - x) * (point(i) - x) + (point(j) - y) * (point(j) - y);
+        if (s2 < r * r) total += 2.0 * std::sqrt(r * r - s2);
+      }
+    if (total == 0.0) {
+      cell(static_cast<long>(std::floor(x / spacing)), static_cast<long>(std::floor(y / spacing))) += volume;
+      continue;
+    }
+    for (long i = a0; i <= a1; ++i)
+      for (long j = b0; j <= b1; ++j) {
+        const double s2 = (point(i) - x) * (point(i) - x) + (point(j) - y) * (point(j) - y);
+        if (s2 < r * r) cell(i, j) += volume * (2.0 * std::sqrt(r * r - s2) / total);
+      }
+  }
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) row_sum[j * (nx + 1) + i + 1] += row_sum[j * (nx + 1) + i];
+  auto prefix = [&](long i, long j) {  // Σ of row j's points before i, i clipped to the lattice
+    const long k = std::clamp(i, i_lo, i_hi + 1) - i_lo;
+    return row_sum[static_cast<std::size_t>(j - j_lo) * (nx + 1) + static_cast<std::size_t>(k)];
+  };
+  // Column volume = area × current platen separation (physics.md §7.3).
+  const double volume = std::numbers::pi * column_radius * column_radius * specimen_height(sim);
+  std::vector<double> porosity(slots.size(), 0.0);
+  const std::size_t count = slots.size();
+#pragma omp parallel for schedule(static) if (count > 64)
+  for (std::size_t t = 0; t < count; ++t) {
+    const double cx = p.position[slots[t]].x, cy = p.position[slots[t]].y;
+    const Region disc = DiscColumn{cx, cy, column_radius};
+    auto inside = [&](long i, long j) { return contains(disc, Vec3{point(i), point(j), 0.0}); };
+    double solid = 0.0;
+    for (long j = std::max(first(cy - column_radius) - 1, j_lo); j <= std::min(last(cy + column_radius) + 1, j_hi); ++j) {
+      // The points of a row inside the disc are contiguous: from the chord's ends, widened by
+      // one point for rounding, settle each end on the exact predicate the measurement uses.
+      const double dy = point(j) - cy;
+      const double half = std::sqrt(std::max(column_radius * column_radius - dy * dy, 0.0));
+      long lo = first(cx - half) - 1, hi = last(cx + half) + 1;
+      while (lo <= hi && !inside(lo, j)) ++lo;
+      while (hi >= lo && !inside(hi, j)) --hi;
+      if (hi >= lo) solid += prefix(hi + 1, j) - prefix(lo, j);
+    }
+    porosity[t] = 1.0 - solid / volume;
+  }
+  return porosity;
+}
+
+}  // namespace
+
+std::vector<double> local_column_porosity(const Simulation& sim, std::span<const std::uint32_t> slots,
+                                          double column_radius, double spacing) {
+  if (slots.empty()) return std::vector<double>(0);
+  if (sim.domain.periodic[0] || sim.domain.periodic[1])
+    return column_porosity_by_cells(sim, slots, column_radius, spacing);
+  return column_porosity_by_lattice(sim, slots, column_radius, spacing);
 }
 
 void CrushingModel::assign_strengths(ParticleStore& particles) {

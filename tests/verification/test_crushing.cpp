@@ -16,6 +16,7 @@
 #include <numbers>
 #include <vector>
 
+#include "core/Random.h"
 #include "crushing/CrushingModel.h"
 #include "engine/Simulation.h"
 #include "measure/Measurement.h"
@@ -424,6 +425,49 @@ TEST(verificationCrushing, CrushingLogIsIndependentOfTheThreadCount) {
       EXPECT_EQ(p.crush_factor[q], 1.0) << q;
     }
   }
+}
+
+
+// ------------------------------------------------------------ local porosity, many columns ---
+// The recovery update sums every crushed grain's column from one lattice deposit (non-periodic
+// x-y) or walks each column's neighbours (periodic): both must equal measure_region on the same
+// disc, for columns inside, at the edge of and beyond the packing, and with balls smaller than
+// the lattice spacing (the centre-point rule of §7.3).
+void expect_columns_match_measurement(bool periodic) {
+  const dembreak::verification::SingleThread one_thread;
+  Simulation sim;
+  sim.contact_law = pfc4_law();
+  sim.domain.lo = Vec3{0, 0, 0};
+  sim.domain.hi = Vec3{10 * mm, 8 * mm, 3 * mm};
+  sim.domain.periodic[0] = sim.domain.periodic[1] = periodic;
+  sim.walls.emplace_back("zmin", Vec3{0, 0, 0}, Vec3{0, 0, 1});
+  sim.walls.emplace_back("zmax", Vec3{0, 0, 3 * mm}, Vec3{0, 0, -1});
+  Random rng(7);
+  for (int k = 0; k < 300; ++k) {
+    // Radii 0.03–0.6 mm: a few below δ = 0.1 mm; centres anywhere, overlaps allowed (the
+    // partition counts each ball's volume on its own).
+    const double r = k % 25 == 0 ? 0.03 * mm : (0.1 + 0.5 * rng.uniform()) * mm;
+    const Vec3 x{10 * mm * rng.uniform(), 8 * mm * rng.uniform(), r + (3 * mm - 2 * r) * rng.uniform()};
+    sim.particles.add(fixed_ball(x, r));
+  }
+  sim.refresh_neighbors();
+  std::vector<std::uint32_t> slots;
+  for (std::uint32_t i = 0; i < sim.particles.size(); i += 7) slots.push_back(i);
+  const double radius = 1.5 * mm, spacing = 1e-4;
+  const std::vector<double> phi = local_column_porosity(sim, slots, radius, spacing);
+  ASSERT_EQ(phi.size(), slots.size());
+  for (std::size_t t = 0; t < slots.size(); ++t) {
+    const Vec3 c = sim.particles.position[slots[t]];
+    MeasureSettings settings;
+    settings.lattice_spacing = spacing;
+    const double expected = measure_region(sim, DiscColumn{c.x, c.y, radius}, settings).porosity;
+    EXPECT_NEAR(phi[t], expected, 1e-12) << "column at (" << c.x << ", " << c.y << ")";
+  }
+}
+
+TEST(verificationCrushing, LocalColumnPorosityOfManyColumnsEqualsMeasurement) { expect_columns_match_measurement(false); }
+TEST(verificationCrushing, LocalColumnPorosityInAPeriodicDomainEqualsMeasurement) {
+  expect_columns_match_measurement(true);
 }
 
 }  // namespace
