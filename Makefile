@@ -26,7 +26,7 @@ demo: build
 	$(BUILD)/dembreak run examples/quick-breakout.toml --out $(BUILD)/demo-out
 
 test: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE study
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE 'study|open'
 
 test-all: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

@@ -30,12 +30,16 @@ class DrillStage final : public Stage {
   std::uint64_t final_cycles = 200'000;    ///< cap of the cycling after the deletion
   double final_until_ratio = 0.01;
   double min_rock_diameters = 3.0;
+  /// R_unb of the balls within this distance of the axis (0: the whole specimen's, §5.5).
+  double ratio_radius = 0.0;
 
   std::string type() const override { return "drill"; }
   nlohmann::json run(StageContext& ctx) override {
     Simulation& sim = ctx.sim;
     const VerticalAxis centre = axis ? *axis : lateral_extent(sim).centre();
     // stage_aux: [0] reductions applied, [1] stage cycle when the current cycling began.
+    if (ratio_radius > 0.0)
+      ctx.unbalanced_ratio = [this, centre](const Simulation& s) { return s.unbalanced_force_ratio(near_axis(s, centre)); };
     auto& done = ctx.stage_aux[0];
     auto& origin = ctx.stage_aux[1];
     if (!ctx.resumed && done == 0) check_rock_left(sim, centre);
@@ -64,13 +68,19 @@ class DrillStage final : public Stage {
                  last ? final_until_ratio : step_until_ratio);
     }
     ctx.progress.end_stage();
-    const double ratio = sim.unbalanced_force_ratio();
-    return {{"hole_radius_m", radius},
+    const double ratio = ctx.unbalanced_ratio ? ctx.unbalanced_ratio(sim) : sim.unbalanced_force_ratio();
+    ctx.unbalanced_ratio = nullptr;
+    nlohmann::json report{{"hole_radius_m", radius},
             {"axis_m", {centre.x, centre.y}},
             {"particles_deleted", deleted},
             {"cycles", ctx.stage_cycles},
             {"unbalanced_ratio", ratio},
             {"reached_ratio", ratio < final_until_ratio}};
+    if (ratio_radius > 0.0) {
+      report["ratio_radius_m"] = ratio_radius;
+      report["unbalanced_ratio_whole_specimen"] = sim.unbalanced_force_ratio();
+    }
+    return report;
   }
 
  private:
@@ -93,6 +103,15 @@ class DrillStage final : public Stage {
             "diameters of the largest ball ({:.4g} m)",
             name, radius, rock, w.name, min_rock_diameters, min_rock_diameters * d_max));
     }
+  }
+
+  std::vector<std::uint8_t> near_axis(const Simulation& sim, const VerticalAxis& c) const {
+    std::vector<std::uint8_t> near(sim.particles.size(), 0);
+    for (std::size_t i = 0; i < near.size(); ++i) {
+      const Vec3& x = sim.particles.position[i];
+      near[i] = std::hypot(x.x - c.x, x.y - c.y) < ratio_radius ? 1 : 0;
+    }
+    return near;
   }
 
   bool inside(const Simulation& sim, std::size_t i, const VerticalAxis& c) const {
@@ -529,6 +548,12 @@ std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg,
     s->final_cycles = static_cast<std::uint64_t>(cfg.integer("final_cycles", 200'000, 0, std::int64_t{1} << 40));
     s->final_until_ratio = cfg.number("until_ratio", 0.01, Range::positive());
     s->min_rock_diameters = cfg.number("min_rock_diameters", 3.0, Range::non_negative());
+    if (cfg.has("ratio_radius")) {
+      s->ratio_radius = cfg.quantity("ratio_radius", Dimension::length, std::nullopt, Range::positive());
+      if (!(s->ratio_radius > s->radius))
+        cfg.fail("ratio_radius", fmt::format("{} m must exceed the hole radius {} m: the balls it selects are those left "
+                                             "around the hole", s->ratio_radius, s->radius));
+    }
     return s;
   }
   if (type == "measure") {

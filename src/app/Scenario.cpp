@@ -300,7 +300,7 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       sim.stage_index = static_cast<std::uint32_t>(sim.stage_names.size() - 1);
     }
     StageContext ctx{sim, rng, history, progress, stage.name, k, sc.stages.size(), sc.history_interval,
-                     options.out_dir, 0, {}, 0.0, resumed, sc.checkpoint_interval, {}};
+                     options.out_dir, 0, {}, 0.0, {}, resumed, sc.checkpoint_interval, {}};
     if (resumed) {
       ctx.stage_cycles = resume_at.stage_cycles;
       ctx.stage_aux = resume_at.stage_aux;

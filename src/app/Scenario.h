@@ -40,6 +40,8 @@ struct StageContext {
   /// Largest inertial number seen in this stage's cycling (physics.md §3.5), sampled every 100
   /// cycles; since the resume only, for a resumed stage.
   double max_inertial_number = 0.0;
+  /// The R_unb that run_cycles checks and records; empty: the whole specimen's.
+  std::function<double(const Simulation&)> unbalanced_ratio;
   bool resumed = false;
   /// Cycles between automatic checkpoints to out_dir/checkpoint.ckpt (0 = none).
   std::uint64_t checkpoint_interval = 0;

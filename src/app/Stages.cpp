@@ -63,7 +63,7 @@ std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ra
     if (ctx.stage_cycles % ratio_check_interval == 0)
       ctx.max_inertial_number = std::max(ctx.max_inertial_number, inertial_number(sim));
     if (record || check || ctx.progress.enabled()) {
-      if (record || check) ratio = sim.unbalanced_force_ratio();
+      if (record || check) ratio = ctx.unbalanced_ratio ? ctx.unbalanced_ratio(sim) : sim.unbalanced_force_ratio();
       if (record) ctx.history.record(sim, ctx.stage_name, ratio);
       ctx.progress.update(ctx.stage_cycles, sim.time, ratio);
     }

@@ -48,7 +48,8 @@ void parse_crushing(Config cfg, CrushingSettings& settings);
 void write_crushing_log(const std::filesystem::path& path, const Simulation& sim);
 nlohmann::json crushing_summary(const Simulation& sim);
 
-/// Cycles `steps` (or until R_unb < until_ratio), recording history and progress.
+/// Cycles `steps` (or until R_unb < until_ratio; ctx.unbalanced_ratio if set), recording history
+/// and progress.
 /// Returns the cycles run.
 std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ratio);
 

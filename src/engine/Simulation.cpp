@@ -864,6 +864,27 @@ double Simulation::unbalanced_force_ratio() const {
   return (sum_unb / free_balls) / (sum_c / carrying);
 }
 
+double Simulation::unbalanced_force_ratio(const std::vector<std::uint8_t>& region) const {
+  const auto& p = particles;
+  auto counted = [&](std::size_t i) { return region[i] != 0 && !has_flag(p.flags[i], ParticleFlag::fixed_velocity); };
+  const double sum_unb = chunked_sum(p.size(), [&](std::size_t i) { return counted(i) ? norm(p.force[i]) : 0.0; });
+  const double free_balls = chunked_sum(p.size(), [&](std::size_t i) { return counted(i) ? 1.0 : 0.0; });
+  auto near = [&](std::size_t c) { return region[contacts.a[c]] != 0 || region[contacts.b[c]] != 0; };
+  double sum_c = chunked_sum(contacts.size(), [&](std::size_t c) { return near(c) ? norm(contacts.force_on_b[c]) : 0.0; });
+  double carrying = chunked_sum(contacts.size(), [&](std::size_t c) {
+    return near(c) && norm2(contacts.force_on_b[c]) > 0.0 ? 1.0 : 0.0;
+  });
+  for (const auto& wall : walls)
+    for (const auto& c : wall.contacts)
+      if (c.kn > 0.0 && region[c.slot] != 0) {
+        sum_c += norm(c.force_on_ball);
+        carrying += 1.0;
+      }
+  if (free_balls == 0.0) return 0.0;
+  if (carrying == 0.0 || sum_c == 0.0) return sum_unb > 0.0 ? std::numeric_limits<double>::infinity() : 0.0;
+  return (sum_unb / free_balls) / (sum_c / carrying);
+}
+
 std::size_t Simulation::touching_contacts() const {
   std::size_t n = 0;
   for (std::size_t c = 0; c < contacts.size(); ++c)

@@ -86,6 +86,10 @@ class Simulation {
   double strain_energy() const;
   /// R_unb of physics.md §5.5, from the forces of the last cycle.
   double unbalanced_force_ratio() const;
+  /// R_unb over the balls of `region` (one flag per slot): their mean unbalanced force over the
+  /// mean force of the contacts (ball–ball and ball–wall) with an end among them. Far from a
+  /// disturbance the whole-specimen mean hides it; this is the criterion near the hole.
+  double unbalanced_force_ratio(const std::vector<std::uint8_t>& region) const;
   std::size_t touching_contacts() const;    ///< touching or bonded ball–ball pairs plus ball–wall contacts
   double wall_stress(std::size_t w) const;  ///< compression positive (physics.md §4.3)
   double wall_area(std::size_t w) const;

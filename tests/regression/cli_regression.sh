@@ -350,6 +350,9 @@ assert s["bonds"]["installed"] > 0' "$OUT/summary.json"
   on_specimen hole_too_large 'type = "drill"\nname = "d"\nradius = "4 mm"'
   expect_input_error hole_too_large "stage 'd': radius = 0.004 m leaves .* of rock to wall .*min_rock_diameters" \
     "$WORK/hole_too_large.toml"
+  on_specimen ratio_radius_in_hole 'type = "drill"\nname = "d"\nradius = "2 mm"\nratio_radius = "1.5 mm"'
+  expect_input_error ratio_radius_in_hole "$(loc ratio_radius_in_hole stages\\.0\\.ratio_radius):.*0\\.0015 m must exceed the hole radius 0\\.002 m" \
+    "$WORK/ratio_radius_in_hole.toml"
   on_specimen risnes_collapse 'type = "measure"\nname = "m"\nregions = "rings"\nradii = ["2 mm", "4 mm"]\nrisnes = { inner_radius = "2 mm", outer_radius = "5 mm", outer_stress = "2000 MPa" }'
   expect_input_error risnes_collapse "$(loc risnes_collapse stages\\.0\\.risnes\\.outer_stress):.*collapse load" \
     "$WORK/risnes_collapse.toml"

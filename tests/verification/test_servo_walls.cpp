@@ -184,5 +184,43 @@ TEST(verificationCylinderWall, RadialServoReachesItsTargetWithFixedPlatens) {
   EXPECT_DOUBLE_EQ(sim.wall_area(1), std::numbers::pi * cyl.radius * cyl.radius);
 }
 
+
+// R_unb over a subset (physics.md §5.5 restricted to the balls near a hole): a pressed free pair
+// (each ball unbalanced by F, ratio 1) beside a line of three balls whose middle one is balanced
+// between two equal overlaps (ratio 0). Equal radii and overlaps give every contact the same F,
+// so each ratio is a count: whole 4F/5 over F, {middle} 0, {pair ball} 1, {end, middle} ½.
+TEST(verificationUnbalancedRatio, SubsetRatioCountsOnlyItsBallsAndTheirContacts) {
+  const double r = 1e-3, overlap = 1e-6;
+  Simulation sim;
+  sim.contact_law.modulus = 1e9;
+  sim.domain.lo = Vec3{-1e-2, -1e-2, -1e-2};
+  sim.domain.hi = Vec3{1e-2, 1e-2, 1e-2};
+  auto ball = [&](double x, double y) {
+    ParticleInit b;
+    b.position = Vec3{x, y, 0.0};
+    b.radius = r;
+    b.density = 2650.0;
+    return b;
+  };
+  const double gap = 2 * r - overlap;
+  sim.particles.add(ball(-5e-3, 4e-3));
+  sim.particles.add(ball(-5e-3 + gap, 4e-3));
+  for (int k = 0; k < 3; ++k) sim.particles.add(ball(-3e-3 + k * gap, -4e-3));
+  sim.refresh_neighbors();
+  sim.cycle_once();
+  std::vector<std::uint8_t> region(sim.particles.size(), 0);
+  auto ratio_of_ids = [&](std::initializer_list<std::uint64_t> ids) {
+    std::fill(region.begin(), region.end(), 0);
+    for (const auto id : ids) region[sim.slot_of_id()[id]] = 1;
+    return sim.unbalanced_force_ratio(region);
+  };
+  EXPECT_NEAR(sim.unbalanced_force_ratio(), 0.8, 1e-6);
+  EXPECT_NEAR(ratio_of_ids({0, 1, 2, 3, 4}), 0.8, 1e-6);
+  EXPECT_NEAR(ratio_of_ids({3}), 0.0, 1e-6);
+  EXPECT_NEAR(ratio_of_ids({0}), 1.0, 1e-6);
+  EXPECT_NEAR(ratio_of_ids({2, 3}), 0.5, 1e-6);
+  EXPECT_EQ(ratio_of_ids({}), 0.0);  // no free ball selected
+}
+
 }  // namespace
 }  // namespace dembreak
