@@ -38,6 +38,28 @@ add_test(NAME specimen.quick.checks
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_specimen.py ${QUICK_SPECIMEN_DIR} 1500 6000)
 set_tests_properties(specimen.quick.checks PROPERTIES FIXTURES_REQUIRED quick_specimen TIMEOUT 60 LABELS specimen)
 
+# Grain-size distribution (physics.md §10.3 `psd`): the quick specimen's curve in summary.json and
+# psd.csv recounted from its radii (dumped from its checkpoint), and a table packed and recounted.
+add_test(NAME specimen.quick.psd_dump
+         COMMAND $<TARGET_FILE:dembreak> run ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/psd-dump.toml
+                 --set specimen=${QUICK_SPECIMEN_DIR}/specimen.ckpt --out ${CMAKE_BINARY_DIR}/fixtures/quick-psd-dump --quiet)
+set_tests_properties(specimen.quick.psd_dump PROPERTIES FIXTURES_REQUIRED quick_specimen FIXTURES_SETUP quick_psd_dump
+                     TIMEOUT 60 LABELS specimen)
+add_test(NAME specimen.quick.psd_checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_psd.py ${QUICK_SPECIMEN_DIR}
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-psd-dump/vtk/specimen_particles.vtp)
+set_tests_properties(specimen.quick.psd_checks PROPERTIES FIXTURES_REQUIRED "quick_specimen;quick_psd_dump" TIMEOUT 60
+                     LABELS specimen)
+set(PSD_TABLE_DIR ${CMAKE_BINARY_DIR}/fixtures/psd-table)
+add_test(NAME psd.table_pack
+         COMMAND $<TARGET_FILE:dembreak> run ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/psd-table.toml
+                 --out ${PSD_TABLE_DIR} --quiet)
+set_tests_properties(psd.table_pack PROPERTIES FIXTURES_SETUP psd_table TIMEOUT 60)
+add_test(NAME psd.table_checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_psd.py ${PSD_TABLE_DIR}
+                 ${PSD_TABLE_DIR}/vtk/specimen_particles.vtp --sampling)
+set_tests_properties(psd.table_checks PROPERTIES FIXTURES_REQUIRED psd_table TIMEOUT 60)
+
 # Study scale, on request only (`ctest -L study`): the study's 18 × 18 × 2 cm specimen.
 set(CASTLEGATE_SPECIMEN_DIR ${CMAKE_BINARY_DIR}/fixtures/castlegate-specimen)
 add_test(NAME study.castlegate_specimen.generate

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "app/HistoryWriter.h"
@@ -16,6 +17,7 @@
 #include "core/Error.h"
 #include "io/AtomicFile.h"
 #include "io/Checkpoint.h"
+#include "specimen/SizeDistribution.h"
 #include "specimen/SpecimenMetrics.h"
 
 namespace dembreak {
@@ -226,6 +228,106 @@ std::string stage_signature(const Scenario& sc) {
   return sig;
 }
 
+/// The grain-size law of the last `pack` stage, uniform or a table: the target the specimen's
+/// curve is compared with (the stage report holds the law, so a resumed run finds it too).
+std::optional<SizeDistribution> target_size_distribution(const nlohmann::json& stages) {
+  std::optional<SizeDistribution> target;
+  for (const auto& st : stages) {
+    if (st.value("type", "") != "pack" || !st.contains("size_distribution")) continue;
+    const auto& psd = st["size_distribution"];
+    std::vector<double> radii;
+    for (const double d : psd["diameters_m"].get<std::vector<double>>()) radii.push_back(0.5 * d);
+    if (psd["law"] == "uniform") {
+      target = SizeDistribution::uniform(radii.front(), radii.back());
+      continue;
+    }
+    target = SizeDistribution::table(
+        std::move(radii), psd["passing"].get<std::vector<double>>(),
+        psd["basis"] == "mass" ? SizeDistribution::Basis::mass : SizeDistribution::Basis::number,
+        psd["interpolation"] == "log" ? SizeDistribution::Interpolation::log : SizeDistribution::Interpolation::linear);
+  }
+  return target;
+}
+
+/// `count` diameters evenly spaced in log D from lo to hi (a grading curve's axis).
+std::vector<double> log_spaced(double lo, double hi, int count) {
+  std::vector<double> d;
+  for (int k = 0; k < count; ++k)
+    d.push_back(k == count - 1 ? hi : lo * std::pow(hi / lo, static_cast<double>(k) / (count - 1)));
+  return d;
+}
+
+/// Grain-size curve of the specimen (the study's Fig. 2) for summary.json: at the target's
+/// diameters when the pack stage took a table, otherwise at 21 diameters log-spaced over the
+/// specimen's range; with the pack stage's law there and the largest differences from it.
+nlohmann::json size_distribution_summary(const Simulation& sim, const nlohmann::json& stages) {
+  const auto& p = sim.particles;
+  if (p.empty()) return nullptr;
+  const auto [r_min, r_max] = std::minmax_element(p.radius.begin(), p.radius.end());
+  const auto target = target_size_distribution(stages);
+  std::vector<double> diameters;
+  if (target && !target->is_uniform())
+    for (const double r : target->radii()) diameters.push_back(2.0 * r);
+  else
+    diameters = log_spaced(2.0 * *r_min, 2.0 * *r_max, 21);
+  const SizeCurve c = size_curve(p.radius, p.density, diameters);
+  double volume = 0.0;
+  for (const double r : p.radius) volume += (4.0 / 3.0) * std::numbers::pi * r * r * r;
+  volume /= static_cast<double>(p.size());
+  nlohmann::json j{{"diameters_m", c.diameters},
+                   {"passing_by_mass", c.by_mass},
+                   {"passing_by_number", c.by_number},
+                   {"diameter_min_m", 2.0 * *r_min},
+                   {"diameter_max_m", 2.0 * *r_max},
+                   {"mean_particle_volume_m3", volume},
+                   {"equivalent_radius_m", std::cbrt(volume * 3.0 / (4.0 * std::numbers::pi))}};
+  if (target) {
+    std::vector<double> by_mass, by_number;
+    for (const double d : diameters) {
+      by_mass.push_back(target->passing_by_mass(0.5 * d));
+      by_number.push_back(target->passing_by_number(0.5 * d));
+    }
+    j["target"] = {
+        {"law", target->is_uniform() ? "uniform" : "table"},
+        {"basis", target->basis() == SizeDistribution::Basis::mass ? "mass" : "number"},
+        {"passing_by_mass", by_mass},
+        {"passing_by_number", by_number},
+        {"mean_particle_volume_m3", target->mean_volume()},
+        // Kolmogorov–Smirnov distances over all diameters, not only the table's.
+        {"max_difference_by_mass", size_curve_distance(p.radius, p.density, *target, SizeDistribution::Basis::mass)},
+        {"max_difference_by_number",
+         size_curve_distance(p.radius, p.density, *target, SizeDistribution::Basis::number)}};
+  }
+  return j;
+}
+
+/// psd.csv: the curve of the current specimen at 61 log-spaced diameters and the target's, with
+/// the target (by mass and by number) when there is one; the input of the `psd` figure.
+void write_size_curve(const std::filesystem::path& path, const Simulation& sim, const nlohmann::json& stages) {
+  const auto& p = sim.particles;
+  if (p.empty()) return;
+  const auto target = target_size_distribution(stages);
+  const auto [r_min, r_max] = std::minmax_element(p.radius.begin(), p.radius.end());
+  double lo = *r_min, hi = *r_max;
+  if (target) lo = std::min(lo, target->min_radius()), hi = std::max(hi, target->max_radius());
+  std::vector<double> diameters = log_spaced(2.0 * lo, 2.0 * hi, 61);
+  if (target)
+    for (const double r : target->radii()) diameters.push_back(2.0 * r);
+  std::sort(diameters.begin(), diameters.end());
+  diameters.erase(std::unique(diameters.begin(), diameters.end()), diameters.end());
+  const SizeCurve c = size_curve(p.radius, p.density, diameters);
+  std::string out = target ? "diameter_m,passing_by_mass,passing_by_number,target_by_mass,target_by_number\n"
+                           : "diameter_m,passing_by_mass,passing_by_number\n";
+  for (std::size_t k = 0; k < diameters.size(); ++k) {
+    out += fmt::format("{:.9e},{:.6f},{:.6f}", diameters[k], c.by_mass[k], c.by_number[k]);
+    if (target)
+      out += fmt::format(",{:.6f},{:.6f}", target->passing_by_mass(0.5 * diameters[k]),
+                         target->passing_by_number(0.5 * diameters[k]));
+    out += '\n';
+  }
+  write_file_atomically(path, out);
+}
+
 nlohmann::json specimen_summary(const Simulation& sim, const nlohmann::json& stages) {
   const auto& p = sim.particles;
   const double volume = container_volume(sim);
@@ -258,7 +360,8 @@ nlohmann::json specimen_summary(const Simulation& sim, const nlohmann::json& sta
                    {"coordination_number_ball_ball", np > 0 ? 2.0 * static_cast<double>(ball_ball) / np : 0.0},
                    {"floaters_removed", floaters},
                    {"bonds_installed", sim.bonds.bonds.size()},
-                   {"wall_stress_by_axis_Pa", axes}};
+                   {"wall_stress_by_axis_Pa", axes},
+                   {"size_distribution", size_distribution_summary(sim, stages)}};
   return j;
 }
 
@@ -354,6 +457,8 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
                       {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_clock_start).count()}});
     write_file_atomically(options.out_dir / "timing.json", timing.dump(2) + "\n");
     stages.push_back(std::move(report));
+    // After every stage, so that a later `figure` stage plots the specimen as it is then.
+    write_size_curve(options.out_dir / "psd.csv", sim, stages);
   }
   history.commit();
   write_crack_log(options.out_dir / "cracks.csv", sim);

@@ -88,7 +88,25 @@ class PackStage final : public Stage {
   nlohmann::json run(StageContext& ctx) override {
     const std::size_t placed = pack_random(ctx.sim, settings, ctx.rng);
     ctx.sim.update_time_step();
-    return {{"placed", placed}};
+    nlohmann::json report{{"placed", placed}};
+    const SizeDistribution law = settings.size_distribution
+                                     ? *settings.size_distribution
+                                     : SizeDistribution::uniform(settings.radius_min, settings.radius_max);
+    nlohmann::json psd{{"law", law.is_uniform() ? "uniform" : "table"},
+                       {"mean_particle_volume_m3", law.mean_volume()},
+                       {"equivalent_radius_m", std::cbrt(law.mean_volume() * 3.0 / (4.0 * std::numbers::pi))}};
+    if (settings.count == 0)
+      // The N of physics.md §5.1 step 2 in expectation, (1 − n_t) V / ⟨V⟩; `placed` fills the
+      // solid volume exactly, so the two differ by the sampling scatter of Σ V_i.
+      psd["expected_count"] = (1.0 - settings.target_porosity) * pack_region_volume(settings) / law.mean_volume();
+    std::vector<double> diameters;
+    for (const double r : law.radii()) diameters.push_back(2.0 * r);
+    psd["basis"] = law.basis() == SizeDistribution::Basis::mass ? "mass" : "number";
+    psd["interpolation"] = law.interpolation() == SizeDistribution::Interpolation::log ? "log" : "linear";
+    psd["diameters_m"] = diameters;
+    psd["passing"] = law.passing();
+    report["size_distribution"] = psd;
+    return report;
   }
 };
 
@@ -265,19 +283,39 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
       p.cylinder_radius = c.radius;
     }
     if (cfg.is_table("size_distribution")) {
-      // A tabulated cumulative curve (path relative to the working directory).
+      // A cumulative curve (physics.md §10.3 `psd`): inline (`diameters`, `passing`) or from a
+      // CSV file (path relative to the working directory).
       Config t = cfg.table("size_distribution");
-      const std::string file = t.string("file", std::nullopt);
-      const std::string basis = t.choice("basis", "mass", {"mass", "number"});
-      t.finish();
-      try {
-        p.size_distribution = SizeDistribution::from_csv(
-            file, basis == "mass" ? SizeDistribution::Basis::mass : SizeDistribution::Basis::number);
-      } catch (const InputError& e) {
-        cfg.fail("size_distribution", e.what());
+      (void)t.choice("type", "table", {"table"});
+      const auto basis = t.choice("basis", "mass", {"mass", "number"}) == "mass" ? SizeDistribution::Basis::mass
+                                                                                : SizeDistribution::Basis::number;
+      const auto interpolation = t.choice("interpolation", "linear", {"linear", "log"}) == "log"
+                                     ? SizeDistribution::Interpolation::log
+                                     : SizeDistribution::Interpolation::linear;
+      if (t.has("file")) {
+        if (t.has("diameters") || t.has("passing"))
+          t.fail("file", "give either a file or the diameters and passing arrays, not both");
+        const std::string file = t.string("file", std::nullopt);
+        t.finish();
+        try {
+          p.size_distribution = SizeDistribution::from_csv(file, basis, interpolation);
+        } catch (const InputError& e) {
+          cfg.fail("size_distribution", e.what());
+        }
+      } else {
+        const std::vector<double> diameters = t.quantity_list("diameters", Dimension::length);
+        const std::vector<double> passing = t.quantity_list("passing", Dimension::dimensionless);
+        t.finish();
+        if (const auto fault = SizeDistribution::check_table(diameters, passing)) t.fail(fault->key, fault->message);
+        std::vector<double> radii;
+        for (const double d : diameters) radii.push_back(0.5 * d);
+        p.size_distribution = SizeDistribution::table(std::move(radii), passing, basis, interpolation);
       }
       p.radius_min = p.size_distribution->min_radius();
       p.radius_max = p.size_distribution->max_radius();
+      if (cfg.has("radius_min") || cfg.has("radius_max"))
+        cfg.fail(cfg.has("radius_min") ? "radius_min" : "radius_max",
+                 "the size_distribution table sets the sizes; drop radius_min and radius_max");
     } else {
       p.radius_min = cfg.quantity("radius_min", Dimension::length, std::nullopt, Range::positive());
       p.radius_max = cfg.quantity("radius_max", Dimension::length, std::nullopt, Range::positive());

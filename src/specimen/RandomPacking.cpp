@@ -11,14 +11,17 @@
 
 namespace dembreak {
 
+double pack_region_volume(const PackSettings& s) {
+  const Vec3 len = s.hi - s.lo;
+  return s.cylinder ? std::numbers::pi * s.cylinder_radius * s.cylinder_radius * len.z : len.x * len.y * len.z;
+}
+
 std::vector<double> draw_radii(const PackSettings& s, Random& rng) {
   std::vector<double> radii;
   auto draw = [&](Random& g) {
     return s.size_distribution ? s.size_distribution->draw(g) : g.uniform(s.radius_min, s.radius_max);
   };
-  const Vec3 len = s.hi - s.lo;
-  const double region =
-      s.cylinder ? std::numbers::pi * s.cylinder_radius * s.cylinder_radius * len.z : len.x * len.y * len.z;
+  const double region = pack_region_volume(s);
   if (s.count > 0) {
     radii.reserve(s.count);
     for (std::uint64_t k = 0; k < s.count; ++k) radii.push_back(draw(rng));

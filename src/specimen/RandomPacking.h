@@ -30,6 +30,8 @@ struct PackSettings {
   std::uint64_t max_attempts = 20000;  ///< insertion attempts per ball before giving up
 };
 
+/// Volume of the packing region (box or cylinder) [m³].
+double pack_region_volume(const PackSettings& s);
 /// Draws the full-size radii (seeded), largest first.
 std::vector<double> draw_radii(const PackSettings& s, Random& rng);
 /// Inserts balls at radius_scale × R; returns the number inserted. Throws InputError naming

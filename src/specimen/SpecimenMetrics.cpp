@@ -1,5 +1,6 @@
 #include "specimen/SpecimenMetrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -76,6 +77,61 @@ double specimen_porosity(const Simulation& sim) {
   double solid = 0.0;
   for (const double r : sim.particles.radius) solid += (4.0 / 3.0) * std::numbers::pi * r * r * r;
   return 1.0 - solid / volume;
+}
+
+namespace {
+
+/// Grains by increasing radius: radius and mass weight (ρ R³; the constant (4/3)π cancels).
+std::vector<std::pair<double, double>> grains_by_size(std::span<const double> radius, std::span<const double> density) {
+  std::vector<std::pair<double, double>> g(radius.size());
+  for (std::size_t i = 0; i < radius.size(); ++i) g[i] = {radius[i], density[i] * radius[i] * radius[i] * radius[i]};
+  std::sort(g.begin(), g.end());
+  return g;
+}
+
+}  // namespace
+
+SizeCurve size_curve(std::span<const double> radius, std::span<const double> density,
+                     const std::vector<double>& diameters) {
+  const auto g = grains_by_size(radius, density);
+  double total_mass = 0.0;
+  for (const auto& e : g) total_mass += e.second;
+  SizeCurve c;
+  c.diameters = diameters;
+  std::vector<double> sorted = diameters;
+  std::sort(sorted.begin(), sorted.end());
+  // One sweep over the sorted grains, evaluated at the sorted diameters, then put back in order.
+  std::vector<std::pair<double, double>> at(sorted.size());
+  std::size_t i = 0;
+  double mass = 0.0;
+  for (std::size_t k = 0; k < sorted.size(); ++k) {
+    while (i < g.size() && 2.0 * g[i].first <= sorted[k]) mass += g[i++].second;
+    at[k] = {total_mass > 0.0 ? mass / total_mass : 0.0, g.empty() ? 0.0 : static_cast<double>(i) / static_cast<double>(g.size())};
+  }
+  for (const double d : diameters) {
+    const auto k = static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), d) - sorted.begin());
+    c.by_mass.push_back(at[k].first);
+    c.by_number.push_back(at[k].second);
+  }
+  return c;
+}
+
+double size_curve_distance(std::span<const double> radius, std::span<const double> density,
+                           const SizeDistribution& target, SizeDistribution::Basis basis) {
+  const auto g = grains_by_size(radius, density);
+  if (g.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const bool by_mass = basis == SizeDistribution::Basis::mass;
+  double total = 0.0;
+  for (const auto& e : g) total += by_mass ? e.second : 1.0;
+  double below = 0.0, sup = 0.0;
+  for (std::size_t i = 0; i < g.size();) {
+    // A step of the empirical curve: every grain of this radius (ties) at once.
+    const double r = g[i].first, f = by_mass ? target.passing_by_mass(r) : target.passing_by_number(r);
+    sup = std::max(sup, std::abs(below / total - f));
+    for (; i < g.size() && g[i].first == r; ++i) below += by_mass ? g[i].second : 1.0;
+    sup = std::max(sup, std::abs(below / total - f));
+  }
+  return sup;
 }
 
 }  // namespace dembreak

@@ -2,9 +2,11 @@
 // Whole-specimen measures used by genesis (physics.md §5.1): contacts per ball, floater
 // removal, the volume the walls enclose and the porosity in it.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "engine/Simulation.h"
+#include "specimen/SizeDistribution.h"
 
 namespace dembreak {
 
@@ -20,5 +22,18 @@ std::size_t prune_floaters(Simulation& sim, std::uint32_t min_contacts, bool cas
 double container_volume(const Simulation& sim);
 /// 1 − Σ (4/3)π R³ / V_container (overlaps are not subtracted); NaN without a container.
 double specimen_porosity(const Simulation& sim);
+
+/// Cumulative grain-size curve of a set of grains, the study's Fig. 2: at each diameter d the
+/// fraction with D ≤ d by number and by mass (ρ (4/3)πR³ per grain; a sieve curve's mass).
+struct SizeCurve {
+  std::vector<double> diameters, by_mass, by_number;
+};
+SizeCurve size_curve(std::span<const double> radius, std::span<const double> density,
+                     const std::vector<double>& diameters);
+/// sup_d |F_grains(d) − F_target(d)| by mass or by number: the Kolmogorov–Smirnov statistic of
+/// the grains' (mass-weighted) empirical distribution against the target law, exact (taken on
+/// both sides of every step).
+double size_curve_distance(std::span<const double> radius, std::span<const double> density,
+                           const SizeDistribution& target, SizeDistribution::Basis basis);
 
 }  // namespace dembreak

@@ -1,0 +1,39 @@
+#!/usr/bin/env python3
+"""Figure like the study's Fig. 2: cumulative percent passing against grain diameter (log axis),
+the specimen's curve by mass and by number against the target table's (physics.md §10.3 `psd`),
+from the psd.csv a run writes after every stage. Without a target only the specimen's curves.
+Usage: plot_psd.py psd.csv figure.png [title]"""
+import csv
+import sys
+import textwrap
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+rows = list(csv.DictReader(open(sys.argv[1])))
+d_mm = [float(r["diameter_m"]) * 1e3 for r in rows]
+has_target = bool(rows) and "target_by_mass" in rows[0]
+fig, ax = plt.subplots(figsize=(8.5, 4.5))
+for key, label, colour in (("by_mass", "by mass", "tab:red"), ("by_number", "by number", "tab:blue")):
+    ax.step(d_mm, [100 * float(r["passing_" + key]) for r in rows], where="post", color=colour, linewidth=1.6,
+            label=f"specimen, {label}")
+    if has_target:
+        ax.plot(d_mm, [100 * float(r["target_" + key]) for r in rows], "--", color=colour, linewidth=1.2,
+                label=f"target, {label}")
+gap = ""
+if has_target:
+    worst = max(abs(float(r["passing_by_mass"]) - float(r["target_by_mass"])) for r in rows)
+    gap = f"; largest difference by mass at these diameters {100 * worst:.2f} %"
+ax.set_xscale("log")
+ax.set_xlabel("grain diameter D [mm] (log scale)")
+ax.set_ylabel("cumulative passing (D smaller or equal) [%]")
+ax.set_ylim(0, 100)
+ax.set_xlim(min(d_mm), max(d_mm))
+ax.grid(alpha=0.3, which="both")
+title = sys.argv[3] if len(sys.argv) > 3 and sys.argv[3] else f"grain-size distribution of the specimen{gap}"
+ax.set_title("\n".join(textwrap.wrap(title, 70)), fontsize=10)
+ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+fig.tight_layout()
+fig.savefig(sys.argv[2], dpi=150)
