@@ -11,29 +11,34 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
 
 rows = list(csv.DictReader(open(sys.argv[1])))
 d_mm = [float(r["diameter_m"]) * 1e3 for r in rows]
 has_target = bool(rows) and "target_by_mass" in rows[0]
 fig, ax = plt.subplots(figsize=(8.5, 4.5))
 for key, label, colour in (("by_mass", "by mass", "tab:red"), ("by_number", "by number", "tab:blue")):
-    ax.step(d_mm, [100 * float(r["passing_" + key]) for r in rows], where="post", color=colour, linewidth=1.6,
+    ax.plot(d_mm, [100 * float(r["passing_" + key]) for r in rows], "-", color=colour, linewidth=1.8,
             label=f"specimen, {label}")
     if has_target:
         ax.plot(d_mm, [100 * float(r["target_" + key]) for r in rows], "--", color=colour, linewidth=1.2,
                 label=f"target, {label}")
-gap = ""
+title = sys.argv[3] if len(sys.argv) > 3 and sys.argv[3] else "cumulative grain-size distribution of the specimen"
+title = "\n".join(textwrap.wrap(title, 70))
 if has_target:
     worst = max(abs(float(r["passing_by_mass"]) - float(r["target_by_mass"])) for r in rows)
-    gap = f"; largest difference by mass at these diameters {100 * worst:.2f} %"
+    title += f"\nlargest difference from the target by mass at the plotted diameters: {100 * worst:.2f} %"
 ax.set_xscale("log")
-ax.set_xlabel("grain diameter D [mm] (log scale)")
-ax.set_ylabel("cumulative passing (D smaller or equal) [%]")
+# Sieve-like ticks (R10-ish series) labelled in plain millimetres.
+ax.xaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0)))
+ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+ax.xaxis.set_minor_formatter(NullFormatter())
+ax.set_xlabel("grain diameter d [mm] (log scale)")
+ax.set_ylabel("cumulative passing: grains with D ≤ d [%]")
 ax.set_ylim(0, 100)
 ax.set_xlim(min(d_mm), max(d_mm))
 ax.grid(alpha=0.3, which="both")
-title = sys.argv[3] if len(sys.argv) > 3 and sys.argv[3] else f"grain-size distribution of the specimen{gap}"
-ax.set_title("\n".join(textwrap.wrap(title, 70)), fontsize=10)
+ax.set_title(title, fontsize=10)
 ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
 fig.tight_layout()
 fig.savefig(sys.argv[2], dpi=150)

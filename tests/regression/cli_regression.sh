@@ -177,6 +177,7 @@ expect_input_error wrong_dimension_unit "$(loc wrong_dimension_unit material\\.c
 expect_input_error unknown_unit     "$(loc unknown_unit stages\\.0\\.radius_min):.*unknown unit 'parsecs'" "$BAD/unknown_unit.toml"
 expect_input_error unknown_stage_type "$(loc unknown_stage_type stages\\.0\\.type):.*squash"   "$BAD/unknown_stage_type.toml"
 expect_input_error unreachable_porosity "$(loc unreachable_porosity stages\\.0\\.target_porosity):" "$BAD/unreachable_porosity.toml"
+expect_input_error psd_not_monotone "$(loc psd_not_monotone stages\\.0\\.size_distribution\\.passing): element 2 = 0\\.5 is below element 1 = 0\\.6" "$BAD/psd_not_monotone.toml"
 expect_input_error walls_overlap    "$(loc walls_overlap domain\\.hi):.*overlap"               "$BAD/walls_overlap.toml"
 expect_input_error move_wall_unknown "$(loc move_wall_unknown stages\\.1\\.wall):.*'top'"       "$BAD/move_wall_unknown.toml"
 expect_input_error missing_key      "$(loc missing_key stages\\.0\\.radius_min): missing required key" "$BAD/missing_key.toml"
