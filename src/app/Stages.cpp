@@ -282,6 +282,9 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
       p.axis_y = c.point.y;
       p.cylinder_radius = c.radius;
     }
+    if (cfg.has("size_distribution") && !cfg.is_table("size_distribution"))
+      cfg.fail("size_distribution", "expected a table: { diameters = [...], passing = [...], basis = \"mass\" } or "
+                                    "{ file = \"psd.csv\" }");
     if (cfg.is_table("size_distribution")) {
       // A cumulative curve (physics.md §10.3 `psd`): inline (`diameters`, `passing`) or from a
       // CSV file (path relative to the working directory).

@@ -293,6 +293,7 @@ TEST(unitSizeDistributionConfig, BadTablesNameTheKeyAndValue) {
                key + "file: give either a file or the diameters and passing arrays, not both");
   EXPECT_ERROR(R"(size_distribution = { diameters = ["0.8 mm", "1 mm"], passing = [0.0, 1.0], sizes = [1] })",
                key + "sizes: unknown key");
+  EXPECT_ERROR(R"(size_distribution = "castlegate")", "stages.1.size_distribution: expected a table");
   EXPECT_ERROR("radius_min = \"0.4 mm\"\nsize_distribution = { diameters = [\"0.8 mm\", \"1 mm\"], passing = [0.0, 1.0] }",
                "stages.1.radius_min: the size_distribution table sets the sizes");
 }
