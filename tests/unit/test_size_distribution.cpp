@@ -138,7 +138,7 @@ TEST(unitSizeDistribution, TwoSegmentTableReproducedByNumberAndByMass) {
       const auto law = SizeDistribution::table(kRadii, kPassing, basis, interpolation);
       const Sample s = draw(law, n, 5);
       const GridDistance d = grid_distance(s, basis == Basis::mass, interpolation);
-      // ≈ 0.0085 by number, ≈ 0.011 by mass (effective size about 0.6 n).
+      // 0.0085 by number, about 0.012 by mass (effective size about 0.45 n); seen: 0.003.
       EXPECT_LT(d.sup, dkw_bound(d.effective_n)) << "effective n " << d.effective_n;
       // Read as the other basis the sample is far from the table: the conversion matters.
       if (basis == Basis::mass) {
