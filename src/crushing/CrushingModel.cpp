@@ -258,9 +258,14 @@ std::vector<double> column_porosity_by_lattice(const Simulation& sim, std::span<
 }  // namespace
 
 std::vector<double> local_column_porosity(const Simulation& sim, std::span<const std::uint32_t> slots,
-                                          double column_radius, double spacing) {
+                                          double column_radius, double spacing, ColumnSum method) {
   if (slots.empty()) return std::vector<double>(0);
-  if (sim.domain.periodic[0] || sim.domain.periodic[1])
+  // The deposit costs ~3e2 lattice points per particle, a column walk ~1 ms: the walk is cheaper
+  // for a few columns, e.g. the grains that crush in one cycle, whose φ_c this records. The
+  // choice depends on the counts only, so a run stays deterministic.
+  const bool few_columns = slots.size() * 1000 < sim.particles.size();
+  const bool walk = method == ColumnSum::per_column || (method == ColumnSum::automatic && few_columns);
+  if (walk || sim.domain.periodic[0] || sim.domain.periodic[1])
     return column_porosity_by_cells(sim, slots, column_radius, spacing);
   return column_porosity_by_lattice(sim, slots, column_radius, spacing);
 }

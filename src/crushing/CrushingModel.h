@@ -77,8 +77,13 @@ double recovered_crush_factor(const CrushingSettings& s, double crush_porosity, 
 /// Porosity of the vertical column of radius `column_radius` about (x_p, y_p) of each slot,
 /// spanning the platen-to-platen height, with the exact column partition of physics.md §7.3
 /// (lattice spacing `spacing`). Same value as measure_region(DiscColumn) up to summation order.
+/// How: one column at a time over its neighbours, or every particle deposited once on the
+/// lattice and each column summed from it (non-periodic x-y only); `automatic` takes the
+/// deposit for many columns.
+enum class ColumnSum : std::uint8_t { automatic, per_column, lattice };
 std::vector<double> local_column_porosity(const Simulation& sim, std::span<const std::uint32_t> slots,
-                                          double column_radius, double spacing);
+                                          double column_radius, double spacing,
+                                          ColumnSum method = ColumnSum::automatic);
 
 class CrushingModel {
  public:

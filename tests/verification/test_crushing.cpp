@@ -429,11 +429,11 @@ TEST(verificationCrushing, CrushingLogIsIndependentOfTheThreadCount) {
 
 
 // ------------------------------------------------------------ local porosity, many columns ---
-// The recovery update sums every crushed grain's column from one lattice deposit (non-periodic
-// x-y) or walks each column's neighbours (periodic): both must equal measure_region on the same
-// disc, for columns inside, at the edge of and beyond the packing, and with balls smaller than
-// the lattice spacing (the centre-point rule of §7.3).
-void expect_columns_match_measurement(bool periodic) {
+// The recovery update sums many crushed grains' columns from one lattice deposit (non-periodic
+// x-y) or walks each column's neighbours (few columns, or periodic): both must equal
+// measure_region on the same disc, for columns inside, at the edge of and beyond the packing,
+// and with balls smaller than the lattice spacing (the centre-point rule of §7.3).
+void expect_columns_match_measurement(bool periodic, ColumnSum method) {
   const dembreak::verification::SingleThread one_thread;
   Simulation sim;
   sim.contact_law = pfc4_law();
@@ -454,7 +454,7 @@ void expect_columns_match_measurement(bool periodic) {
   std::vector<std::uint32_t> slots;
   for (std::uint32_t i = 0; i < sim.particles.size(); i += 7) slots.push_back(i);
   const double radius = 1.5 * mm, spacing = 1e-4;
-  const std::vector<double> phi = local_column_porosity(sim, slots, radius, spacing);
+  const std::vector<double> phi = local_column_porosity(sim, slots, radius, spacing, method);
   ASSERT_EQ(phi.size(), slots.size());
   for (std::size_t t = 0; t < slots.size(); ++t) {
     const Vec3 c = sim.particles.position[slots[t]];
@@ -465,9 +465,14 @@ void expect_columns_match_measurement(bool periodic) {
   }
 }
 
-TEST(verificationCrushing, LocalColumnPorosityOfManyColumnsEqualsMeasurement) { expect_columns_match_measurement(false); }
+TEST(verificationCrushing, LocalColumnPorosityFromTheLatticeDepositEqualsMeasurement) {
+  expect_columns_match_measurement(false, ColumnSum::lattice);
+}
+TEST(verificationCrushing, LocalColumnPorosityColumnByColumnEqualsMeasurement) {
+  expect_columns_match_measurement(false, ColumnSum::per_column);
+}
 TEST(verificationCrushing, LocalColumnPorosityInAPeriodicDomainEqualsMeasurement) {
-  expect_columns_match_measurement(true);
+  expect_columns_match_measurement(true, ColumnSum::automatic);
 }
 
 }  // namespace
