@@ -58,6 +58,8 @@ add_library(dembreak_lib
   src/analytic/Kirsch.cpp
   src/analytic/Risnes.cpp
   src/triaxial/TriaxialAnalysis.cpp
+  src/triaxial/TriaxialTest.cpp
+  src/app/TriaxialStage.cpp
   src/measure/Region.cpp
   src/measure/Measurement.cpp
   src/breakout/BreakoutAnalysis.cpp

@@ -644,7 +644,7 @@ std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg,
   }
   if (type == "figure") {
     auto s = std::make_unique<FigureStage>();
-    s->script = cfg.choice("script", std::nullopt, {"wall_stress", "radial_profile", "breakout_section", "bond_density"});
+    s->script = cfg.choice("script", std::nullopt, {"wall_stress", "radial_profile", "breakout_section", "bond_density", "triaxial"});
     s->input = cfg.string("input", std::nullopt);
     s->output = cfg.string("output", std::nullopt);
     s->title = cfg.string("title", "");

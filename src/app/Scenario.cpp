@@ -395,6 +395,9 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
   // The last breakout analysis (physics.md §9) also at the top level.
   for (const auto& st : stages)
     if (st.contains("breakout")) summary["breakout"] = st["breakout"];
+  // The last triaxial stage's peaks and Mohr–Coulomb fit (issue 7) also at the top level.
+  for (const auto& st : stages)
+    if (st.contains("triaxial")) summary["triaxial"] = st["triaxial"];
   write_file_atomically(options.out_dir / "summary.json", summary.dump(2) + "\n");
   return summary;
 }

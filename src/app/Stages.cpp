@@ -230,12 +230,13 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
   const std::string type = cfg.choice("type", std::nullopt,
                                       {"pack", "expand", "bond", "cycle", "move_wall", "strain_cell", "servo",
                                        "remove_floaters", "friction", "save", "drill", "measure", "bond_strength", "figure", "breakout", "vtk",
-                                       "crushing"});
+                                       "crushing", "triaxial"});
   std::unique_ptr<Stage> stage = make_genesis_stage(type, cfg, sim);
   if (!stage) stage = make_borehole_stage(type, cfg, sim);
   if (!stage) stage = make_breakout_stage(type, cfg, sim);
   if (!stage) stage = make_vtk_stage(type, cfg, sim);
   if (!stage) stage = make_crushing_stage(type, cfg);
+  if (!stage) stage = make_triaxial_stage(type, cfg, sim);
   constexpr std::int64_t max_steps = std::int64_t{1} << 40;
   if (stage) {
   } else if (type == "pack") {

@@ -40,6 +40,9 @@ std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg,
 std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg, const Simulation& sim);
 std::unique_ptr<Stage> make_vtk_stage(const std::string& type, Config& cfg, const Simulation& sim);
 
+/// triaxial (TriaxialStage.cpp); nullptr for other types.
+std::unique_ptr<Stage> make_triaxial_stage(const std::string& type, Config& cfg, const Simulation& sim);
+
 /// crushing; nullptr for other types.
 std::unique_ptr<Stage> make_crushing_stage(const std::string& type, Config& cfg);
 /// The [crushing] table (physics.md §6); every key has a default.

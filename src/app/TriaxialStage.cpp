@@ -1,0 +1,192 @@
+// The `triaxial` stage (issue 7): drained triaxial compression of the current specimen at
+// several confining stresses, each from the same starting state, with the curves, the peaks,
+// E50, ν and the Mohr–Coulomb fit σ1 = C0 + N σ3 of the peaks (physics.md §8b's C0 and N).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "app/Progress.h"
+#include "app/Stages.h"
+#include "core/Error.h"
+#include "io/AtomicFile.h"
+#include "triaxial/TriaxialTest.h"
+
+namespace dembreak {
+
+namespace {
+
+/// I of physics.md §3.5 above which a run is no longer quasi-static.
+constexpr double quasi_static_inertial_number = 1e-3;
+
+std::string curve_csv(const TriaxialResult& r, const TriaxialBox& box) {
+  const char* axes = "xyz";
+  std::string out = fmt::format(
+      "cycles,axial_strain,lateral_strain_{},lateral_strain_{},volumetric_strain,sigma1_Pa,sigma3_Pa,"
+      "deviatoric_stress_Pa,cracks_tension,cracks_shear,inertial_number\n",
+      axes[box.lateral_axis[0]], axes[box.lateral_axis[1]]);
+  for (const TriaxialSample& p : r.curve)
+    out += fmt::format("{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{},{:.6e}\n", p.cycles, p.axial_strain,
+                       p.lateral_strain[0], p.lateral_strain[1], p.volumetric_strain, p.axial_stress, p.lateral_stress,
+                       p.deviatoric_stress, p.cracks_tension, p.cracks_shear, p.inertial_number);
+  return out;
+}
+
+nlohmann::json peak_report(const TriaxialResult& r, const std::string& file) {
+  const TriaxialSample& peak = r.curve[r.peak];
+  return {{"sigma3_Pa", r.confining_stress},
+          {"peak_sigma1_Pa", peak.axial_stress},
+          {"peak_deviatoric_stress_Pa", peak.deviatoric_stress},
+          {"sigma3_at_peak_Pa", peak.lateral_stress},
+          {"axial_strain_at_peak", peak.axial_strain},
+          {"volumetric_strain_at_peak", peak.volumetric_strain},
+          {"E50_Pa", r.elastic.young_modulus_50},
+          {"poisson", r.elastic.poisson_ratio},
+          {"inertial_number_max", r.inertial_number_max},
+          {"peak_passed", r.peak_passed},
+          {"stop", to_string(r.stop)},
+          {"loading_cycles", r.curve.back().cycles},
+          {"final_axial_strain", r.curve.back().axial_strain},
+          {"platen_velocity_m_per_s", r.platen_velocity},
+          {"cracks_tension", r.curve.back().cracks_tension},
+          {"cracks_shear", r.curve.back().cracks_shear},
+          {"isotropic_converged", r.isotropic_converged},
+          {"isotropic_cycles", r.isotropic_cycles},
+          {"isotropic_unbalanced_ratio", r.isotropic_unbalanced_ratio},
+          {"isotropic_largest_miss_Pa", r.isotropic_largest_miss},
+          {"isotropic_cracks_tension", r.isotropic_cracks_tension},
+          {"isotropic_cracks_shear", r.isotropic_cracks_shear},
+          {"file", file}};
+}
+
+class TriaxialStage final : public Stage {
+ public:
+  TriaxialSettings settings;
+  std::vector<double> confining_stresses;
+  std::string file_prefix = "triaxial", report_file = "triaxial.json";
+
+  std::string type() const override { return "triaxial"; }
+
+  nlohmann::json run(StageContext& ctx) override {
+    // Every confinement starts from a copy of the current model, so the runs are independent and
+    // the model after the stage is the one before it. The copies do not write history rows; an
+    // interrupt saves the model as it was at the start of the stage (stage_aux[0] = 1 marks the
+    // stage as begun), and a resume reruns every confinement from it: the same results.
+    nlohmann::json block{{"axis", std::string(1, "xyz"[settings.axis])},
+                         {"strain_rate_per_s", settings.axial_strain_rate},
+                         {"max_axial_strain", settings.max_axial_strain},
+                         {"post_peak_drop", settings.post_peak_drop},
+                         {"particles", ctx.sim.particles.size()}};
+    nlohmann::json peaks = nlohmann::json::array(), warnings = nlohmann::json::array();
+    std::vector<double> sigma3, sigma1;
+    std::uint64_t total_cycles = 0;
+    const TriaxialBox box = find_triaxial_box(ctx.sim, settings.axis);
+    for (const double confining : confining_stresses) {
+      Simulation model = ctx.sim;
+      StageContext sub{model, ctx.rng, ctx.history, ctx.progress, ctx.stage_name, ctx.stage_index, ctx.stage_count,
+                       0, ctx.out_dir, 0, {}, 0.0, false, 0, {}};
+      sub.save_checkpoint = [&ctx](const std::filesystem::path& path, const nlohmann::json*) {
+        ctx.stage_aux[0] = 1;
+        ctx.save_checkpoint(path, nullptr);
+      };
+      TriaxialSettings s = settings;
+      s.confining_stress = confining;
+      ctx.progress.begin_stage(fmt::format("{} sigma3={:g} MPa", ctx.stage_name, confining / 1e6), 0);
+      TriaxialResult r;
+      try {
+        r = run_triaxial_test(model, s, [&sub](std::uint64_t n) { run_cycles(sub, n, 0.0); });
+      } catch (const std::invalid_argument& e) {
+        throw SimulationError(fmt::format("stage '{}' at sigma3 = {:g} MPa: no E50 or nu from the curve: {}", name,
+                                          confining / 1e6, e.what()));
+      }
+      ctx.progress.end_stage();
+      total_cycles += sub.stage_cycles;
+      const std::string file = fmt::format("{}_{:g}MPa.csv", file_prefix, confining / 1e6);
+      write_file_atomically(ctx.out_dir / file, curve_csv(r, box));
+      peaks.push_back(peak_report(r, file));
+      sigma3.push_back(confining);
+      sigma1.push_back(r.curve[r.peak].axial_stress);
+      if (r.inertial_number_max > quasi_static_inertial_number)
+        warnings.push_back(fmt::format("sigma3 = {:g} MPa: inertial number {:.3g} > {:g}, not quasi-static "
+                                       "(physics.md §3.5); lower strain_rate",
+                                       confining / 1e6, r.inertial_number_max, quasi_static_inertial_number));
+      if (!r.isotropic_converged)
+        warnings.push_back(fmt::format("sigma3 = {:g} MPa: the isotropic phase stopped at isotropic_max_cycles = {} "
+                                       "before every wall was within tolerance with R_unb < until_ratio",
+                                       confining / 1e6, settings.isotropic_max_cycles));
+      if (!r.peak_passed)
+        warnings.push_back(fmt::format("sigma3 = {:g} MPa: stopped at max_axial_strain before q fell by "
+                                       "post_peak_drop; the peak is the largest q so far",
+                                       confining / 1e6));
+    }
+    block["peaks"] = peaks;
+    if (confining_stresses.size() >= 2) {
+      try {
+        const MohrCoulombFit f = fit_mohr_coulomb(sigma3, sigma1);
+        block["cohesion_Pa"] = f.cohesion;
+        block["friction_angle_deg"] = f.friction_angle_deg;
+        block["uniaxial_strength_Pa"] = f.uniaxial_strength;
+        block["flow_factor"] = f.flow_factor;
+        block["residuals_Pa"] = f.residuals;
+        block["rms_residual_Pa"] = f.rms_residual;
+      } catch (const std::invalid_argument& e) {
+        warnings.push_back(fmt::format("no Mohr-Coulomb fit: {}", e.what()));
+      }
+    }
+    block["warnings"] = warnings;
+    nlohmann::json file_block = block;
+    file_block["file_prefix"] = file_prefix;
+    write_file_atomically(ctx.out_dir / report_file, file_block.dump(2) + "\n");
+    return {{"triaxial", block}, {"report_file", report_file}, {"cycles", total_cycles}};
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Stage> make_triaxial_stage(const std::string& type, Config& cfg, const Simulation& sim) {
+  if (type != "triaxial") return nullptr;
+  auto s = std::make_unique<TriaxialStage>();
+  TriaxialSettings& t = s->settings;
+  s->confining_stresses = cfg.quantity_list("confining_stresses", Dimension::stress);
+  for (std::size_t k = 0; k < s->confining_stresses.size(); ++k) {
+    const double v = s->confining_stresses[k];
+    if (v < 0.0)
+      cfg.fail("confining_stresses",
+               fmt::format("element {} = {:g} MPa is tensile: stresses are compression positive and the lateral "
+                           "servo walls cannot pull; give values >= 0",
+                           k, v / 1e6));
+    for (std::size_t j = 0; j < k; ++j)
+      if (s->confining_stresses[j] == v)
+        cfg.fail("confining_stresses", fmt::format("element {} = {:g} MPa repeats element {}; give each "
+                                                   "confining stress once",
+                                                   k, v / 1e6, j));
+  }
+  t.axis = cfg.choice("axis", "z", {"x", "y", "z"})[0] - 'x';
+  try {
+    (void)find_triaxial_box(sim, t.axis);
+  } catch (const InputError& e) {
+    cfg.fail("axis", e.what());
+  }
+  t.axial_strain_rate = cfg.quantity("strain_rate", Dimension::rate, std::nullopt, Range::positive());
+  t.max_axial_strain = cfg.number("max_axial_strain", 0.02, {0.0, 0.5, true, false});
+  t.post_peak_drop = cfg.number("post_peak_drop", 0.2, {0.0, 1.0, false, true});
+  t.sample_interval = static_cast<std::uint64_t>(cfg.integer("sample_interval", 100, 1, 1'000'000));
+  t.ramp_cycles = static_cast<std::uint64_t>(cfg.integer("ramp_cycles", 20000, 0, std::int64_t{1} << 40));
+  t.tolerance = cfg.number("tolerance", 0.005, {0.0, 1.0, true, false});
+  t.until_ratio = cfg.number("until_ratio", 0.01, Range::positive());
+  t.isotropic_max_cycles = static_cast<std::uint64_t>(
+      cfg.integer("isotropic_max_cycles", static_cast<std::int64_t>(t.ramp_cycles) + 200'000, 100,
+                  std::int64_t{1} << 40));
+  t.loading_max_cycles =
+      static_cast<std::uint64_t>(cfg.integer("max_cycles", 50'000'000, 100, std::int64_t{1} << 40));
+  t.relaxation = cfg.number("relaxation", 0.5, {0.0, 1.0, true, false});
+  t.servo_speed_factor = cfg.number("servo_speed_factor", 10.0, Range::positive());
+  s->file_prefix = cfg.string("file_prefix", "triaxial");
+  if (s->file_prefix.empty()) cfg.fail("file_prefix", "must not be empty");
+  s->report_file = cfg.string("report_file", "triaxial.json");
+  if (s->report_file.empty()) cfg.fail("report_file", "must not be empty");
+  return s;
+}
+
+}  // namespace dembreak

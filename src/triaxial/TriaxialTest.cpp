@@ -1,0 +1,217 @@
+#include "triaxial/TriaxialTest.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/Error.h"
+
+namespace dembreak {
+
+namespace {
+
+constexpr std::uint64_t check_interval = 100;  // R_unb and servo checks (physics.md §5.5)
+
+/// Separation of the facing planes a (normal +e) and b (normal −e).
+double separation(const Simulation& sim, std::size_t a, std::size_t b) {
+  return dot(sim.walls[b].point - sim.walls[a].point, sim.walls[a].normal);
+}
+
+struct CrackCount {
+  std::size_t tension = 0, shear = 0;
+};
+CrackCount cracks_since(const Simulation& sim, std::size_t first) {
+  CrackCount c;
+  for (std::size_t k = first; k < sim.bonds.breaks.size(); ++k)
+    (sim.bonds.breaks[k].mode == BondState::broken_tension ? c.tension : c.shear) += 1;
+  return c;
+}
+
+/// Mean diameter d̄ and mean inertial density ρ of the balls, for I of physics.md §3.5.
+struct GrainScale {
+  double diameter = 0.0, density = 0.0;
+};
+GrainScale grain_scale(const ParticleStore& p) {
+  GrainScale g;
+  if (p.size() == 0) return g;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    g.diameter += 2.0 * p.radius[i];
+    g.density += p.mass[i] / (4.0 / 3.0 * std::numbers::pi * p.radius[i] * p.radius[i] * p.radius[i]);
+  }
+  g.diameter /= static_cast<double>(p.size());
+  g.density /= static_cast<double>(p.size());
+  return g;
+}
+
+}  // namespace
+
+std::string to_string(TriaxialStop stop) {
+  switch (stop) {
+    case TriaxialStop::max_axial_strain: return "max_axial_strain";
+    case TriaxialStop::post_peak_drop: return "post_peak_drop";
+    case TriaxialStop::max_cycles: return "max_cycles";
+  }
+  return "?";
+}
+
+TriaxialBox find_triaxial_box(const Simulation& sim, int axis) {
+  TriaxialBox box;
+  box.axis = axis;
+  std::size_t found[3][2];
+  for (int k = 0; k < 3; ++k) {
+    for (int side = 0; side < 2; ++side) {
+      const double sign = side == 0 ? 1.0 : -1.0;
+      std::size_t n = 0;
+      for (std::size_t w = 0; w < sim.walls.size(); ++w) {
+        const Wall& wall = sim.walls[w];
+        if (wall.is_plane() && sign * wall.normal[k] > 1.0 - 1e-12) {
+          found[k][side] = w;
+          ++n;
+        }
+      }
+      if (n != 1)
+        throw InputError(fmt::format("a triaxial test needs exactly one planar wall with inward normal {}e_{} (found "
+                                     "{}); use the six box walls (domain.box_walls = true)",
+                                     side == 0 ? "+" : "-", "xyz"[k], n));
+    }
+  }
+  box.platen_lo = found[axis][0];
+  box.platen_hi = found[axis][1];
+  for (int j = 0; j < 2; ++j) {
+    const int k = (axis + 1 + j) % 3;
+    box.lateral_axis[j] = k;
+    box.lateral[j][0] = found[k][0];
+    box.lateral[j][1] = found[k][1];
+  }
+  return box;
+}
+
+TriaxialResult run_triaxial_test(Simulation& sim, const TriaxialSettings& s, const CycleFunction& cycle) {
+  const TriaxialBox box = find_triaxial_box(sim, s.axis);
+  const std::size_t all[6] = {box.platen_lo,    box.platen_hi,    box.lateral[0][0],
+                              box.lateral[0][1], box.lateral[1][0], box.lateral[1][1]};
+  TriaxialResult r;
+  r.confining_stress = s.confining_stress;
+  if (sim.dt <= 0.0) sim.update_time_step();
+
+  // Isotropic phase: every wall servos from the stress it carries to σ3 (physics.md §4.4). A
+  // zero σ3 is met within tolerance × the stress the specimen starts from.
+  double start_stress = 0.0;
+  for (const std::size_t w : all) start_stress += sim.wall_stress(w) / 6.0;
+  const double allowed = s.tolerance * std::max(s.confining_stress, start_stress);
+  const double h0_isotropic = separation(sim, box.platen_lo, box.platen_hi);
+  for (const std::size_t w : all) {
+    Wall& wall = sim.walls[w];
+    wall.servo.relaxation = s.relaxation;
+    wall.servo.max_speed = s.servo_speed_factor * 0.5 * s.axial_strain_rate * h0_isotropic;
+    wall.servo.start_ramp(sim.wall_stress(w), s.confining_stress, s.ramp_cycles);
+  }
+  const std::size_t cracks_before = sim.bonds.breaks.size();
+  while (r.isotropic_cycles < s.isotropic_max_cycles) {
+    cycle(check_interval);
+    r.isotropic_cycles += check_interval;
+    bool ramped = true;
+    r.isotropic_largest_miss = 0.0;
+    for (const std::size_t w : all) {
+      ramped = ramped && sim.walls[w].servo.ramp_finished();
+      r.isotropic_largest_miss = std::max(r.isotropic_largest_miss, std::abs(sim.wall_stress(w) - s.confining_stress));
+    }
+    r.isotropic_unbalanced_ratio = sim.unbalanced_force_ratio();
+    // Unconfined, the contact forces are only the locked-in ones (physics.md §5.3) and R_unb,
+    // their ratio to the unbalanced force, stays near 0.05 however long the model cycles: there
+    // the walls alone decide.
+    const bool at_rest = s.confining_stress == 0.0 || r.isotropic_unbalanced_ratio < s.until_ratio;
+    if (ramped && r.isotropic_largest_miss <= allowed && at_rest) {
+      r.isotropic_converged = true;
+      break;
+    }
+  }
+  const CrackCount iso = cracks_since(sim, cracks_before);
+  r.isotropic_cracks_tension = iso.tension;
+  r.isotropic_cracks_shear = iso.shear;
+
+  // Axial loading: the platens close symmetrically at ε̇_a H0 (each at half), the lateral walls
+  // keep servoing at σ3. σ3 = 0 keeps them servoing at zero stress rather than removing them:
+  // they follow the bulging specimen, which gives the lateral strain from the wall positions,
+  // and they carry only the contacts the zero-target servo touches before retreating.
+  const double h0 = separation(sim, box.platen_lo, box.platen_hi);
+  const double l0[2] = {separation(sim, box.lateral[0][0], box.lateral[0][1]),
+                        separation(sim, box.lateral[1][0], box.lateral[1][1])};
+  r.platen_velocity = 0.5 * s.axial_strain_rate * h0;
+  for (const std::size_t w : {box.platen_lo, box.platen_hi}) {
+    sim.walls[w].servo.active = false;
+    sim.walls[w].velocity = r.platen_velocity;
+  }
+  const std::size_t cracks_at_loading = sim.bonds.breaks.size();
+  const GrainScale grains = grain_scale(sim.particles);
+  auto sample = [&](std::uint64_t cycles) {
+    TriaxialSample p;
+    p.cycles = cycles;
+    const double h = separation(sim, box.platen_lo, box.platen_hi);
+    double volume_ratio = h / h0;
+    p.axial_strain = 1.0 - h / h0;
+    p.axial_stress = 0.5 * (sim.wall_stress(box.platen_lo) + sim.wall_stress(box.platen_hi));
+    for (int j = 0; j < 2; ++j) {
+      const double l = separation(sim, box.lateral[j][0], box.lateral[j][1]);
+      p.lateral_strain[j] = 1.0 - l / l0[j];
+      volume_ratio *= l / l0[j];
+      p.lateral_stress += 0.25 * (sim.wall_stress(box.lateral[j][0]) + sim.wall_stress(box.lateral[j][1]));
+    }
+    p.volumetric_strain = 1.0 - volume_ratio;
+    p.deviatoric_stress = p.axial_stress - p.lateral_stress;
+    const double mean_stress = (p.axial_stress + 2.0 * p.lateral_stress) / 3.0;
+    if (mean_stress > 0.0)
+      p.inertial_number = s.axial_strain_rate * grains.diameter * std::sqrt(grains.density / mean_stress);
+    const CrackCount c = cracks_since(sim, cracks_at_loading);
+    p.cracks_tension = c.tension;
+    p.cracks_shear = c.shear;
+    return p;
+  };
+  r.curve.push_back(sample(0));
+  const double q0 = r.curve.front().deviatoric_stress;
+  // The drop criterion only counts a peak that rose by more than max(σ3, p_start) above the
+  // start: near q = 0 (unconfined, platens just touching) the first contacts give noise peaks.
+  const double significant_rise = std::max(s.confining_stress, start_stress);
+  std::uint64_t cycles = 0;
+  r.stop = TriaxialStop::max_cycles;
+  while (cycles < s.loading_max_cycles) {
+    cycle(s.sample_interval);
+    cycles += s.sample_interval;
+    r.curve.push_back(sample(cycles));
+    const TriaxialSample& now = r.curve.back();
+    if (now.deviatoric_stress > r.curve[r.peak].deviatoric_stress) r.peak = r.curve.size() - 1;
+    const double q_peak = r.curve[r.peak].deviatoric_stress;
+    if (s.post_peak_drop > 0.0 && q_peak - q0 > significant_rise &&
+        now.deviatoric_stress <= (1.0 - s.post_peak_drop) * q_peak) {
+      r.stop = TriaxialStop::post_peak_drop;
+      r.peak_passed = true;
+      break;
+    }
+    if (now.axial_strain >= s.max_axial_strain) {
+      r.stop = TriaxialStop::max_axial_strain;
+      break;
+    }
+  }
+  for (const std::size_t w : {box.platen_lo, box.platen_hi}) sim.walls[w].velocity = 0.0;
+  if (r.stop == TriaxialStop::max_cycles)
+    throw SimulationError(fmt::format(
+        "triaxial test at sigma3 = {} MPa: axial strain {:.4g} after loading_max_cycles = {} cycles, short of "
+        "max_axial_strain = {}; raise max_cycles or strain_rate",
+        s.confining_stress / 1e6, r.curve.back().axial_strain, s.loading_max_cycles, s.max_axial_strain));
+
+  std::vector<TriaxialPoint> points;
+  points.reserve(r.curve.size());
+  for (const TriaxialSample& p : r.curve)
+    points.push_back({p.axial_strain, 0.5 * (p.lateral_strain[0] + p.lateral_strain[1]), p.deviatoric_stress});
+  r.elastic = elastic_from_curve(points);
+  // The quasi-static check of physics.md §3.5 over the loaded part of the curve: near q = 0 the
+  // mean stress, and with it I's denominator, is not set by the loading.
+  const double q_peak = r.curve[r.peak].deviatoric_stress;
+  for (const TriaxialSample& p : r.curve)
+    if (p.deviatoric_stress >= 0.1 * q_peak) r.inertial_number_max = std::max(r.inertial_number_max, p.inertial_number);
+  return r;
+}
+
+}  // namespace dembreak
