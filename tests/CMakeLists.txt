@@ -134,3 +134,15 @@ add_test(NAME breakout.quick.checks
                  ${CMAKE_BINARY_DIR}/fixtures/breakout-quick ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control)
 set_tests_properties(breakout.quick.checks PROPERTIES FIXTURES_REQUIRED "breakout_quick_run;breakout_quick_control"
                      TIMEOUT 60 LABELS breakout)
+
+# Triaxial tests (issue 7): a tiny 2:1 specimen with its own genesis, compressed at 0 and 5 MPa,
+# then its curves, peaks, Mohr-Coulomb fit and figure checked.
+add_test(NAME triaxial.quick.run
+         COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
+                 $<TARGET_FILE:dembreak> run ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-triaxial.toml
+                 --out ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial --threads 1 --quiet)
+set_tests_properties(triaxial.quick.run PROPERTIES FIXTURES_SETUP quick_triaxial TIMEOUT 300 LABELS triaxial)
+add_test(NAME triaxial.quick.checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_triaxial.py
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial 0 5)
+set_tests_properties(triaxial.quick.checks PROPERTIES FIXTURES_REQUIRED quick_triaxial TIMEOUT 60 LABELS triaxial)

@@ -363,6 +363,13 @@ fi
 expect_input_error servo_tensile_target "$(loc servo_tensile_target stages\\.0\\.targets\\.x):.*tensile" "$BAD/servo_tensile_target.toml"
 expect_input_error servo_unknown_wall "$(loc servo_unknown_wall stages\\.0\\.targets\\.top):.*unknown wall 'top'" "$BAD/servo_unknown_wall.toml"
 expect_input_error walls_crossed "$(loc walls_crossed walls):.*'low' and 'high'.*overlap" "$BAD/walls_crossed.toml"
+# The triaxial stage's keys (issue 7).
+expect_input_error triaxial_negative_confining "$(loc triaxial_negative_confining stages\\.0\\.confining_stresses):.*-5 MPa is tensile" "$BAD/triaxial_negative_confining.toml"
+expect_input_error triaxial_repeated_confining "$(loc triaxial_repeated_confining stages\\.0\\.confining_stresses):.*repeats" "$BAD/triaxial_repeated_confining.toml"
+expect_input_error triaxial_zero_rate "$(loc triaxial_zero_rate stages\\.0\\.strain_rate):.*out of range.*> 0" "$BAD/triaxial_zero_rate.toml"
+expect_input_error triaxial_bad_drop "$(loc triaxial_bad_drop stages\\.0\\.post_peak_drop):.*1\\.5.*out of range" "$BAD/triaxial_bad_drop.toml"
+expect_input_error triaxial_unknown_key "$(loc triaxial_unknown_key stages\\.0\\.confinement): unknown key" "$BAD/triaxial_unknown_key.toml"
+expect_input_error triaxial_no_walls "stages\\.0\\.axis: a triaxial test needs exactly one planar wall" "$BAD/triaxial_no_walls.toml"
 
 # ---------------------------------------------------------------- analytic solutions -------
 # analytic ARGS...: dembreak analytic ARGS; sets RC, AOUT (stdout file), AERR (stderr file).

@@ -41,15 +41,15 @@ TEST(verificationTriaxial, SmallStrainModulusAgreesWithAStressControlledStep) {
   build_dense_packing(sim, 600, 11);
   for (std::size_t w = 0; w < sim.walls.size(); ++w) sim.walls[w].servo.start_ramp(sim.wall_stress(w), confining, 3000);
   ASSERT_TRUE(servo_to_rest(sim, 0.01, 60000));
-  // Every contact bonded with unbreakable cement and no sliding: an elastic specimen whose
-  // modulus does not depend on the loading path.
+  // Every pair within 0.1 mm bonded with unbreakable cement and no sliding: an elastic specimen
+  // whose modulus does not depend on the loading path.
   BondSettings bonds;
-  bonds.fraction = 1.0;
+  bonds.gap_tolerance = 1e-4;
   bonds.cement_modulus = 20e9;
   bonds.tensile_strength = Distribution::constant(1e15);
   bonds.cohesion = Distribution::constant(1e15);
   Random rng(3);
-  ASSERT_GT(install_bonds(sim, bonds, rng).installed, 1000u);
+  ASSERT_GT(install_bonds(sim, bonds, rng).installed, 1500u);  // about five bonds per ball: a rigid network
   sim.update_time_step();
   for (auto& mu : sim.particles.friction) mu = 1e3;
   ASSERT_TRUE(servo_to_rest(sim, 0.005, 60000));
