@@ -24,12 +24,14 @@ std::string curve_csv(const TriaxialResult& r, const TriaxialBox& box) {
   const char* axes = "xyz";
   std::string out = fmt::format(
       "cycles,axial_strain,lateral_strain_{},lateral_strain_{},volumetric_strain,sigma1_Pa,sigma3_Pa,"
-      "deviatoric_stress_Pa,cracks_tension,cracks_shear,inertial_number\n",
-      axes[box.lateral_axis[0]], axes[box.lateral_axis[1]]);
+      "deviatoric_stress_Pa,cracks_tension,cracks_shear,inertial_number,bulk_axial_strain,bulk_lateral_strain_{},"
+      "bulk_lateral_strain_{}\n",
+      axes[box.lateral_axis[0]], axes[box.lateral_axis[1]], axes[box.lateral_axis[0]], axes[box.lateral_axis[1]]);
   for (const TriaxialSample& p : r.curve)
-    out += fmt::format("{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{},{:.6e}\n", p.cycles, p.axial_strain,
-                       p.lateral_strain[0], p.lateral_strain[1], p.volumetric_strain, p.axial_stress, p.lateral_stress,
-                       p.deviatoric_stress, p.cracks_tension, p.cracks_shear, p.inertial_number);
+    out += fmt::format("{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{},{:.6e},{:.9e},{:.9e},{:.9e}\n",
+                       p.cycles, p.axial_strain, p.lateral_strain[0], p.lateral_strain[1], p.volumetric_strain,
+                       p.axial_stress, p.lateral_stress, p.deviatoric_stress, p.cracks_tension, p.cracks_shear,
+                       p.inertial_number, p.bulk_axial_strain, p.bulk_lateral_strain[0], p.bulk_lateral_strain[1]);
   return out;
 }
 
@@ -43,6 +45,7 @@ nlohmann::json peak_report(const TriaxialResult& r, const std::string& file) {
           {"volumetric_strain_at_peak", peak.volumetric_strain},
           {"E50_Pa", r.elastic.young_modulus_50},
           {"poisson", r.elastic.poisson_ratio},
+          {"poisson_bulk", r.bulk_poisson_ratio},
           {"inertial_number_max", r.inertial_number_max},
           {"peak_passed", r.peak_passed},
           {"stop", to_string(r.stop)},

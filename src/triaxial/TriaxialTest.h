@@ -58,6 +58,8 @@ struct TriaxialSample {
   double axial_strain = 0.0;
   double lateral_strain[2]{};
   double volumetric_strain = 0.0;
+  /// Best-fit uniform strain of the balls' displacements (compression positive), axial and lateral.
+  double bulk_axial_strain = 0.0, bulk_lateral_strain[2]{};
   double axial_stress = 0.0;    ///< σ1: mean of the two platens [Pa]
   double lateral_stress = 0.0;  ///< σ3 measured: mean of the four lateral walls [Pa]
   double deviatoric_stress = 0.0;  ///< q = σ1 − σ3 measured
@@ -79,7 +81,8 @@ struct TriaxialResult {
   TriaxialStop stop = TriaxialStop::max_axial_strain;
   std::size_t peak = 0;        ///< index of the largest q in `curve`
   bool peak_passed = false;    ///< q fell by post_peak_drop after the peak (else the peak is the last high point)
-  ElasticFromCurve elastic;    ///< E50, ν and the peak (elastic_from_curve)
+  ElasticFromCurve elastic;    ///< E50, ν and the peak (elastic_from_curve), strains from the walls
+  double bulk_poisson_ratio = 0.0;  ///< ν at the same point from the balls' best-fit strain
   double inertial_number_max = 0.0;  ///< over the samples with q ≥ 10 % of the peak
   double platen_velocity = 0.0;      ///< each platen [m/s]
 };

@@ -25,10 +25,11 @@ expect(json.loads((out / stage["report_file"]).read_text())["peaks"] == block["p
        "triaxial.json holds the same peaks")
 peaks = block["peaks"]
 expect([p["sigma3_Pa"] for p in peaks] == sigma3, f"one peak per confining stress, in order: {sigma3}")
-keys = ["sigma3_Pa", "peak_sigma1_Pa", "E50_Pa", "poisson", "axial_strain_at_peak", "inertial_number_max",
+keys = ["sigma3_Pa", "peak_sigma1_Pa", "E50_Pa", "poisson", "poisson_bulk", "axial_strain_at_peak", "inertial_number_max",
         "peak_deviatoric_stress_Pa", "stop", "file", "cracks_tension", "cracks_shear"]
 header = ["cycles", "axial_strain", "lateral_strain_x", "lateral_strain_y", "volumetric_strain", "sigma1_Pa",
-          "sigma3_Pa", "deviatoric_stress_Pa", "cracks_tension", "cracks_shear", "inertial_number"]
+          "sigma3_Pa", "deviatoric_stress_Pa", "cracks_tension", "cracks_shear", "inertial_number", "bulk_axial_strain",
+          "bulk_lateral_strain_x", "bulk_lateral_strain_y"]
 for p in peaks:
     tag = f"sigma3 = {p['sigma3_Pa'] / 1e6:g} MPa"
     expect(all(k in p for k in keys), f"{tag}: every key of the peak entry is present")
@@ -44,8 +45,12 @@ for p in peaks:
     expect(got == header, f"{tag}: {p['file']} header {got}")
     col = {name: [r[k] for r in rows] for k, name in enumerate(header)}
     expect(len(rows) >= 20, f"{tag}: {len(rows)} curve points")
-    expect(col["axial_strain"][0] == 0.0 and col["volumetric_strain"][0] == 0.0, f"{tag}: strains start at zero")
     ea = col["axial_strain"]
+    expect(col["axial_strain"][0] == 0.0 and col["volumetric_strain"][0] == 0.0 and col["bulk_axial_strain"][0] == 0.0,
+           f"{tag}: strains start at zero")
+    # The balls' best-fit axial strain follows the platens' (a little less: contact seating at the platens).
+    expect(0.7 * ea[-1] < col["bulk_axial_strain"][-1] <= 1.05 * ea[-1],
+           f"{tag}: bulk axial strain {col['bulk_axial_strain'][-1]:.4g} near the platens' {ea[-1]:.4g}")
     expect(all(b > a for a, b in zip(ea, ea[1:])), f"{tag}: axial strain grows at every point (platens close)")
     ev_ok = all(abs((1 - (1 - a) * (1 - x) * (1 - y)) - v) < 1e-8
                 for a, x, y, v in zip(ea, col["lateral_strain_x"], col["lateral_strain_y"], col["volumetric_strain"]))
