@@ -60,6 +60,7 @@ add_library(dembreak_lib
   src/triaxial/TriaxialAnalysis.cpp
   src/triaxial/TriaxialTest.cpp
   src/app/TriaxialStage.cpp
+  src/app/Calibration.cpp
   src/measure/Region.cpp
   src/measure/Measurement.cpp
   src/breakout/BreakoutAnalysis.cpp

@@ -146,3 +146,19 @@ add_test(NAME triaxial.quick.checks
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_triaxial.py
                  ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial 0 5)
 set_tests_properties(triaxial.quick.checks PROPERTIES FIXTURES_REQUIRED quick_triaxial TIMEOUT 60 LABELS triaxial)
+
+# `dembreak calibrate` (issue 7) on the tiny specimen the quick triaxial run saves: the ball
+# friction for a target peak strength, then its table, resume and an unreachable target.
+add_test(NAME triaxial.quick.calibrate
+         COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
+                 $<TARGET_FILE:dembreak> calibrate ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-calibration.toml
+                 --set specimen=${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/specimen.ckpt
+                 --out ${CMAKE_BINARY_DIR}/fixtures/quick-calibration --threads 1 --quiet)
+set_tests_properties(triaxial.quick.calibrate PROPERTIES FIXTURES_REQUIRED quick_triaxial
+                     FIXTURES_SETUP quick_calibration TIMEOUT 300 LABELS triaxial)
+add_test(NAME triaxial.quick.calibrate_checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_calibration.py $<TARGET_FILE:dembreak>
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-calibration ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/specimen.ckpt)
+set_tests_properties(triaxial.quick.calibrate_checks PROPERTIES FIXTURES_REQUIRED "quick_triaxial;quick_calibration"
+                     TIMEOUT 120 LABELS triaxial)

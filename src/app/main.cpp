@@ -9,6 +9,7 @@
 
 #include "app/Analytic.h"
 #include "app/Bench.h"
+#include "app/Calibration.h"
 #include "app/Scenario.h"
 #include "core/Error.h"
 
@@ -79,6 +80,19 @@ int main(int argc, char** argv) {
   bench->add_flag("--json", bench_json, "print one JSON object");
   add_analytic_command(app);
 
+  auto* calibrate = app.add_subcommand(
+      "calibrate", "iterate a triaxial scenario until its macro-properties meet the targets of a calibration file");
+  CalibrationOptions co;
+  std::string calibration_file, calibration_out = "calibration";
+  int calibration_threads = 0;
+  calibrate->add_option("file", calibration_file, "calibration file (TOML)")->required();
+  calibrate->add_option("--out", calibration_out, "output folder (iteration_<k>/, calibration.csv, calibrated.toml)")
+      ->capture_default_str();
+  calibrate->add_option("--threads", calibration_threads, "OpenMP threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  calibrate->add_flag("--quiet", co.quiet, "no progress or per-iteration lines");
+  calibrate->add_option("--set", co.overrides, "override a value of the base scenario in every iteration (repeatable)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -103,6 +117,18 @@ int main(int argc, char** argv) {
         return 128 + stop.signal;
       }
       return 0;
+    }
+    if (*calibrate) {
+      set_threads(calibration_threads);
+      co.file = calibration_file;
+      co.out_dir = calibration_out;
+      try {
+        return run_calibration(co);
+      } catch (const RunInterrupted& stop) {
+        std::fprintf(stderr, "\ndembreak: calibration stopped by signal %d; run the same command again to continue "
+                             "from the last finished iteration\n", stop.signal);
+        return 128 + stop.signal;
+      }
     }
     if (*bench) {
       if (!packing.empty()) bo.packing = packing;

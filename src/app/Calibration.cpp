@@ -1,0 +1,320 @@
+// The calibration search. Every iteration runs the base scenario (with its `triaxial` stage)
+// with all micro-parameters at their current values and reads the macro-properties from
+// summary.json → triaxial. Then one parameter moves, that of the next target (in file order,
+// round-robin after the last one moved) not yet within its tolerance:
+//   - secant through the two latest evaluations at different values of that parameter,
+//     p = p1 + (t − y1)(p1 − p0)/(y1 − y0);
+//   - with one value only, a proportional guess p = p1 t/y1 (modulus ∝ stiffness, strength ∝
+//     bond strength to first order);
+//   - kept strictly inside the bracket of the evaluations on either side of the target, else the
+//     bracket's midpoint (bisection); clamped to [min, max].
+// The other parameters change between evaluations too, so the secant is an approximation that
+// the alternation corrects. A step that the bounds hold at the value already evaluated means the
+// target is out of reach there. The search is a function of the evaluated history only, so a
+// rerun replays it and reuses every finished iteration_<k>/ whose parameters match.
+#include "app/Calibration.h"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "app/Scenario.h"
+#include "core/Error.h"
+#include "io/AtomicFile.h"
+#include "io/Config.h"
+
+namespace dembreak {
+
+namespace {
+
+enum class MacroProperty { young_modulus_50, poisson_ratio, poisson_ratio_bulk, peak_strength, uniaxial_strength, cohesion, friction_angle };
+
+struct PropertyInfo {
+  MacroProperty property;
+  const char* name;
+  Dimension dimension;
+  bool per_confinement;  ///< read from one peak entry (sigma3), not from the fit
+};
+constexpr PropertyInfo properties[] = {
+    {MacroProperty::young_modulus_50, "E50", Dimension::stress, true},
+    {MacroProperty::poisson_ratio, "poisson", Dimension::dimensionless, true},
+    {MacroProperty::poisson_ratio_bulk, "poisson_bulk", Dimension::dimensionless, true},
+    {MacroProperty::peak_strength, "peak_sigma1", Dimension::stress, true},
+    {MacroProperty::uniaxial_strength, "uniaxial_strength", Dimension::stress, false},
+    {MacroProperty::cohesion, "cohesion", Dimension::stress, false},
+    {MacroProperty::friction_angle, "friction_angle", Dimension::angle, false},
+};
+
+struct Target {
+  PropertyInfo info;
+  double value = 0.0;
+  std::optional<double> sigma3;  ///< confinement of a per-confinement property (default: the first)
+  double tolerance = 0.05;       ///< relative
+  std::string parameter;         ///< a --set path of the base scenario
+  double min = 0.0, max = 0.0, start = 0.0;
+  std::string label() const {
+    return sigma3 ? fmt::format("{}@{:g}MPa", info.name, *sigma3 / 1e6) : std::string(info.name);
+  }
+};
+
+struct CalibrationFile {
+  std::filesystem::path scenario;
+  std::vector<std::string> fixed_overrides;
+  std::uint64_t max_iterations = 12;
+  std::vector<Target> targets;
+};
+
+CalibrationFile parse_calibration(const std::filesystem::path& file) {
+  toml::table table;
+  try {
+    table = toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: malformed TOML: {}", file.string(), e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+  Config root(table, "", std::make_shared<const std::string>(file.string()));
+  CalibrationFile c;
+  const std::filesystem::path scenario = root.string("scenario", std::nullopt);
+  c.scenario = scenario.is_absolute() ? scenario : file.parent_path() / scenario;
+  if (!std::filesystem::exists(c.scenario)) root.fail("scenario", fmt::format("no file '{}'", c.scenario.string()));
+  c.fixed_overrides = root.string_list("set", {});
+  c.max_iterations = static_cast<std::uint64_t>(root.integer("max_iterations", 12, 1, 1000));
+  for (Config t : root.array_of_tables("targets")) {
+    Target g;
+    const std::string name = t.choice("property", std::nullopt,
+                                      {"E50", "poisson", "poisson_bulk", "peak_sigma1", "uniaxial_strength", "cohesion",
+                                       "friction_angle"});
+    for (const PropertyInfo& p : properties)
+      if (name == p.name) g.info = p;
+    g.value = t.quantity("value", g.info.dimension, std::nullopt);
+    if (t.has("sigma3")) {
+      if (!g.info.per_confinement)
+        t.fail("sigma3", fmt::format("'{}' comes from the Mohr-Coulomb fit of all confinements, not one", name));
+      g.sigma3 = t.quantity("sigma3", Dimension::stress, std::nullopt, Range::non_negative());
+    }
+    g.tolerance = t.number("tolerance", 0.05, {0.0, 1.0, true, true});
+    g.parameter = t.string("parameter", std::nullopt);
+    for (const Target& other : c.targets)
+      if (other.parameter == g.parameter)
+        t.fail("parameter", fmt::format("'{}' already calibrates {}; give each target its own parameter", g.parameter,
+                                        other.label()));
+    const std::string dim_name = t.choice("dimension", "dimensionless", {"dimensionless", "stress", "length", "angle"});
+    const Dimension dim = dim_name == "stress"   ? Dimension::stress
+                          : dim_name == "length" ? Dimension::length
+                          : dim_name == "angle"  ? Dimension::angle
+                                                 : Dimension::dimensionless;
+    g.min = t.quantity("min", dim, std::nullopt);
+    g.max = t.quantity("max", dim, std::nullopt);
+    if (!(g.max > g.min)) t.fail("max", fmt::format("{} must exceed min = {}", g.max, g.min));
+    g.start = t.quantity("start", dim, g.min > 0.0 ? std::sqrt(g.min * g.max) : 0.5 * (g.min + g.max),
+                         Range::closed(g.min, g.max));
+    t.finish();
+    c.targets.push_back(g);
+  }
+  if (c.targets.empty()) root.fail("targets", "give at least one [[targets]] table");
+  root.finish();
+  return c;
+}
+
+/// The target's property from a summary.json's triaxial block; empty with the reason otherwise.
+std::optional<double> measure(const nlohmann::json& block, const Target& t, std::string& why) {
+  if (!t.info.per_confinement) {
+    const char* key = t.info.property == MacroProperty::cohesion         ? "cohesion_Pa"
+                      : t.info.property == MacroProperty::friction_angle ? "friction_angle_deg"
+                                                                         : "uniaxial_strength_Pa";
+    if (!block.contains(key)) {
+      why = "no Mohr-Coulomb fit (it needs peaks at two or more confining stresses with N > 1 and C0 >= 0)";
+      return std::nullopt;
+    }
+    return block[key].get<double>();
+  }
+  const char* key = t.info.property == MacroProperty::young_modulus_50     ? "E50_Pa"
+                    : t.info.property == MacroProperty::poisson_ratio      ? "poisson"
+                    : t.info.property == MacroProperty::poisson_ratio_bulk ? "poisson_bulk"
+                                                                           : "peak_sigma1_Pa";
+  for (const auto& peak : block["peaks"])
+    if (!t.sigma3 || std::abs(peak["sigma3_Pa"].get<double>() - *t.sigma3) <= 1e-9 * std::max(1.0, *t.sigma3))
+      return peak[key].get<double>();
+  why = fmt::format("the triaxial stage has no confining stress of {:g} MPa", t.sigma3.value_or(0.0) / 1e6);
+  return std::nullopt;
+}
+
+struct Evaluation {
+  std::vector<double> parameters, values;
+  double worst_miss = 0.0;  ///< largest |y − t| / |t| over the targets
+};
+
+double relative_miss(double y, const Target& t) {
+  return std::abs(y - t.value) / std::max(std::abs(t.value), 1e-300);
+}
+
+/// One iteration: reuses iteration_<k>/ when it finished with these parameters, else runs it.
+Evaluation evaluate(const CalibrationFile& c, const std::filesystem::path& out, std::uint64_t k,
+                    const std::vector<double>& parameters, bool quiet) {
+  const std::filesystem::path dir = out / fmt::format("iteration_{}", k);
+  nlohmann::json wanted = nlohmann::json::object();
+  for (std::size_t j = 0; j < c.targets.size(); ++j) wanted[c.targets[j].parameter] = parameters[j];
+  const std::filesystem::path stamp = dir / "calibration_parameters.json";
+  bool reuse = false;
+  if (std::filesystem::exists(dir / "summary.json") && std::filesystem::exists(stamp)) {
+    std::ifstream in(stamp);
+    reuse = nlohmann::json::parse(in, nullptr, false) == wanted;
+  }
+  if (!reuse) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    std::vector<std::string> overrides = c.fixed_overrides;
+    for (std::size_t j = 0; j < c.targets.size(); ++j)
+      overrides.push_back(fmt::format("{}={:.17g}", c.targets[j].parameter, parameters[j]));
+    Scenario sc = load_scenario(c.scenario, overrides);
+    RunOptions ro;
+    ro.out_dir = dir;
+    ro.progress = !quiet && isatty(STDERR_FILENO);
+    (void)run_scenario(sc, ro);
+    // Written last: an iteration counts as finished only with its summary and this stamp.
+    write_file_atomically(stamp, wanted.dump(2) + "\n");
+  }
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  if (!summary.contains("triaxial"))
+    throw InputError(fmt::format("scenario '{}' has no triaxial stage: calibration reads summary.json → triaxial",
+                                 c.scenario.string()));
+  Evaluation e;
+  e.parameters = parameters;
+  for (const Target& t : c.targets) {
+    std::string why;
+    const std::optional<double> y = measure(summary["triaxial"], t, why);
+    if (!y) throw SimulationError(fmt::format("iteration {}: no {}: {}", k, t.label(), why));
+    e.values.push_back(*y);
+    e.worst_miss = std::max(e.worst_miss, relative_miss(*y, t));
+  }
+  return e;
+}
+
+/// The 1-D update of parameter j (see the file comment).
+double next_value(const std::vector<Evaluation>& history, std::size_t j, const Target& t) {
+  const Evaluation& now = history.back();
+  const double p1 = now.parameters[j], y1 = now.values[j];
+  double p = std::numeric_limits<double>::quiet_NaN();
+  for (auto it = history.rbegin() + 1; it != history.rend(); ++it)
+    if (it->parameters[j] != p1) {
+      const double slope = (y1 - it->values[j]) / (p1 - it->parameters[j]);
+      if (slope != 0.0 && std::isfinite(slope)) p = p1 + (t.value - y1) / slope;
+      break;
+    }
+  if (!std::isfinite(p)) p = (y1 != 0.0 && t.value / y1 > 0.0) ? p1 * t.value / y1 : p1 + 0.5 * (t.max - t.min);
+  // Bracket: the evaluations nearest the target from below and from above.
+  std::optional<std::size_t> below, above;
+  for (std::size_t k = 0; k < history.size(); ++k) {
+    const double y = history[k].values[j];
+    if (y < t.value && (!below || y > history[*below].values[j])) below = k;
+    if (y > t.value && (!above || y < history[*above].values[j])) above = k;
+  }
+  if (below && above) {
+    const double a = history[*below].parameters[j], b = history[*above].parameters[j];
+    if (!(p > std::min(a, b) && p < std::max(a, b))) p = 0.5 * (a + b);
+  }
+  return std::clamp(p, t.min, t.max);
+}
+
+void write_outputs(const CalibrationFile& c, const std::filesystem::path& out, const std::vector<Evaluation>& history,
+                   const std::vector<std::string>& moved, bool met) {
+  std::string csv = "iteration";
+  for (const Target& t : c.targets) csv += fmt::format(",{}", t.parameter);
+  for (const Target& t : c.targets) csv += fmt::format(",{}", t.label());
+  csv += ",max_relative_miss,moved_next\n";
+  std::size_t best = 0;
+  for (std::size_t k = 0; k < history.size(); ++k) {
+    csv += fmt::format("{}", k);
+    for (const double v : history[k].parameters) csv += fmt::format(",{:.9g}", v);
+    for (const double v : history[k].values) csv += fmt::format(",{:.9g}", v);
+    csv += fmt::format(",{:.6g},{}\n", history[k].worst_miss, k < moved.size() ? moved[k] : "");
+    if (history[k].worst_miss < history[best].worst_miss) best = k;
+  }
+  write_file_atomically(out / "calibration.csv", csv);
+  std::string frag = fmt::format(
+      "# dembreak calibrate: the best parameters found ({}), iteration {} of {}, largest relative miss {:.4g}.\n"
+      "# Pass them to `dembreak run {}` as --set options, or write them into the scenario.\n",
+      met ? "every target met" : "NOT every target met", best, history.size(), history[best].worst_miss,
+      c.scenario.filename().string());
+  frag += "overrides = [\n";
+  for (const std::string& o : c.fixed_overrides) frag += fmt::format("  \"{}\",\n", o);
+  for (std::size_t j = 0; j < c.targets.size(); ++j)
+    frag += fmt::format("  \"{}={:.9g}\",\n", c.targets[j].parameter, history[best].parameters[j]);
+  frag += "]\n\n[properties]  # measured at that iteration, SI (angles in degrees)\n";
+  for (std::size_t j = 0; j < c.targets.size(); ++j)
+    frag += fmt::format("\"{}\" = {{ value = {:.9g}, target = {:.9g} }}\n", c.targets[j].label(),
+                        history[best].values[j], c.targets[j].value);
+  write_file_atomically(out / "calibrated.toml", frag);
+}
+
+}  // namespace
+
+int run_calibration(const CalibrationOptions& o) {
+  CalibrationFile c = parse_calibration(o.file);
+  c.fixed_overrides.insert(c.fixed_overrides.end(), o.overrides.begin(), o.overrides.end());
+  std::filesystem::create_directories(o.out_dir);
+  std::vector<double> parameters;
+  for (const Target& t : c.targets) parameters.push_back(t.start);
+  std::vector<Evaluation> history;
+  std::vector<std::string> moved;
+  std::size_t last_moved = c.targets.size() - 1;
+  for (std::uint64_t k = 0; k < c.max_iterations; ++k) {
+    history.push_back(evaluate(c, o.out_dir, k, parameters, o.quiet));
+    const Evaluation& e = history.back();
+    if (!o.quiet) {
+      std::string line = fmt::format("calibrate: iteration {}:", k);
+      for (std::size_t j = 0; j < c.targets.size(); ++j)
+        line += fmt::format(" {} = {:.6g} ({} {:.6g} / target {:.6g})", c.targets[j].parameter, parameters[j],
+                            c.targets[j].label(), e.values[j], c.targets[j].value);
+      std::cout << line << std::endl;
+    }
+    std::optional<std::size_t> next;
+    for (std::size_t step = 1; step <= c.targets.size() && !next; ++step) {
+      const std::size_t j = (last_moved + step) % c.targets.size();
+      if (relative_miss(e.values[j], c.targets[j]) > c.targets[j].tolerance) next = j;
+    }
+    if (!next) {
+      moved.emplace_back("");
+      write_outputs(c, o.out_dir, history, moved, true);
+      std::cout << fmt::format("calibrate: every target met after {} iterations; {}\n", k + 1,
+                               (o.out_dir / "calibrated.toml").string());
+      return 0;
+    }
+    const Target& t = c.targets[*next];
+    const double p = next_value(history, *next, t);
+    if (p == parameters[*next]) {
+      moved.emplace_back("");
+      write_outputs(c, o.out_dir, history, moved, false);
+      std::cerr << fmt::format(
+          "dembreak: calibration stopped: target {} = {:.6g} is out of reach: {} is at its bound {:.6g} "
+          "([{:.6g}, {:.6g}]) and gives {:.6g}, and the search would go past it. Widen the bounds or calibrate {} "
+          "with another parameter; best parameters in {}\n",
+          t.label(), t.value, t.parameter, p, t.min, t.max, e.values[*next], t.label(),
+          (o.out_dir / "calibrated.toml").string());
+      return calibration_not_reached_exit_code;
+    }
+    parameters[*next] = p;
+    last_moved = *next;
+    moved.push_back(t.parameter);
+    write_outputs(c, o.out_dir, history, moved, false);
+  }
+  std::string missed;
+  for (std::size_t j = 0; j < c.targets.size(); ++j)
+    if (relative_miss(history.back().values[j], c.targets[j]) > c.targets[j].tolerance)
+      missed += fmt::format("{}{} ({:.6g} against {:.6g}, tolerance {:g})", missed.empty() ? "" : ", ",
+                            c.targets[j].label(), history.back().values[j], c.targets[j].value,
+                            c.targets[j].tolerance);
+  std::cerr << fmt::format("dembreak: calibration stopped at max_iterations = {} with {} still off; best parameters in {}\n",
+                           c.max_iterations, missed, (o.out_dir / "calibrated.toml").string());
+  return calibration_not_reached_exit_code;
+}
+
+}  // namespace dembreak
