@@ -34,7 +34,15 @@ namespace dembreak {
 
 namespace {
 
-enum class MacroProperty { young_modulus_50, poisson_ratio, poisson_ratio_bulk, peak_strength, uniaxial_strength, cohesion, friction_angle };
+enum class MacroProperty {
+  young_modulus_50,
+  poisson_ratio,
+  poisson_ratio_bulk,
+  peak_strength,
+  uniaxial_strength,
+  cohesion,
+  friction_angle
+};
 
 struct PropertyInfo {
   MacroProperty property;
@@ -88,9 +96,9 @@ CalibrationFile parse_calibration(const std::filesystem::path& file) {
   c.max_iterations = static_cast<std::uint64_t>(root.integer("max_iterations", 12, 1, 1000));
   for (Config t : root.array_of_tables("targets")) {
     Target g;
-    const std::string name = t.choice("property", std::nullopt,
-                                      {"E50", "poisson", "poisson_bulk", "peak_sigma1", "uniaxial_strength", "cohesion",
-                                       "friction_angle"});
+    const std::string name =
+        t.choice("property", std::nullopt,
+                 {"E50", "poisson", "poisson_bulk", "peak_sigma1", "uniaxial_strength", "cohesion", "friction_angle"});
     for (const PropertyInfo& p : properties)
       if (name == p.name) g.info = p;
     g.value = t.quantity("value", g.info.dimension, std::nullopt);
@@ -151,9 +159,7 @@ struct Evaluation {
   double worst_miss = 0.0;  ///< largest |y − t| / |t| over the targets
 };
 
-double relative_miss(double y, const Target& t) {
-  return std::abs(y - t.value) / std::max(std::abs(t.value), 1e-300);
-}
+double relative_miss(double y, const Target& t) { return std::abs(y - t.value) / std::max(std::abs(t.value), 1e-300); }
 
 /// One iteration: reuses iteration_<k>/ when it finished with these parameters, else runs it.
 Evaluation evaluate(const CalibrationFile& c, const std::filesystem::path& out, std::uint64_t k,
@@ -310,10 +316,10 @@ int run_calibration(const CalibrationOptions& o) {
   for (std::size_t j = 0; j < c.targets.size(); ++j)
     if (relative_miss(history.back().values[j], c.targets[j]) > c.targets[j].tolerance)
       missed += fmt::format("{}{} ({:.6g} against {:.6g}, tolerance {:g})", missed.empty() ? "" : ", ",
-                            c.targets[j].label(), history.back().values[j], c.targets[j].value,
-                            c.targets[j].tolerance);
-  std::cerr << fmt::format("dembreak: calibration stopped at max_iterations = {} with {} still off; best parameters in {}\n",
-                           c.max_iterations, missed, (o.out_dir / "calibrated.toml").string());
+                            c.targets[j].label(), history.back().values[j], c.targets[j].value, c.targets[j].tolerance);
+  std::cerr << fmt::format(
+      "dembreak: calibration stopped at max_iterations = {} with {} still off; best parameters in {}\n",
+      c.max_iterations, missed, (o.out_dir / "calibrated.toml").string());
   return calibration_not_reached_exit_code;
 }
 

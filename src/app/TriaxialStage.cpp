@@ -87,8 +87,21 @@ class TriaxialStage final : public Stage {
     const TriaxialBox box = find_triaxial_box(ctx.sim, settings.axis);
     for (const double confining : confining_stresses) {
       Simulation model = ctx.sim;
-      StageContext sub{model, ctx.rng, ctx.history, ctx.progress, ctx.stage_name, ctx.stage_index, ctx.stage_count,
-                       0, ctx.out_dir, 0, {}, 0.0, false, 0, {}};
+      StageContext sub{model,
+                       ctx.rng,
+                       ctx.history,
+                       ctx.progress,
+                       ctx.stage_name,
+                       ctx.stage_index,
+                       ctx.stage_count,
+                       0,
+                       ctx.out_dir,
+                       0,
+                       {},
+                       0.0,
+                       false,
+                       0,
+                       {}};
       sub.save_checkpoint = [&ctx](const std::filesystem::path& path, const nlohmann::json*) {
         ctx.stage_aux[0] = 1;
         ctx.save_checkpoint(path, nullptr);
@@ -111,17 +124,20 @@ class TriaxialStage final : public Stage {
       sigma3.push_back(confining);
       sigma1.push_back(r.curve[r.peak].axial_stress);
       if (r.inertial_number_max > quasi_static_inertial_number)
-        warnings.push_back(fmt::format("sigma3 = {:g} MPa: inertial number {:.3g} > {:g}, not quasi-static "
-                                       "(physics.md §3.5); lower strain_rate",
-                                       confining / 1e6, r.inertial_number_max, quasi_static_inertial_number));
+        warnings.push_back(
+            fmt::format("sigma3 = {:g} MPa: inertial number {:.3g} > {:g}, not quasi-static "
+                        "(physics.md §3.5); lower strain_rate",
+                        confining / 1e6, r.inertial_number_max, quasi_static_inertial_number));
       if (!r.isotropic_converged)
-        warnings.push_back(fmt::format("sigma3 = {:g} MPa: the isotropic phase stopped at isotropic_max_cycles = {} "
-                                       "before every wall was within tolerance with R_unb < until_ratio",
-                                       confining / 1e6, settings.isotropic_max_cycles));
+        warnings.push_back(
+            fmt::format("sigma3 = {:g} MPa: the isotropic phase stopped at isotropic_max_cycles = {} "
+                        "before every wall was within tolerance with R_unb < until_ratio",
+                        confining / 1e6, settings.isotropic_max_cycles));
       if (!r.peak_passed)
-        warnings.push_back(fmt::format("sigma3 = {:g} MPa: stopped at max_axial_strain before q fell by "
-                                       "post_peak_drop; the peak is the largest q so far",
-                                       confining / 1e6));
+        warnings.push_back(
+            fmt::format("sigma3 = {:g} MPa: stopped at max_axial_strain before q fell by "
+                        "post_peak_drop; the peak is the largest q so far",
+                        confining / 1e6));
     }
     block["peaks"] = peaks;
     if (confining_stresses.size() >= 2) {
@@ -178,11 +194,9 @@ std::unique_ptr<Stage> make_triaxial_stage(const std::string& type, Config& cfg,
   t.ramp_cycles = static_cast<std::uint64_t>(cfg.integer("ramp_cycles", 20000, 0, std::int64_t{1} << 40));
   t.tolerance = cfg.number("tolerance", 0.005, {0.0, 1.0, true, false});
   t.until_ratio = cfg.number("until_ratio", 0.01, Range::positive());
-  t.isotropic_max_cycles = static_cast<std::uint64_t>(
-      cfg.integer("isotropic_max_cycles", static_cast<std::int64_t>(t.ramp_cycles) + 200'000, 100,
-                  std::int64_t{1} << 40));
-  t.loading_max_cycles =
-      static_cast<std::uint64_t>(cfg.integer("max_cycles", 50'000'000, 100, std::int64_t{1} << 40));
+  t.isotropic_max_cycles = static_cast<std::uint64_t>(cfg.integer(
+      "isotropic_max_cycles", static_cast<std::int64_t>(t.ramp_cycles) + 200'000, 100, std::int64_t{1} << 40));
+  t.loading_max_cycles = static_cast<std::uint64_t>(cfg.integer("max_cycles", 50'000'000, 100, std::int64_t{1} << 40));
   t.relaxation = cfg.number("relaxation", 0.5, {0.0, 1.0, true, false});
   t.servo_speed_factor = cfg.number("servo_speed_factor", 10.0, Range::positive());
   s->file_prefix = cfg.string("file_prefix", "triaxial");

@@ -45,77 +45,66 @@ GrainScale grain_scale(const ParticleStore& p) {
   return g;
 }
 
-/// The uniform strain that best fits the balls' displacements since a reference state: the
-/// displacement gradient L minimising Σ |u_i − ū − L (X_i − X̄)|², L = B A⁻¹ with
-/// A = Σ X'X'ᵀ and B = Σ u'X'ᵀ (primes: deviations from the means). Unlike the wall positions it
-/// does not follow a single protruding surface grain, which an unconfined specimen's zero-stress
-/// lateral walls do.
-class BulkStrainGauge {
- public:
-  explicit BulkStrainGauge(const ParticleStore& p) : reference_(p.next_id()), present_(p.next_id(), 0) {
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      reference_[p.id[i]] = p.position[i];
-      present_[p.id[i]] = 1;
-      mean_ += p.position[i] / static_cast<double>(p.size());
-    }
-    double a[3][3]{};
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const Vec3 d = p.position[i] - mean_;
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) a[r][c] += d[r] * d[c];
-    }
-    const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
-                       a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
-                       a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-    if (!(std::abs(det) > 0.0)) return;
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) {
-        const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
-        inverse_[r][c] = (a[r1][c1] * a[r2][c2] - a[r1][c2] * a[r2][c1]) / det;
-      }
-  }
-  /// Compression-positive normal strains −L_kk of the balls present in the reference.
-  Vec3 normal_strain(const ParticleStore& p) const {
-    Vec3 mean_u{}, mean_x{};
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.id[i] < present_.size() && present_[p.id[i]]) {
-        mean_u += p.position[i] - reference_[p.id[i]];
-        mean_x += reference_[p.id[i]];
-        ++n;
-      }
-    if (n == 0) return {};
-    mean_u = mean_u / static_cast<double>(n);
-    mean_x = mean_x / static_cast<double>(n);
-    double b[3][3]{};
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.id[i] >= present_.size() || !present_[p.id[i]]) continue;
-      const Vec3 x = reference_[p.id[i]];
-      const Vec3 u = p.position[i] - x - mean_u;
-      const Vec3 d = x - mean_x;
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) b[r][c] += u[r] * d[c];
-    }
-    Vec3 e{};
-    for (int k = 0; k < 3; ++k)
-      for (int m = 0; m < 3; ++m) e[k] -= b[k][m] * inverse_[m][k];
-    return e;
-  }
-
- private:
-  std::vector<Vec3> reference_;
-  std::vector<std::uint8_t> present_;
-  Vec3 mean_{};
-  double inverse_[3][3]{};
-};
-
 }  // namespace
+
+BulkStrainGauge::BulkStrainGauge(const ParticleStore& p) : reference_(p.next_id()), present_(p.next_id(), 0) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    reference_[p.id[i]] = p.position[i];
+    present_[p.id[i]] = 1;
+    mean_ += p.position[i] / static_cast<double>(p.size());
+  }
+  double a[3][3]{};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3 d = p.position[i] - mean_;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) a[r][c] += d[r] * d[c];
+  }
+  const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                     a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                     a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+  if (!(std::abs(det) > 0.0)) return;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
+      inverse_[r][c] = (a[r1][c1] * a[r2][c2] - a[r1][c2] * a[r2][c1]) / det;
+    }
+}
+
+Vec3 BulkStrainGauge::normal_strain(const ParticleStore& p) const {
+  Vec3 mean_u{}, mean_x{};
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.id[i] < present_.size() && present_[p.id[i]]) {
+      mean_u += p.position[i] - reference_[p.id[i]];
+      mean_x += reference_[p.id[i]];
+      ++n;
+    }
+  if (n == 0) return {};
+  mean_u = mean_u / static_cast<double>(n);
+  mean_x = mean_x / static_cast<double>(n);
+  double b[3][3]{};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.id[i] >= present_.size() || !present_[p.id[i]]) continue;
+    const Vec3 x = reference_[p.id[i]];
+    const Vec3 u = p.position[i] - x - mean_u;
+    const Vec3 d = x - mean_x;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) b[r][c] += u[r] * d[c];
+  }
+  Vec3 e{};
+  for (int k = 0; k < 3; ++k)
+    for (int m = 0; m < 3; ++m) e[k] -= b[k][m] * inverse_[m][k];
+  return e;
+}
 
 std::string to_string(TriaxialStop stop) {
   switch (stop) {
-    case TriaxialStop::max_axial_strain: return "max_axial_strain";
-    case TriaxialStop::post_peak_drop: return "post_peak_drop";
-    case TriaxialStop::max_cycles: return "max_cycles";
+    case TriaxialStop::max_axial_strain:
+      return "max_axial_strain";
+    case TriaxialStop::post_peak_drop:
+      return "post_peak_drop";
+    case TriaxialStop::max_cycles:
+      return "max_cycles";
   }
   return "?";
 }
@@ -136,9 +125,10 @@ TriaxialBox find_triaxial_box(const Simulation& sim, int axis) {
         }
       }
       if (n != 1)
-        throw InputError(fmt::format("a triaxial test needs exactly one planar wall with inward normal {}e_{} (found "
-                                     "{}); use the six box walls (domain.box_walls = true)",
-                                     side == 0 ? "+" : "-", "xyz"[k], n));
+        throw InputError(
+            fmt::format("a triaxial test needs exactly one planar wall with inward normal {}e_{} (found "
+                        "{}); use the six box walls (domain.box_walls = true)",
+                        side == 0 ? "+" : "-", "xyz"[k], n));
     }
   }
   box.platen_lo = found[axis][0];
@@ -154,7 +144,7 @@ TriaxialBox find_triaxial_box(const Simulation& sim, int axis) {
 
 TriaxialResult run_triaxial_test(Simulation& sim, const TriaxialSettings& s, const CycleFunction& cycle) {
   const TriaxialBox box = find_triaxial_box(sim, s.axis);
-  const std::size_t all[6] = {box.platen_lo,    box.platen_hi,    box.lateral[0][0],
+  const std::size_t all[6] = {box.platen_lo,     box.platen_hi,     box.lateral[0][0],
                               box.lateral[0][1], box.lateral[1][0], box.lateral[1][1]};
   TriaxialResult r;
   r.confining_stress = s.confining_stress;
@@ -279,8 +269,8 @@ TriaxialResult run_triaxial_test(Simulation& sim, const TriaxialSettings& s, con
     std::vector<TriaxialPoint> bulk;
     bulk.reserve(r.curve.size());
     for (const TriaxialSample& p : r.curve)
-      bulk.push_back({p.bulk_axial_strain, 0.5 * (p.bulk_lateral_strain[0] + p.bulk_lateral_strain[1]),
-                      p.deviatoric_stress});
+      bulk.push_back(
+          {p.bulk_axial_strain, 0.5 * (p.bulk_lateral_strain[0] + p.bulk_lateral_strain[1]), p.deviatoric_stress});
     r.bulk_poisson_ratio = elastic_from_curve(bulk).poisson_ratio;
   }
   // The quasi-static check of physics.md §3.5 over the loaded part of the curve: near q = 0 the

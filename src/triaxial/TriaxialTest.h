@@ -17,9 +17,9 @@ namespace dembreak {
 /// The six planar walls of a triaxial box: two platens normal to the axial axis and two facing
 /// pairs of lateral walls.
 struct TriaxialBox {
-  int axis = 2;                          ///< axial direction (0 = x, 1 = y, 2 = z)
+  int axis = 2;                              ///< axial direction (0 = x, 1 = y, 2 = z)
   std::size_t platen_lo = 0, platen_hi = 0;  ///< the platen with normal +e_axis, and the one with −e_axis
-  std::size_t lateral[2][2]{};           ///< [lateral axis][lo, hi]
+  std::size_t lateral[2][2]{};               ///< [lateral axis][lo, hi]
   int lateral_axis[2]{};
 };
 
@@ -27,21 +27,39 @@ struct TriaxialBox {
 /// Throws InputError naming the missing wall otherwise.
 TriaxialBox find_triaxial_box(const Simulation& sim, int axis);
 
+/// The uniform strain that best fits the balls' displacements since a reference state: the
+/// displacement gradient L minimising Σ |u_i − ū − L (X_i − X̄)|², L = B A⁻¹ with
+/// A = Σ X'X'ᵀ and B = Σ u'X'ᵀ (primes: deviations from the means), over the balls present in
+/// both states (matched by id). Unlike the wall positions it does not follow a single
+/// protruding surface grain, which an unconfined specimen's zero-stress lateral walls do.
+class BulkStrainGauge {
+ public:
+  explicit BulkStrainGauge(const ParticleStore& reference);
+  /// Compression-positive normal strains −L_kk.
+  Vec3 normal_strain(const ParticleStore& current) const;
+
+ private:
+  std::vector<Vec3> reference_;
+  std::vector<std::uint8_t> present_;
+  Vec3 mean_{};
+  double inverse_[3][3]{};
+};
+
 enum class TriaxialStop { max_axial_strain, post_peak_drop, max_cycles };
 std::string to_string(TriaxialStop stop);
 
 struct TriaxialSettings {
   int axis = 2;
-  double confining_stress = 0.0;     ///< σ3 [Pa], ≥ 0
-  double axial_strain_rate = 0.1;    ///< ε̇_a [1/s]: each platen moves at ε̇_a H0 / 2
+  double confining_stress = 0.0;   ///< σ3 [Pa], ≥ 0
+  double axial_strain_rate = 0.1;  ///< ε̇_a [1/s]: each platen moves at ε̇_a H0 / 2
   double max_axial_strain = 0.01;
   /// Stop once q has fallen this fraction below its peak (0 = only max_axial_strain stops).
   double post_peak_drop = 0.2;
   std::uint64_t sample_interval = 100;  ///< cycles between curve points
   // Isotropic phase: all six walls servo from their stress to σ3 (physics.md §4.4).
   std::uint64_t ramp_cycles = 20000;
-  double tolerance = 0.005;          ///< |σ_w − σ3| ≤ tolerance × max(σ3, p_start)
-  double until_ratio = 0.01;         ///< and R_unb below it (physics.md §5.5)
+  double tolerance = 0.005;   ///< |σ_w − σ3| ≤ tolerance × max(σ3, p_start)
+  double until_ratio = 0.01;  ///< and R_unb below it (physics.md §5.5)
   std::uint64_t isotropic_max_cycles = 200000;
   std::uint64_t loading_max_cycles = 50'000'000;
   double relaxation = 0.5;  ///< servo gain α (§4.4)
@@ -60,8 +78,8 @@ struct TriaxialSample {
   double volumetric_strain = 0.0;
   /// Best-fit uniform strain of the balls' displacements (compression positive), axial and lateral.
   double bulk_axial_strain = 0.0, bulk_lateral_strain[2]{};
-  double axial_stress = 0.0;    ///< σ1: mean of the two platens [Pa]
-  double lateral_stress = 0.0;  ///< σ3 measured: mean of the four lateral walls [Pa]
+  double axial_stress = 0.0;       ///< σ1: mean of the two platens [Pa]
+  double lateral_stress = 0.0;     ///< σ3 measured: mean of the four lateral walls [Pa]
   double deviatoric_stress = 0.0;  ///< q = σ1 − σ3 measured
   /// I = ε̇_a d̄ sqrt(ρ/p), p = (σ1 + 2σ3)/3 (physics.md §3.5); 0 when p ≤ 0.
   double inertial_number = 0.0;
@@ -79,10 +97,10 @@ struct TriaxialResult {
   // Axial loading.
   std::vector<TriaxialSample> curve;
   TriaxialStop stop = TriaxialStop::max_axial_strain;
-  std::size_t peak = 0;        ///< index of the largest q in `curve`
-  bool peak_passed = false;    ///< q fell by post_peak_drop after the peak (else the peak is the last high point)
-  ElasticFromCurve elastic;    ///< E50, ν and the peak (elastic_from_curve), strains from the walls
-  double bulk_poisson_ratio = 0.0;  ///< ν at the same point from the balls' best-fit strain
+  std::size_t peak = 0;              ///< index of the largest q in `curve`
+  bool peak_passed = false;          ///< q fell by post_peak_drop after the peak (else the peak is the last high point)
+  ElasticFromCurve elastic;          ///< E50, ν and the peak (elastic_from_curve), strains from the walls
+  double bulk_poisson_ratio = 0.0;   ///< ν at the same point from the balls' best-fit strain
   double inertial_number_max = 0.0;  ///< over the samples with q ≥ 10 % of the peak
   double platen_velocity = 0.0;      ///< each platen [m/s]
 };

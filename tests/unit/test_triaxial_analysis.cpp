@@ -5,7 +5,9 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "core/ParticleStore.h"
 #include "triaxial/TriaxialAnalysis.h"
+#include "triaxial/TriaxialTest.h"
 
 using namespace dembreak;
 
@@ -74,4 +76,32 @@ TEST(unitElasticFromCurve, SecantModulusOfAHardeningCurveIsTakenAtHalfPeak) {
 TEST(unitElasticFromCurve, RefusesCurvesWithoutARise) {
   EXPECT_THROW(elastic_from_curve({{0.0, 0.0, 1e6}}), std::invalid_argument);
   EXPECT_THROW(elastic_from_curve({{0.0, 0.0, 1e6}, {1e-3, 0.0, 1e6}}), std::invalid_argument);
+}
+
+TEST(unitBulkStrainGauge, RecoversAUniformStrainOfScatteredBallsAfterReordering) {
+  // Balls at scattered points; each moves by u = −ε x (compression positive) plus a rigid
+  // translation; the slots are then reversed, as a Morton re-sort would reorder them.
+  ParticleStore p;
+  for (int k = 0; k < 50; ++k) {
+    ParticleInit b;
+    b.position = Vec3{std::fmod(0.37 * k, 1.0), std::fmod(0.61 * k, 1.3), std::fmod(0.83 * k, 0.7)};
+    b.radius = 0.01;
+    b.density = 2650.0;
+    p.add(b);
+  }
+  const BulkStrainGauge gauge(p);
+  const Vec3 strain{2e-3, -5e-4, 1e-3};
+  ParticleStore q;
+  for (std::size_t i = p.size(); i-- > 0;) {
+    ParticleInit b;
+    const Vec3 x = p.position[i];
+    b.position = Vec3{x.x * (1 - strain.x), x.y * (1 - strain.y), x.z * (1 - strain.z)} + Vec3{1e-3, 2e-3, -1e-3};
+    b.radius = 0.01;
+    b.density = 2650.0;
+    q.add(b);
+  }
+  // q's ids count up in reversed order: re-label them with the original ids.
+  for (std::size_t i = 0; i < q.size(); ++i) q.id[i] = p.id[p.size() - 1 - i];
+  const Vec3 e = gauge.normal_strain(q);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(e[k], strain[k], 1e-12) << "axis " << k;
 }

@@ -24,7 +24,8 @@ bool servo_to_rest(Simulation& sim, double tol, std::uint64_t max_cycles) {
     for (std::size_t w = 0; w < sim.walls.size(); ++w) {
       const Wall& wall = sim.walls[w];
       if (wall.servo.active)
-        met = met && wall.servo.ramp_finished() && std::abs(sim.wall_stress(w) - wall.servo.ramp_end) <= tol * wall.servo.ramp_end;
+        met = met && wall.servo.ramp_finished() &&
+              std::abs(sim.wall_stress(w) - wall.servo.ramp_end) <= tol * wall.servo.ramp_end;
     }
     if (met && sim.unbalanced_force_ratio() < 0.01) return true;
   }
