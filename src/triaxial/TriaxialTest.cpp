@@ -173,9 +173,9 @@ TriaxialResult run_triaxial_test(Simulation& sim, const TriaxialSettings& s, con
       r.isotropic_largest_miss = std::max(r.isotropic_largest_miss, std::abs(sim.wall_stress(w) - s.confining_stress));
     }
     r.isotropic_unbalanced_ratio = sim.unbalanced_force_ratio();
-    // Unconfined, the contact forces are only the locked-in ones (physics.md §5.3) and R_unb,
-    // their ratio to the unbalanced force, stays near 0.05 however long the model cycles: there
-    // the walls alone decide.
+    // Unconfined, the contact forces are only the small locked-in ones (physics.md §5.3), and
+    // R_unb, the unbalanced force over them, stayed at 0.04–0.2 however long the model cycled:
+    // there the walls alone decide.
     const bool at_rest = s.confining_stress == 0.0 || r.isotropic_unbalanced_ratio < s.until_ratio;
     if (ramped && r.isotropic_largest_miss <= allowed && at_rest) {
       r.isotropic_converged = true;
@@ -189,7 +189,8 @@ TriaxialResult run_triaxial_test(Simulation& sim, const TriaxialSettings& s, con
   // Axial loading: the platens close symmetrically at ε̇_a H0 (each at half), the lateral walls
   // keep servoing at σ3. σ3 = 0 keeps them servoing at zero stress rather than removing them:
   // they follow the bulging specimen, which gives the lateral strain from the wall positions,
-  // and they carry only the contacts the zero-target servo touches before retreating.
+  // and they carry only the contacts the zero-target servo touches before retreating. They
+  // follow the most protruding grains, hence the balls' bulk strain beside the walls'.
   const double h0 = separation(sim, box.platen_lo, box.platen_hi);
   const double l0[2] = {separation(sim, box.lateral[0][0], box.lateral[0][1]),
                         separation(sim, box.lateral[1][0], box.lateral[1][1])};
