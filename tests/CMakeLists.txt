@@ -149,11 +149,12 @@ set_tests_properties(triaxial.quick.checks PROPERTIES FIXTURES_REQUIRED quick_tr
 
 # `dembreak calibrate` (issue 7) on the tiny specimen the quick triaxial run saves: the ball
 # friction for a target peak strength, then its table, resume and an unreachable target.
+# Starts from an empty folder: a calibration resumes from the iterations it finds.
 add_test(NAME triaxial.quick.calibrate
-         COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
-                 $<TARGET_FILE:dembreak> calibrate ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-calibration.toml
-                 --set specimen=${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/specimen.ckpt
-                 --out ${CMAKE_BINARY_DIR}/fixtures/quick-calibration --threads 1 --quiet)
+         COMMAND bash -c "rm -rf \"$1\" && OMP_WAIT_POLICY=passive exec \"$0\" calibrate \"$2\" --set specimen=\"$3\" --out \"$1\" --threads 1 --quiet"
+                 $<TARGET_FILE:dembreak> ${CMAKE_BINARY_DIR}/fixtures/quick-calibration
+                 ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-calibration.toml
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/specimen.ckpt)
 set_tests_properties(triaxial.quick.calibrate PROPERTIES FIXTURES_REQUIRED quick_triaxial
                      FIXTURES_SETUP quick_calibration TIMEOUT 300 LABELS triaxial)
 add_test(NAME triaxial.quick.calibrate_checks

@@ -165,8 +165,17 @@ double relative_miss(double y, const Target& t) { return std::abs(y - t.value) /
 Evaluation evaluate(const CalibrationFile& c, const std::filesystem::path& out, std::uint64_t k,
                     const std::vector<double>& parameters, bool quiet) {
   const std::filesystem::path dir = out / fmt::format("iteration_{}", k);
+  // What the run depends on besides files it names: the parameters, every override and the base
+  // scenario's text. A changed specimen file behind the same path is not seen (delete the folder).
   nlohmann::json wanted = nlohmann::json::object();
-  for (std::size_t j = 0; j < c.targets.size(); ++j) wanted[c.targets[j].parameter] = parameters[j];
+  for (std::size_t j = 0; j < c.targets.size(); ++j) wanted["parameters"][c.targets[j].parameter] = parameters[j];
+  wanted["overrides"] = c.fixed_overrides;
+  {
+    std::ifstream base(c.scenario);
+    std::ostringstream text;
+    text << base.rdbuf();
+    wanted["scenario_text"] = text.str();
+  }
   const std::filesystem::path stamp = dir / "calibration_parameters.json";
   bool reuse = false;
   if (std::filesystem::exists(dir / "summary.json") && std::filesystem::exists(stamp)) {

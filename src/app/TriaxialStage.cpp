@@ -87,25 +87,21 @@ class TriaxialStage final : public Stage {
     const TriaxialBox box = find_triaxial_box(ctx.sim, settings.axis);
     for (const double confining : confining_stresses) {
       Simulation model = ctx.sim;
-      StageContext sub{model,
-                       ctx.rng,
-                       ctx.history,
-                       ctx.progress,
-                       ctx.stage_name,
-                       ctx.stage_index,
-                       ctx.stage_count,
-                       0,
-                       ctx.out_dir,
-                       0,
-                       {},
-                       0.0,
-                       false,
-                       0,
-                       {}};
-      sub.save_checkpoint = [&ctx](const std::filesystem::path& path, const nlohmann::json*) {
-        ctx.stage_aux[0] = 1;
-        ctx.save_checkpoint(path, nullptr);
-      };
+      // No history rows and no periodic checkpoints from the copies (see above).
+      StageContext sub{.sim = model,
+                       .rng = ctx.rng,
+                       .history = ctx.history,
+                       .progress = ctx.progress,
+                       .stage_name = ctx.stage_name,
+                       .stage_index = ctx.stage_index,
+                       .stage_count = ctx.stage_count,
+                       .history_interval = 0,
+                       .out_dir = ctx.out_dir,
+                       .checkpoint_interval = 0,
+                       .save_checkpoint = [&ctx](const std::filesystem::path& path, const nlohmann::json*) {
+                         ctx.stage_aux[0] = 1;
+                         ctx.save_checkpoint(path, nullptr);
+                       }};
       TriaxialSettings s = settings;
       s.confining_stress = confining;
       ctx.progress.begin_stage(fmt::format("{} sigma3={:g} MPa", ctx.stage_name, confining / 1e6), 0);

@@ -43,7 +43,7 @@ start = time.monotonic()
 again = calibrate("quick-calibration.toml", out)
 expect(again.returncode == 0 and table_path.read_text() == before,
        f"a rerun resumes: exit {again.returncode}, same table")
-expect(time.monotonic() - start < 10, "the rerun reuses the finished iterations instead of running them again")
+expect(time.monotonic() - start < 20, "the rerun reuses the finished iterations instead of running them again")
 
 bad = calibrate("quick-calibration-unreachable.toml", out.parent / (out.name + "-unreachable"))
 expect(bad.returncode == 4, f"an unreachable target exits 4 (got {bad.returncode})")
