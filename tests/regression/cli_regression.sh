@@ -177,6 +177,7 @@ expect_input_error wrong_dimension_unit "$(loc wrong_dimension_unit material\\.c
 expect_input_error unknown_unit     "$(loc unknown_unit stages\\.0\\.radius_min):.*unknown unit 'parsecs'" "$BAD/unknown_unit.toml"
 expect_input_error unknown_stage_type "$(loc unknown_stage_type stages\\.0\\.type):.*squash"   "$BAD/unknown_stage_type.toml"
 expect_input_error unreachable_porosity "$(loc unreachable_porosity stages\\.0\\.target_porosity):" "$BAD/unreachable_porosity.toml"
+expect_input_error psd_not_monotone "$(loc psd_not_monotone stages\\.0\\.size_distribution\\.passing): element 2 = 0\\.5 is below element 1 = 0\\.6" "$BAD/psd_not_monotone.toml"
 expect_input_error walls_overlap    "$(loc walls_overlap domain\\.hi):.*overlap"               "$BAD/walls_overlap.toml"
 expect_input_error move_wall_unknown "$(loc move_wall_unknown stages\\.1\\.wall):.*'top'"       "$BAD/move_wall_unknown.toml"
 expect_input_error missing_key      "$(loc missing_key stages\\.0\\.radius_min): missing required key" "$BAD/missing_key.toml"
@@ -350,6 +351,9 @@ assert s["bonds"]["installed"] > 0' "$OUT/summary.json"
   on_specimen hole_too_large 'type = "drill"\nname = "d"\nradius = "4 mm"'
   expect_input_error hole_too_large "stage 'd': radius = 0.004 m leaves .* of rock to wall .*min_rock_diameters" \
     "$WORK/hole_too_large.toml"
+  on_specimen ratio_radius_in_hole 'type = "drill"\nname = "d"\nradius = "2 mm"\nratio_radius = "1.5 mm"'
+  expect_input_error ratio_radius_in_hole "$(loc ratio_radius_in_hole stages\\.0\\.ratio_radius):.*0\\.0015 m must exceed the hole radius 0\\.002 m" \
+    "$WORK/ratio_radius_in_hole.toml"
   on_specimen risnes_collapse 'type = "measure"\nname = "m"\nregions = "rings"\nradii = ["2 mm", "4 mm"]\nrisnes = { inner_radius = "2 mm", outer_radius = "5 mm", outer_stress = "2000 MPa" }'
   expect_input_error risnes_collapse "$(loc risnes_collapse stages\\.0\\.risnes\\.outer_stress):.*collapse load" \
     "$WORK/risnes_collapse.toml"
