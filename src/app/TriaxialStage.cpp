@@ -97,6 +97,7 @@ class TriaxialStage final : public Stage {
                        .stage_count = ctx.stage_count,
                        .history_interval = 0,
                        .out_dir = ctx.out_dir,
+                       .unbalanced_ratio = {},  // the copy's whole-specimen R_unb
                        .checkpoint_interval = 0,
                        .save_checkpoint = [&ctx](const std::filesystem::path& path, const nlohmann::json*) {
                          ctx.stage_aux[0] = 1;
