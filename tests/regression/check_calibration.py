@@ -8,6 +8,7 @@ import csv
 import os
 import pathlib
 import re
+import shutil
 import subprocess
 import sys
 import time
@@ -45,10 +46,12 @@ expect(again.returncode == 0 and table_path.read_text() == before,
        f"a rerun resumes: exit {again.returncode}, same table")
 expect(time.monotonic() - start < 20, "the rerun reuses the finished iterations instead of running them again")
 
-bad = calibrate("quick-calibration-unreachable.toml", out.parent / (out.name + "-unreachable"))
+unreachable = out.parent / (out.name + "-unreachable")
+shutil.rmtree(unreachable, ignore_errors=True)  # from scratch: a calibration resumes what it finds
+bad = calibrate("quick-calibration-unreachable.toml", unreachable)
 expect(bad.returncode == 4, f"an unreachable target exits 4 (got {bad.returncode})")
 expect(re.search(r"peak_sigma1@2MPa = 6e\+07 is out of reach: stages\.0\.friction is at its bound 1\.5", bad.stderr)
        is not None, f"the message names the target and the bound: {bad.stderr.strip()[:300]}")
-rows_bad = list(csv.DictReader(open(out.parent / (out.name + "-unreachable") / "calibration.csv")))
+rows_bad = list(csv.DictReader(open(unreachable / "calibration.csv")))
 expect(len(rows_bad) == 1, "it stops after the first iteration, with its table written")
 finish()
