@@ -163,3 +163,32 @@ add_test(NAME breakout.quick.band
                  ${CMAKE_BINARY_DIR}/fixtures/breakout-quick ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control)
 set_tests_properties(breakout.quick.band PROPERTIES FIXTURES_REQUIRED "breakout_quick_run;breakout_quick_control"
                      TIMEOUT 60 LABELS "breakout;open")
+
+# Triaxial tests (issue 7): a tiny 2:1 specimen with its own genesis, compressed at 0 and 5 MPa,
+# then its curves, peaks, Mohr-Coulomb fit and figure checked.
+add_test(NAME triaxial.quick.run
+         COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
+                 $<TARGET_FILE:dembreak> run ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-triaxial.toml
+                 --out ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial --threads 1 --quiet)
+set_tests_properties(triaxial.quick.run PROPERTIES FIXTURES_SETUP quick_triaxial TIMEOUT 300 LABELS triaxial)
+add_test(NAME triaxial.quick.checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_triaxial.py
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial 0 5)
+set_tests_properties(triaxial.quick.checks PROPERTIES FIXTURES_REQUIRED quick_triaxial TIMEOUT 60 LABELS triaxial)
+
+# `dembreak calibrate` (issue 7) on the tiny specimen the quick triaxial run saves: the ball
+# friction for a target peak strength, then its table, resume and an unreachable target.
+# Starts from an empty folder: a calibration resumes from the iterations it finds.
+add_test(NAME triaxial.quick.calibrate
+         COMMAND bash -c "rm -rf \"$1\" && OMP_WAIT_POLICY=passive exec \"$0\" calibrate \"$2\" --set specimen=\"$3\" --out \"$1\" --threads 1 --quiet"
+                 $<TARGET_FILE:dembreak> ${CMAKE_BINARY_DIR}/fixtures/quick-calibration
+                 ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-calibration.toml
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/specimen.ckpt)
+set_tests_properties(triaxial.quick.calibrate PROPERTIES FIXTURES_REQUIRED quick_triaxial
+                     FIXTURES_SETUP quick_calibration TIMEOUT 300 LABELS triaxial)
+add_test(NAME triaxial.quick.calibrate_checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_calibration.py $<TARGET_FILE:dembreak>
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-calibration ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/specimen.ckpt)
+set_tests_properties(triaxial.quick.calibrate_checks PROPERTIES FIXTURES_REQUIRED "quick_triaxial;quick_calibration"
+                     TIMEOUT 120 LABELS triaxial)
