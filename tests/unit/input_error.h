@@ -21,3 +21,11 @@ inline std::string error_of(const std::function<void()>& f) {
 }
 
 }  // namespace dembreak::testing
+
+/// A failure unless the string `text` contains `part`, showing both.
+#define EXPECT_CONTAINS(text, part)                                                                  \
+  do {                                                                                               \
+    const std::string text_ = (text);                                                                \
+    EXPECT_NE(text_.find(part), std::string::npos) << "'" << text_ << "' does not contain '" << (part) \
+                                                   << "'";                                            \
+  } while (false)

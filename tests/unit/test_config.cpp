@@ -37,13 +37,6 @@ Config root_of(toml::table& t) { return Config(t, "", std::make_shared<const std
 
 using dembreak::testing::error_of;
 
-#define EXPECT_CONTAINS(text, part)                                                                  \
-  do {                                                                                               \
-    const std::string text_ = (text);                                                                \
-    EXPECT_NE(text_.find(part), std::string::npos) << "'" << text_ << "' does not contain '" << (part) \
-                                                   << "'";                                            \
-  } while (false)
-
 }  // namespace
 
 // ------------------------------------------------------------------------------- Range -------

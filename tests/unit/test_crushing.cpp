@@ -196,12 +196,7 @@ Scenario parse(const std::string& extra, const std::string& top = "") {
 
 using dembreak::testing::error_of;
 
-#define EXPECT_ERROR(extra, part)                                                                   \
-  do {                                                                                              \
-    const std::string msg_ = error_of([] { parse(extra); });                                        \
-    EXPECT_NE(msg_.find(part), std::string::npos) << "'" << msg_ << "' does not contain '" << (part) \
-                                                  << "'";                                           \
-  } while (false)
+#define EXPECT_ERROR(extra, part) EXPECT_CONTAINS(error_of([] { parse(extra); }), part)
 
 TEST(unitCrushingConfig, DefaultsAndValues) {
   const Scenario none = parse("");

@@ -255,12 +255,7 @@ target_porosity = 0.6
 
 using dembreak::testing::error_of;
 
-#define EXPECT_ERROR(table, part)                                                                   \
-  do {                                                                                              \
-    const std::string msg_ = error_of([] { parse(table); });                                        \
-    EXPECT_NE(msg_.find(part), std::string::npos) << "'" << msg_ << "' does not contain '" << (part) \
-                                                  << "'";                                           \
-  } while (false)
+#define EXPECT_ERROR(table, part) EXPECT_CONTAINS(error_of([] { parse(table); }), part)
 
 TEST(unitSizeDistributionConfig, InlineTableParses) {
   const Scenario sc = parse(R"(size_distribution = { type = "table", diameters = ["0.8 mm", "1.8 mm", "2.6 mm"], passing = [0.0, 0.25, 1.0], basis = "mass", interpolation = "log" })");
