@@ -61,6 +61,7 @@ add_library(dembreak_lib
   src/triaxial/TriaxialTest.cpp
   src/app/TriaxialStage.cpp
   src/app/Calibration.cpp
+  src/app/MaterialProperties.cpp
   src/measure/Region.cpp
   src/measure/Measurement.cpp
   src/breakout/BreakoutAnalysis.cpp

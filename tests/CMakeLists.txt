@@ -102,6 +102,20 @@ set_tests_properties(specimen.quick.risnes PROPERTIES FIXTURES_SETUP quick_risne
 add_test(NAME specimen.quick.risnes_checks
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_radial_profile.py ${CMAKE_BINARY_DIR}/fixtures/quick-risnes 0.15)
 set_tests_properties(specimen.quick.risnes_checks PROPERTIES FIXTURES_REQUIRED quick_risnes TIMEOUT 60 LABELS specimen)
+# The same drilled cylinder against Risnes for the quick triaxial run's own C, φ, ν (issue 7).
+add_test(NAME specimen.quick.risnes_material
+         COMMAND $<TARGET_FILE:dembreak> run ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-risnes-material.toml
+                 --set specimen=${CMAKE_BINARY_DIR}/fixtures/quick-risnes/drilled.ckpt
+                 --set stages.0.risnes.properties_from=${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/summary.json
+                 --out ${CMAKE_BINARY_DIR}/fixtures/quick-risnes-material --quiet)
+set_tests_properties(specimen.quick.risnes_material PROPERTIES FIXTURES_REQUIRED "quick_risnes;quick_triaxial"
+                     FIXTURES_SETUP quick_risnes_material TIMEOUT 120 LABELS "specimen;triaxial")
+add_test(NAME specimen.quick.risnes_material_checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_material_comparison.py
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-risnes-material ${CMAKE_BINARY_DIR}/fixtures/quick-risnes
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/summary.json $<TARGET_FILE:dembreak>)
+set_tests_properties(specimen.quick.risnes_material_checks PROPERTIES FIXTURES_REQUIRED quick_risnes_material
+                     TIMEOUT 60 LABELS "specimen;triaxial")
 
 # Study scale, on request: the hollow cylinder of the study (R_o = 80 mm, R_i = 8 mm).
 add_test(NAME study.verify_risnes

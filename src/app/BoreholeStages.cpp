@@ -10,6 +10,7 @@
 
 #include "analytic/Kirsch.h"
 #include "analytic/Risnes.h"
+#include "app/MaterialProperties.h"
 #include "app/Progress.h"
 #include "app/Stages.h"
 #include "core/Error.h"
@@ -307,6 +308,7 @@ class MeasureStage final : public Stage {
   std::vector<double> ring_edges;  ///< rings: r_0 < r_1 < … (m)
   std::optional<KirschProblem> kirsch;
   std::optional<RisnesProblem> risnes;
+  std::optional<MeasuredMaterial> measured;  ///< where the analytic ν (and C, φ) came from, if not the table
   // spheres and columns
   std::vector<Region> regions;
   std::array<int, 2> grid_cells{1, 1};
@@ -344,6 +346,11 @@ class MeasureStage final : public Stage {
                                                          : fmt::format("region {}", k);
       throw InputError(fmt::format("stage '{}': measurement region outside the specimen: {} {}", name, what, why));
     }
+  }
+
+  nlohmann::json measured_json() const {
+    return {{"summary", measured->summary},
+            {"poisson_ratio_confinements_Pa", measured->poisson_sigma3_Pa}};
   }
 
   nlohmann::json run_sectors(StageContext& ctx, const VerticalAxis& c) const {
@@ -394,7 +401,9 @@ class MeasureStage final : public Stage {
       rms = std::sqrt(rms / static_cast<double>(stt_dem.size()));
       result["kirsch"] = {{"stt_rms_difference_MPa", rms},
                           {"stt_correlation", pearson(stt_dem, stt_an)},
-                          {"szz_cos2theta_amplitude_analytic_MPa", cos2theta_amplitude(thetas, szz_an)}};
+                          {"szz_cos2theta_amplitude_analytic_MPa", cos2theta_amplitude(thetas, szz_an)},
+                          {"poisson_ratio", kirsch->poisson_ratio}};
+      if (measured) result["kirsch"]["properties_from"] = measured_json();
     }
     return result;
   }
@@ -407,12 +416,12 @@ class MeasureStage final : public Stage {
     std::string out = "r_mm,sr_dem,st_dem,sz_dem";
     if (analytic) out += ",sr_analytic,st_analytic,sz_analytic";
     out += ",srt_dem,r_inner_m,r_outer_m,particles,porosity,coordination_number,sliding_fraction\n";
-    double peak_st = -INFINITY, peak_r = 0.0, worst_far = 0.0;
+    double peak_st = -INFINITY, peak_r = 0.0, peak_r0 = 0.0, peak_r1 = 0.0, worst_far = 0.0;
     nlohmann::json far = nlohmann::json::array();
     for (std::size_t k = 0; k + 1 < ring_edges.size(); ++k) {
       const double r0 = ring_edges[k], r1 = ring_edges[k + 1], mid = 0.5 * (r0 + r1);
       const CombinedMeasurement m = combine({measure_region(sim, annular_ring(c, r0, r1))});
-      if (m.tt > peak_st) peak_st = m.tt, peak_r = mid;
+      if (m.tt > peak_st) peak_st = m.tt, peak_r = mid, peak_r0 = r0, peak_r1 = r1;
       fmt::format_to(std::back_inserter(out), "{:.4f},{:.6f},{:.6f},{:.6f}", mid * 1e3, m.rr / 1e6, m.tt / 1e6,
                      m.zz / 1e6);
       if (analytic) {
@@ -468,7 +477,12 @@ class MeasureStage final : public Stage {
       result["risnes"] = {{"profile_file", curve_file},
                           {"plastic_radius_m", cyl->plastic_radius()},
                           {"peak_st_radius_minus_plastic_radius_m", peak_r - cyl->plastic_radius()},
-                          {"max_relative_difference_beyond_2Ri", worst_far}};
+                          {"max_relative_difference_beyond_2Ri", worst_far},
+                          {"peak_st_ring_m", {peak_r0, peak_r1}},
+                          {"cohesion_Pa", risnes->cohesion},
+                          {"friction_angle_deg", risnes->friction_angle},
+                          {"poisson_ratio", risnes->poisson_ratio}};
+      if (measured) result["risnes"]["properties_from"] = measured_json();
     }
     return result;
   }
@@ -529,6 +543,36 @@ class FigureStage final : public Stage {
     return {{"figure", output}};
   }
 };
+
+}  // namespace
+
+namespace {
+
+/// `properties_from` of a kirsch/risnes table: the macro-properties of a triaxial run or a
+/// calibration instead of the values written in the table (which it then refuses).
+std::optional<MeasuredMaterial> read_properties_from(Config& k, std::initializer_list<const char*> replaced) {
+  if (!k.has("properties_from")) {
+    if (k.has("poisson_source")) k.fail("poisson_source", "applies only with properties_from");
+    return std::nullopt;
+  }
+  for (const char* key : replaced)
+    if (k.has(key)) k.fail(key, "give either this value or properties_from, not both");
+  const std::string path = k.string("properties_from", std::nullopt);
+  const PoissonSource source =
+      k.choice("poisson_source", "walls", {"walls", "bulk"}) == "walls" ? PoissonSource::walls : PoissonSource::bulk;
+  try {
+    return read_measured_material(path, source);
+  } catch (const InputError& e) {
+    k.fail("properties_from", e.what());
+  }
+}
+
+double checked_poisson(const Config& k, const MeasuredMaterial& m) {
+  if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
+    k.fail("properties_from", fmt::format("'{}': the confined tests' mean Poisson ratio {:.6g} is outside (-1, 0.5)",
+                                          m.summary, m.poisson_ratio));
+  return m.poisson_ratio;
+}
 
 }  // namespace
 
@@ -634,11 +678,14 @@ std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg,
       p.sigma_H = k.quantity("sigma_H", Dimension::stress, std::nullopt);
       p.sigma_h = k.quantity("sigma_h", Dimension::stress, std::nullopt);
       p.sigma_v = k.quantity("sigma_v", Dimension::stress, std::nullopt);
-      p.poisson_ratio = k.number("poisson_ratio", 0.2, {-1.0, 0.5, true, true});
+      const std::optional<MeasuredMaterial> measured = read_properties_from(k, {"poisson_ratio"});
+      p.poisson_ratio = measured ? checked_poisson(k, *measured)
+                                 : k.number("poisson_ratio", 0.2, {-1.0, 0.5, true, true});
       p.hole_radius = k.quantity("hole_radius", Dimension::length, std::nullopt, Range::positive());
       k.finish();
       analytic_in_hole("kirsch", p.hole_radius);
       s->kirsch = p;
+      s->measured = measured;
     }
     if (cfg.is_table("risnes")) {
       if (s->set != RegionSet::rings) cfg.fail("risnes", "the Risnes profile needs regions = \"rings\"");
@@ -647,9 +694,25 @@ std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg,
       RisnesProblem p{};
       p.inner_radius = k.quantity("inner_radius", Dimension::length, std::nullopt, Range::positive());
       p.outer_radius = k.quantity("outer_radius", Dimension::length, std::nullopt, Range::positive());
-      p.cohesion = k.quantity("cohesion", Dimension::stress, 4.3e6, Range::positive());
-      p.friction_angle = k.quantity("friction_angle", Dimension::angle, 46.5, {0.0, 90.0, true, true});
-      p.poisson_ratio = k.number("poisson_ratio", 0.2, {-1.0, 0.5, true, true});
+      const std::optional<MeasuredMaterial> measured =
+          read_properties_from(k, {"cohesion", "friction_angle", "poisson_ratio"});
+      if (measured) {
+        if (!measured->has_mohr_coulomb)
+          k.fail("properties_from", fmt::format("'{}' has no Mohr-Coulomb fit (it needs peaks at two or more "
+                                                "confining stresses)", measured->summary));
+        if (!(measured->cohesion_Pa > 0.0 && measured->friction_angle_deg > 0.0 && measured->friction_angle_deg < 90.0))
+          k.fail("properties_from", fmt::format("'{}': C = {:.6g} MPa, φ = {:.6g}° is not a Mohr-Coulomb material "
+                                                "(C > 0, 0 < φ < 90°)",
+                                                measured->summary, measured->cohesion_Pa / 1e6,
+                                                measured->friction_angle_deg));
+        p.cohesion = measured->cohesion_Pa;
+        p.friction_angle = measured->friction_angle_deg;
+        p.poisson_ratio = checked_poisson(k, *measured);
+      } else {
+        p.cohesion = k.quantity("cohesion", Dimension::stress, 4.3e6, Range::positive());
+        p.friction_angle = k.quantity("friction_angle", Dimension::angle, 46.5, {0.0, 90.0, true, true});
+        p.poisson_ratio = k.number("poisson_ratio", 0.2, {-1.0, 0.5, true, true});
+      }
       p.outer_stress = k.quantity("outer_stress", Dimension::stress, std::nullopt, Range::non_negative());
       if (!(p.outer_radius > p.inner_radius))
         k.fail("outer_radius", fmt::format("{} m must exceed inner_radius = {} m", p.outer_radius, p.inner_radius));
@@ -664,6 +727,7 @@ std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg,
         cfg.fail("outer_radius", fmt::format("{} m lies beyond risnes.outer_radius = {} m", s->outer_radius,
                                              p.outer_radius));
       s->risnes = p;
+      s->measured = measured;
     }
     return s;
   }

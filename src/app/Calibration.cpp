@@ -268,6 +268,13 @@ void write_outputs(const CalibrationFile& c, const std::filesystem::path& out, c
     frag += fmt::format("\"{}\" = {{ value = {:.9g}, target = {:.9g} }}\n", c.targets[j].label(),
                         history[best].values[j], c.targets[j].value);
   write_file_atomically(out / "calibrated.toml", frag);
+  // For the analytic comparisons' properties_from (MaterialProperties.h): the best iteration's run.
+  const nlohmann::json index{{"best_iteration", best},
+                             {"best_summary", fmt::format("iteration_{}/summary.json", best)},
+                             {"every_target_met", met},
+                             {"max_relative_miss", history[best].worst_miss},
+                             {"iterations", history.size()}};
+  write_file_atomically(out / "calibration.json", index.dump(2) + "\n");
 }
 
 }  // namespace

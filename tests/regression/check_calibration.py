@@ -5,6 +5,7 @@ the best row's), its resume (a rerun reuses every finished iteration and gives t
 and a calibration whose target is out of reach (exit 4, message naming the target and the bound).
 Usage: check_calibration.py DEMBREAK OUT_DIR SCENARIO_DIR SPECIMEN_CKPT"""
 import csv
+import json
 import os
 import pathlib
 import re
@@ -38,6 +39,11 @@ m = re.search(r'"stages\.0\.friction=([0-9.eE+-]+)"', fragment)
 expect(m is not None and abs(float(m.group(1)) - float(last["stages.0.friction"])) < 1e-6 * float(m.group(1)),
        "calibrated.toml gives the converged friction as an override")
 expect(all((out / f"iteration_{k}" / "summary.json").exists() for k in range(len(rows))), "every iteration kept")
+index = json.loads((out / "calibration.json").read_text())
+best = min(range(len(rows)), key=lambda k: float(rows[k]["max_relative_miss"]))
+expect(index["best_iteration"] == best and index["best_summary"] == f"iteration_{best}/summary.json"
+       and index["every_target_met"] is True and index["iterations"] == len(rows),
+       f"calibration.json names the best iteration ({best}) for properties_from")
 
 before = table_path.read_text()
 start = time.monotonic()

@@ -360,6 +360,26 @@ assert s["bonds"]["installed"] > 0' "$OUT/summary.json"
   on_specimen kirsch_in_hole 'type = "measure"\nname = "m"\ninner_radius = "1 mm"\nouter_radius = "3 mm"\nkirsch = { sigma_H = "40 MPa", sigma_h = "20 MPa", sigma_v = "30 MPa", hole_radius = "2 mm" }'
   expect_input_error kirsch_in_hole "$(loc kirsch_in_hole stages\\.0\\.inner_radius):.*inside the hole" \
     "$WORK/kirsch_in_hole.toml"
+  # properties_from: the analytic material of a triaxial run's summary.json (MaterialProperties.h)
+  printf '{"triaxial": {"cohesion_Pa": 2e6, "friction_angle_deg": 40.0, "peaks": [{"sigma3_Pa": 0.0, "poisson": 6.0}]}}\n' \
+    >"$WORK/unconfined_only.json"
+  printf '{"stages": []}\n' >"$WORK/no_triaxial.json"
+  risnes_from='type = "measure"\nname = "m"\nregions = "rings"\nradii = ["2 mm", "4 mm"]\nrisnes = { inner_radius = "2 mm", outer_radius = "5 mm", outer_stress = "5 MPa"'
+  on_specimen risnes_from_and_value "$risnes_from, cohesion = \"4 MPa\", properties_from = \"$WORK/no_triaxial.json\" }"
+  expect_input_error risnes_from_and_value "$(loc risnes_from_and_value stages\\.0\\.risnes\\.cohesion):.*either this value or properties_from" \
+    "$WORK/risnes_from_and_value.toml"
+  on_specimen risnes_from_missing "$risnes_from, properties_from = \"$WORK/nothing.json\" }"
+  expect_input_error risnes_from_missing "$(loc risnes_from_missing stages\\.0\\.risnes\\.properties_from):.*nothing\\.json': no such file" \
+    "$WORK/risnes_from_missing.toml"
+  on_specimen risnes_from_no_triaxial "$risnes_from, properties_from = \"$WORK/no_triaxial.json\" }"
+  expect_input_error risnes_from_no_triaxial "$(loc risnes_from_no_triaxial stages\\.0\\.risnes\\.properties_from):.*no triaxial block" \
+    "$WORK/risnes_from_no_triaxial.toml"
+  on_specimen risnes_from_unconfined "$risnes_from, properties_from = \"$WORK/unconfined_only.json\" }"
+  expect_input_error risnes_from_unconfined "$(loc risnes_from_unconfined stages\\.0\\.risnes\\.properties_from):.*no confined test" \
+    "$WORK/risnes_from_unconfined.toml"
+  on_specimen poisson_source_alone "$risnes_from, poisson_source = \"bulk\" }"
+  expect_input_error poisson_source_alone "$(loc poisson_source_alone stages\\.0\\.risnes\\.poisson_source):.*only with properties_from" \
+    "$WORK/poisson_source_alone.toml"
   printf '[material]\ncontact_modulus = 1e9\n' >>"$WORK/from_specimen.toml"
   expect_input_error specimen_with_material "from_specimen\.toml:[0-9]+:[0-9]+: material: comes from the specimen" \
     "$WORK/from_specimen.toml"

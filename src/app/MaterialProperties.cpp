@@ -1,0 +1,76 @@
+#include "app/MaterialProperties.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/Error.h"
+
+namespace dembreak {
+
+namespace {
+
+nlohmann::json parse_json_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(fmt::format("'{}': cannot be opened", file.string()));
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded()) throw InputError(fmt::format("'{}': not valid JSON", file.string()));
+  return j;
+}
+
+/// The summary.json that `path` stands for (see the header).
+std::filesystem::path summary_file(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(path)) throw InputError(fmt::format("'{}': no such file or folder", path.string()));
+  fs::path calibration;
+  if (fs::is_directory(path)) {
+    if (fs::exists(path / "calibration.json")) calibration = path / "calibration.json";
+    else if (fs::exists(path / "summary.json")) return path / "summary.json";
+    else
+      throw InputError(fmt::format("'{}': the folder has neither calibration.json (dembreak calibrate) nor "
+                                   "summary.json (dembreak run)",
+                                   path.string()));
+  } else if (path.filename() == "calibration.json") {
+    calibration = path;
+  } else {
+    return path;
+  }
+  const nlohmann::json c = parse_json_file(calibration);
+  if (!c.contains("best_summary") || !c["best_summary"].is_string())
+    throw InputError(fmt::format("'{}': has no best_summary", calibration.string()));
+  return calibration.parent_path() / c["best_summary"].get<std::string>();
+}
+
+}  // namespace
+
+MeasuredMaterial read_measured_material(const std::string& path, PoissonSource source) {
+  MeasuredMaterial m;
+  const std::filesystem::path file = summary_file(path);
+  m.summary = file.string();
+  const nlohmann::json j = parse_json_file(file);
+  if (!j.contains("triaxial") || !j["triaxial"].is_object())
+    throw InputError(fmt::format("'{}': has no triaxial block (the run had no triaxial stage)", m.summary));
+  const nlohmann::json& t = j["triaxial"];
+  if (t.contains("cohesion_Pa") && t.contains("friction_angle_deg")) {
+    m.has_mohr_coulomb = true;
+    m.cohesion_Pa = t["cohesion_Pa"].get<double>();
+    m.friction_angle_deg = t["friction_angle_deg"].get<double>();
+  }
+  const char* key = source == PoissonSource::walls ? "poisson" : "poisson_bulk";
+  double sum = 0.0;
+  if (t.contains("peaks"))
+    for (const auto& peak : t["peaks"]) {
+      if (!(peak.value("sigma3_Pa", 0.0) > 0.0) || !peak.contains(key) || !peak[key].is_number()) continue;
+      sum += peak[key].get<double>();
+      m.poisson_sigma3_Pa.push_back(peak["sigma3_Pa"].get<double>());
+    }
+  if (m.poisson_sigma3_Pa.empty())
+    throw InputError(fmt::format("'{}': no confined test (σ3 > 0) with a '{}' value to take the Poisson ratio from",
+                                 m.summary, key));
+  m.poisson_ratio = sum / static_cast<double>(m.poisson_sigma3_Pa.size());
+  return m;
+}
+
+}  // namespace dembreak

@@ -1,0 +1,29 @@
+// Macro-properties of the DEM material as its own triaxial tests measured them (issue 7), for the
+// analytic comparisons of physics.md §8: Kirsch needs ν, Risnes C, φ and ν.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace dembreak {
+
+/// Which Poisson's ratio of the confined tests: from the wall positions (the laboratory reading)
+/// or from the least-squares bulk strain of the balls.
+enum class PoissonSource { walls, bulk };
+
+struct MeasuredMaterial {
+  std::string summary;                 ///< the summary.json the values came from
+  double cohesion_Pa = 0.0;            ///< Mohr–Coulomb fit of the peaks, σ1 = C0 + N σ3
+  double friction_angle_deg = 0.0;
+  bool has_mohr_coulomb = false;       ///< false when the fit did not exist (fewer than two peaks, N ≤ 1)
+  double poisson_ratio = 0.0;          ///< mean over the confined tests (σ3 > 0)
+  std::vector<double> poisson_sigma3_Pa;  ///< the confinements averaged
+};
+
+/// Reads `path`: a summary.json of a run with a `triaxial` stage, a `dembreak calibrate` output
+/// folder (its best iteration, named in calibration.json), or a folder holding a summary.json.
+/// The unconfined test is left out of ν: its zero-stress walls follow protruding grains and read
+/// values far above 0.5 (README, triaxial). Throws InputError naming the file and what is missing.
+MeasuredMaterial read_measured_material(const std::string& path, PoissonSource source);
+
+}  // namespace dembreak

@@ -1,0 +1,79 @@
+// The analytic comparisons' material from a triaxial run or a calibration (properties_from).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "app/MaterialProperties.h"
+#include "core/Error.h"
+#include "input_error.h"
+
+namespace dembreak {
+namespace {
+using testing::error_of;
+
+class MeasuredMaterialTest : public ::testing::Test {
+ protected:
+  std::filesystem::path dir;
+  void SetUp() override {
+    dir = std::filesystem::temp_directory_path() /
+          ("dembreak-material-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir / "iteration_2");
+  }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+  static void write(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
+  // Three tests: the unconfined one reads ν = 6 from walls that follow protruding grains.
+  static constexpr const char* summary =
+      R"({"triaxial": {"cohesion_Pa": 1.5e6, "friction_angle_deg": 41.0, "peaks": [
+          {"sigma3_Pa": 0.0, "poisson": 6.0, "poisson_bulk": 1.9},
+          {"sigma3_Pa": 5e6, "poisson": 0.35, "poisson_bulk": 0.37},
+          {"sigma3_Pa": 1e7, "poisson": 0.25, "poisson_bulk": 0.31}]}})";
+};
+
+TEST_F(MeasuredMaterialTest, SummaryGivesTheFitAndTheConfinedMeanPoissonRatio) {
+  write(dir / "summary.json", summary);
+  const MeasuredMaterial m = read_measured_material((dir / "summary.json").string(), PoissonSource::walls);
+  EXPECT_TRUE(m.has_mohr_coulomb);
+  EXPECT_DOUBLE_EQ(m.cohesion_Pa, 1.5e6);
+  EXPECT_DOUBLE_EQ(m.friction_angle_deg, 41.0);
+  EXPECT_DOUBLE_EQ(m.poisson_ratio, 0.30);
+  EXPECT_EQ(m.poisson_sigma3_Pa, (std::vector<double>{5e6, 1e7}));
+  EXPECT_DOUBLE_EQ(read_measured_material(dir.string(), PoissonSource::bulk).poisson_ratio, 0.34);
+}
+
+TEST_F(MeasuredMaterialTest, CalibrationFolderGivesItsBestIteration) {
+  write(dir / "summary.json", R"({"triaxial": {"peaks": []}})");  // a calibration.json takes precedence
+  write(dir / "iteration_2" / "summary.json", summary);
+  write(dir / "calibration.json", R"({"best_iteration": 2, "best_summary": "iteration_2/summary.json"})");
+  const MeasuredMaterial m = read_measured_material(dir.string(), PoissonSource::walls);
+  EXPECT_EQ(std::filesystem::path(m.summary), dir / "iteration_2" / "summary.json");
+  EXPECT_DOUBLE_EQ(m.cohesion_Pa, 1.5e6);
+  EXPECT_DOUBLE_EQ(read_measured_material((dir / "calibration.json").string(), PoissonSource::walls).poisson_ratio,
+                   0.30);
+}
+
+TEST_F(MeasuredMaterialTest, MissingPiecesAreNamed) {
+  EXPECT_CONTAINS(error_of([&] { read_measured_material((dir / "none.json").string(), PoissonSource::walls); }),
+                  "none.json': no such file");
+  EXPECT_CONTAINS(error_of([&] { read_measured_material(dir.string(), PoissonSource::walls); }),
+                  "neither calibration.json");
+  write(dir / "summary.json", "{not json");
+  EXPECT_CONTAINS(error_of([&] { read_measured_material(dir.string(), PoissonSource::walls); }),
+                  "not valid JSON");
+  write(dir / "summary.json", R"({"stages": []})");
+  EXPECT_CONTAINS(error_of([&] { read_measured_material(dir.string(), PoissonSource::walls); }),
+                  "has no triaxial block");
+  write(dir / "summary.json", R"({"triaxial": {"peaks": [{"sigma3_Pa": 0.0, "poisson": 6.0}]}})");
+  const std::string unconfined =
+      error_of([&] { read_measured_material(dir.string(), PoissonSource::walls); });
+  EXPECT_CONTAINS(unconfined, "no confined test");
+  write(dir / "summary.json", R"({"triaxial": {"peaks": [{"sigma3_Pa": 5e6, "poisson": 0.3}]}})");
+  EXPECT_FALSE(read_measured_material(dir.string(), PoissonSource::walls).has_mohr_coulomb);
+  write(dir / "calibration.json", R"({"best_iteration": 2})");
+  EXPECT_CONTAINS(error_of([&] { read_measured_material(dir.string(), PoissonSource::walls); }),
+                  "has no best_summary");
+}
+
+}  // namespace
+}  // namespace dembreak
