@@ -64,6 +64,7 @@ add_library(dembreak_lib
   src/app/MaterialProperties.cpp
   src/measure/Region.cpp
   src/measure/Measurement.cpp
+  src/measure/InertialNumber.cpp
   src/breakout/BreakoutAnalysis.cpp
   src/vtk/VtkWriter.cpp
   src/vtk/VtkSnapshot.cpp

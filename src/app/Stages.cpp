@@ -12,42 +12,10 @@
 #include "bond/BondInstaller.h"
 #include "core/Distribution.h"
 #include "core/Error.h"
+#include "measure/InertialNumber.h"
 #include "specimen/RandomPacking.h"
 
 namespace dembreak {
-
-double inertial_number(const Simulation& sim) {
-  const ParticleStore& p = sim.particles;
-  if (p.size() == 0) return 0.0;
-  double rate = 0.0, stress = 0.0;
-  std::size_t loaded = 0;
-  for (std::size_t w = 0; w < sim.walls.size(); ++w) {
-    const Wall& wall = sim.walls[w];
-    if (wall.touching > 0) {
-      stress += std::max(0.0, sim.wall_stress(w));
-      ++loaded;
-    }
-    if (wall.velocity == 0.0) continue;
-    double length = 0.0;
-    if (!wall.is_plane()) {
-      length = wall.radius;
-    } else {
-      for (const Wall& other : sim.walls)
-        if (other.is_plane() && dot(other.normal, wall.normal) < -1.0 + 1e-12)
-          length = std::max(length, dot(other.point - wall.point, wall.normal));
-      if (!(length > 0.0)) length = std::abs(dot(sim.domain.hi - sim.domain.lo, wall.normal));
-    }
-    if (length > 0.0) rate = std::max(rate, std::abs(wall.velocity) / length);
-  }
-  if (loaded == 0 || !(stress > 0.0) || rate == 0.0) return 0.0;
-  double diameter = 0.0, density = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    diameter += 2.0 * p.radius[i];
-    density += p.mass[i] / (4.0 / 3.0 * std::numbers::pi * p.radius[i] * p.radius[i] * p.radius[i]);
-  }
-  const auto n = static_cast<double>(p.size());
-  return rate * (diameter / n) * std::sqrt((density / n) / (stress / static_cast<double>(loaded)));
-}
 
 std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ratio) {
   const std::uint64_t history_interval = ctx.history_interval;

@@ -25,11 +25,6 @@ struct EquilibriumCriteria {
 /// Cycles until every servo ramp has finished, every servo wall meets its target and
 /// R_unb < until_ratio, checked every 100 stage cycles; cycles counted from stage cycle
 /// `origin`. Throws SimulationError with the reached stresses after max_cycles.
-/// I = ε̇ d̄ sqrt(ρ/p) of physics.md §3.5: ε̇ the fastest wall strain rate (|v| over the distance
-/// to the facing wall, or over the radius of a cylinder), d̄ the mean diameter, ρ the inertial
-/// density (density scaling included) and p the mean stress on the walls. 0 with no moving wall
-/// or no wall stress.
-double inertial_number(const Simulation& sim);
 std::uint64_t equilibrate(StageContext& ctx, const EquilibriumCriteria& eq, std::uint64_t origin);
 EquilibriumCriteria read_equilibrium(Config& cfg, std::uint64_t default_max_cycles);
 /// servo, remove_floaters, friction, save; nullptr for other types.
