@@ -82,6 +82,20 @@ set_tests_properties(specimen.quick.drill_kirsch PROPERTIES FIXTURES_REQUIRED qu
 add_test(NAME specimen.quick.drill_kirsch_checks
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_wall_stress.py ${CMAKE_BINARY_DIR}/fixtures/quick-kirsch 12 0.85)
 set_tests_properties(specimen.quick.drill_kirsch_checks PROPERTIES FIXTURES_REQUIRED quick_kirsch TIMEOUT 60 LABELS specimen)
+# The same drilled specimen against Kirsch for the quick triaxial run's own ν (issue 7).
+add_test(NAME specimen.quick.kirsch_material
+         COMMAND $<TARGET_FILE:dembreak> run ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-kirsch-material.toml
+                 --set specimen=${CMAKE_BINARY_DIR}/fixtures/quick-kirsch/drilled.ckpt
+                 --set stages.0.kirsch.properties_from=${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/summary.json
+                 --out ${CMAKE_BINARY_DIR}/fixtures/quick-kirsch-material --quiet)
+set_tests_properties(specimen.quick.kirsch_material PROPERTIES FIXTURES_REQUIRED "quick_kirsch;quick_triaxial"
+                     FIXTURES_SETUP quick_kirsch_material TIMEOUT 120 LABELS "specimen;triaxial")
+add_test(NAME specimen.quick.kirsch_material_checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_material_comparison.py
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-kirsch-material ${CMAKE_BINARY_DIR}/fixtures/quick-kirsch
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/summary.json $<TARGET_FILE:dembreak>)
+set_tests_properties(specimen.quick.kirsch_material_checks PROPERTIES FIXTURES_REQUIRED quick_kirsch_material
+                     TIMEOUT 60 LABELS "specimen;triaxial")
 
 # Study scale, on request: the study's elastic verification (Fig. 4) on the Castlegate specimen.
 add_test(NAME study.verify_kirsch
