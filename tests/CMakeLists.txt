@@ -72,6 +72,25 @@ add_test(NAME study.castlegate_specimen.checks
 set_tests_properties(study.castlegate_specimen.checks PROPERTIES FIXTURES_REQUIRED castlegate_specimen
                      TIMEOUT 60 LABELS study)
 
+# A drilled state of the quick fixture <case> (kirsch or risnes) measured again against the analytic
+# field for the quick triaxial run's own ν (and C, φ) via properties_from (issue 7).
+function(add_material_comparison case)
+  set(dir ${CMAKE_BINARY_DIR}/fixtures)
+  add_test(NAME specimen.quick.${case}_material
+           COMMAND $<TARGET_FILE:dembreak> run ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-${case}-material.toml
+                   --set specimen=${dir}/quick-${case}/drilled.ckpt
+                   --set stages.0.${case}.properties_from=${dir}/quick-triaxial/summary.json
+                   --out ${dir}/quick-${case}-material --quiet)
+  set_tests_properties(specimen.quick.${case}_material PROPERTIES FIXTURES_REQUIRED "quick_${case};quick_triaxial"
+                       FIXTURES_SETUP quick_${case}_material TIMEOUT 120 LABELS "specimen;triaxial")
+  add_test(NAME specimen.quick.${case}_material_checks
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_material_comparison.py
+                   ${dir}/quick-${case}-material ${dir}/quick-${case} ${dir}/quick-triaxial/summary.json
+                   $<TARGET_FILE:dembreak>)
+  set_tests_properties(specimen.quick.${case}_material_checks PROPERTIES FIXTURES_REQUIRED quick_${case}_material
+                       TIMEOUT 60 LABELS "specimen;triaxial")
+endfunction()
+
 # Drilling the shared quick specimen under an anisotropic far field (elastic, unbreakable bonds).
 add_test(NAME specimen.quick.drill_kirsch
          COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
@@ -82,20 +101,7 @@ set_tests_properties(specimen.quick.drill_kirsch PROPERTIES FIXTURES_REQUIRED qu
 add_test(NAME specimen.quick.drill_kirsch_checks
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_wall_stress.py ${CMAKE_BINARY_DIR}/fixtures/quick-kirsch 12 0.85)
 set_tests_properties(specimen.quick.drill_kirsch_checks PROPERTIES FIXTURES_REQUIRED quick_kirsch TIMEOUT 60 LABELS specimen)
-# The same drilled specimen against Kirsch for the quick triaxial run's own ν (issue 7).
-add_test(NAME specimen.quick.kirsch_material
-         COMMAND $<TARGET_FILE:dembreak> run ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-kirsch-material.toml
-                 --set specimen=${CMAKE_BINARY_DIR}/fixtures/quick-kirsch/drilled.ckpt
-                 --set stages.0.kirsch.properties_from=${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/summary.json
-                 --out ${CMAKE_BINARY_DIR}/fixtures/quick-kirsch-material --quiet)
-set_tests_properties(specimen.quick.kirsch_material PROPERTIES FIXTURES_REQUIRED "quick_kirsch;quick_triaxial"
-                     FIXTURES_SETUP quick_kirsch_material TIMEOUT 120 LABELS "specimen;triaxial")
-add_test(NAME specimen.quick.kirsch_material_checks
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_material_comparison.py
-                 ${CMAKE_BINARY_DIR}/fixtures/quick-kirsch-material ${CMAKE_BINARY_DIR}/fixtures/quick-kirsch
-                 ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/summary.json $<TARGET_FILE:dembreak>)
-set_tests_properties(specimen.quick.kirsch_material_checks PROPERTIES FIXTURES_REQUIRED quick_kirsch_material
-                     TIMEOUT 60 LABELS "specimen;triaxial")
+add_material_comparison(kirsch)
 
 # Study scale, on request: the study's elastic verification (Fig. 4) on the Castlegate specimen.
 add_test(NAME study.verify_kirsch
@@ -116,20 +122,7 @@ set_tests_properties(specimen.quick.risnes PROPERTIES FIXTURES_SETUP quick_risne
 add_test(NAME specimen.quick.risnes_checks
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_radial_profile.py ${CMAKE_BINARY_DIR}/fixtures/quick-risnes 0.15)
 set_tests_properties(specimen.quick.risnes_checks PROPERTIES FIXTURES_REQUIRED quick_risnes TIMEOUT 60 LABELS specimen)
-# The same drilled cylinder against Risnes for the quick triaxial run's own C, φ, ν (issue 7).
-add_test(NAME specimen.quick.risnes_material
-         COMMAND $<TARGET_FILE:dembreak> run ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-risnes-material.toml
-                 --set specimen=${CMAKE_BINARY_DIR}/fixtures/quick-risnes/drilled.ckpt
-                 --set stages.0.risnes.properties_from=${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/summary.json
-                 --out ${CMAKE_BINARY_DIR}/fixtures/quick-risnes-material --quiet)
-set_tests_properties(specimen.quick.risnes_material PROPERTIES FIXTURES_REQUIRED "quick_risnes;quick_triaxial"
-                     FIXTURES_SETUP quick_risnes_material TIMEOUT 120 LABELS "specimen;triaxial")
-add_test(NAME specimen.quick.risnes_material_checks
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_material_comparison.py
-                 ${CMAKE_BINARY_DIR}/fixtures/quick-risnes-material ${CMAKE_BINARY_DIR}/fixtures/quick-risnes
-                 ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/summary.json $<TARGET_FILE:dembreak>)
-set_tests_properties(specimen.quick.risnes_material_checks PROPERTIES FIXTURES_REQUIRED quick_risnes_material
-                     TIMEOUT 60 LABELS "specimen;triaxial")
+add_material_comparison(risnes)
 
 # Study scale, on request: the hollow cylinder of the study (R_o = 80 mm, R_i = 8 mm).
 add_test(NAME study.verify_risnes
