@@ -350,6 +350,7 @@ class MeasureStage final : public Stage {
 
   nlohmann::json measured_json() const {
     return {{"summary", measured->summary},
+            {"poisson_source", poisson_key(measured->poisson_source)},
             {"poisson_ratio_confinements_Pa", measured->poisson_sigma3_Pa}};
   }
 
@@ -558,8 +559,11 @@ std::optional<MeasuredMaterial> read_properties_from(Config& k, std::initializer
   for (const char* key : replaced)
     if (k.has(key)) k.fail(key, "give either this value or properties_from, not both");
   const std::string path = k.string("properties_from", std::nullopt);
-  const PoissonSource source =
-      k.choice("poisson_source", "walls", {"walls", "bulk"}) == "walls" ? PoissonSource::walls : PoissonSource::bulk;
+  const std::string name = k.choice("poisson_source", "walls", {"walls", "bulk", "walls_10", "bulk_10"});
+  const PoissonSource source = name == "walls"      ? PoissonSource::walls
+                               : name == "bulk"     ? PoissonSource::bulk
+                               : name == "walls_10" ? PoissonSource::walls_10
+                                                    : PoissonSource::bulk_10;
   try {
     return read_measured_material(path, source);
   } catch (const InputError& e) {

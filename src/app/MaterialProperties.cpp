@@ -45,8 +45,19 @@ std::filesystem::path summary_file(const std::filesystem::path& path) {
 
 }  // namespace
 
+const char* poisson_key(PoissonSource source) {
+  switch (source) {
+    case PoissonSource::walls: return "poisson";
+    case PoissonSource::bulk: return "poisson_bulk";
+    case PoissonSource::walls_10: return "poisson_10";
+    case PoissonSource::bulk_10: return "poisson_bulk_10";
+  }
+  return "poisson";
+}
+
 MeasuredMaterial read_measured_material(const std::string& path, PoissonSource source) {
   MeasuredMaterial m;
+  m.poisson_source = source;
   const std::filesystem::path file = summary_file(path);
   m.summary = file.string();
   const nlohmann::json j = parse_json_file(file);
@@ -58,7 +69,7 @@ MeasuredMaterial read_measured_material(const std::string& path, PoissonSource s
     m.cohesion_Pa = t["cohesion_Pa"].get<double>();
     m.friction_angle_deg = t["friction_angle_deg"].get<double>();
   }
-  const char* key = source == PoissonSource::walls ? "poisson" : "poisson_bulk";
+  const char* key = poisson_key(source);
   double sum = 0.0;
   if (t.contains("peaks"))
     for (const auto& peak : t["peaks"]) {

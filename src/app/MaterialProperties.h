@@ -8,8 +8,12 @@
 namespace dembreak {
 
 /// Which Poisson's ratio of the confined tests: from the wall positions (the laboratory reading)
-/// or from the least-squares bulk strain of the balls.
-enum class PoissonSource { walls, bulk };
+/// or from the least-squares bulk strain of the balls; secant to q = 50 % of the peak (the
+/// study's), or to 10 % (`_10`: the small increments of an elastic comparison, TriaxialAnalysis.h).
+enum class PoissonSource { walls, bulk, walls_10, bulk_10 };
+
+/// The summary.json key of each source: poisson, poisson_bulk, poisson_10, poisson_bulk_10.
+const char* poisson_key(PoissonSource source);
 
 struct MeasuredMaterial {
   std::string summary;                 ///< the summary.json the values came from
@@ -17,6 +21,7 @@ struct MeasuredMaterial {
   double friction_angle_deg = 0.0;
   bool has_mohr_coulomb = false;       ///< false when the fit did not exist (fewer than two peaks, N ≤ 1)
   double poisson_ratio = 0.0;          ///< mean over the confined tests (σ3 > 0)
+  PoissonSource poisson_source = PoissonSource::walls;
   std::vector<double> poisson_sigma3_Pa;  ///< the confinements averaged
 };
 

@@ -1,5 +1,7 @@
 #include "triaxial/TriaxialAnalysis.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -37,31 +39,42 @@ MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& sigma3, const std::ve
   return f;
 }
 
-ElasticFromCurve elastic_from_curve(const std::vector<TriaxialPoint>& curve) {
+SecantProperties secant_at(const std::vector<TriaxialPoint>& curve, double fraction) {
   if (curve.size() < 2) throw std::invalid_argument("triaxial curve: needs at least two points");
+  if (!(fraction > 0.0 && fraction <= 1.0)) throw std::invalid_argument("triaxial curve: fraction must be in (0, 1]");
   std::size_t peak = 0;
   for (std::size_t k = 1; k < curve.size(); ++k)
     if (curve[k].deviatoric_stress > curve[peak].deviatoric_stress) peak = k;
   const TriaxialPoint& start = curve.front();
   if (!(curve[peak].deviatoric_stress > start.deviatoric_stress))
     throw std::invalid_argument("triaxial curve: the deviatoric stress never rises above its start");
-  ElasticFromCurve e;
-  e.peak_deviatoric_stress = curve[peak].deviatoric_stress;
-  e.axial_strain_at_peak = curve[peak].axial_strain;
-  const double half = 0.5 * e.peak_deviatoric_stress;
-  // The first crossing of q_max/2 on the way up, interpolated between the points around it.
+  const double level = fraction * curve[peak].deviatoric_stress;
+  // The first crossing of the level on the way up, interpolated between the points around it.
   std::size_t k = 1;
-  while (k < peak && curve[k].deviatoric_stress < half) ++k;
+  while (k < peak && curve[k].deviatoric_stress < level) ++k;
   const TriaxialPoint& a = curve[k - 1];
   const TriaxialPoint& b = curve[k];
   const double t = b.deviatoric_stress > a.deviatoric_stress
-                       ? std::clamp((half - a.deviatoric_stress) / (b.deviatoric_stress - a.deviatoric_stress), 0.0, 1.0)
+                       ? std::clamp((level - a.deviatoric_stress) / (b.deviatoric_stress - a.deviatoric_stress), 0.0, 1.0)
                        : 1.0;
   const double ea = a.axial_strain + t * (b.axial_strain - a.axial_strain);
   const double el = a.lateral_strain + t * (b.lateral_strain - a.lateral_strain);
-  if (!(ea > start.axial_strain)) throw std::invalid_argument("triaxial curve: no axial strain before half the peak");
-  e.young_modulus_50 = (half - start.deviatoric_stress) / (ea - start.axial_strain);
-  e.poisson_ratio = -(el - start.lateral_strain) / (ea - start.axial_strain);
+  if (!(ea > start.axial_strain))
+    throw std::invalid_argument(fmt::format("triaxial curve: no axial strain before {:g} of the peak", fraction));
+  return {(level - start.deviatoric_stress) / (ea - start.axial_strain),
+          -(el - start.lateral_strain) / (ea - start.axial_strain)};
+}
+
+ElasticFromCurve elastic_from_curve(const std::vector<TriaxialPoint>& curve) {
+  const SecantProperties half = secant_at(curve, 0.5);
+  std::size_t peak = 0;
+  for (std::size_t k = 1; k < curve.size(); ++k)
+    if (curve[k].deviatoric_stress > curve[peak].deviatoric_stress) peak = k;
+  ElasticFromCurve e;
+  e.peak_deviatoric_stress = curve[peak].deviatoric_stress;
+  e.axial_strain_at_peak = curve[peak].axial_strain;
+  e.young_modulus_50 = half.modulus;
+  e.poisson_ratio = half.poisson_ratio;
   return e;
 }
 

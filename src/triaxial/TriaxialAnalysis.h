@@ -38,4 +38,13 @@ struct ElasticFromCurve {
 /// std::invalid_argument for fewer than two points or a curve whose peak is not above its start.
 ElasticFromCurve elastic_from_curve(const std::vector<TriaxialPoint>& curve);
 
+/// The secant modulus q/ε_a and ν = −Δε_lat/Δε_a from the first point to the first crossing of
+/// q = fraction × q_max on the rising branch (elastic_from_curve's at 0.5). A bonded packing's ν
+/// rises with q as unbonded contacts open under lateral extension, so a small fraction gives the
+/// ν of small increments (the elastic drilling of physics.md §8a).
+struct SecantProperties {
+  double modulus = 0.0, poisson_ratio = 0.0;
+};
+SecantProperties secant_at(const std::vector<TriaxialPoint>& curve, double fraction);
+
 }  // namespace dembreak

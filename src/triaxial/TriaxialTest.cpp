@@ -13,6 +13,7 @@ namespace dembreak {
 namespace {
 
 constexpr std::uint64_t check_interval = 100;  // R_unb and servo checks (physics.md §5.5)
+constexpr double initial_secant_fraction = 0.1;  // the small-increment secant, q = 10 % of the peak
 
 /// Separation of the facing planes a (normal +e) and b (normal −e).
 double separation(const Simulation& sim, std::size_t a, std::size_t b) {
@@ -265,6 +266,7 @@ TriaxialResult run_triaxial_test(Simulation& sim, const TriaxialSettings& s, con
   for (const TriaxialSample& p : r.curve)
     points.push_back({p.axial_strain, 0.5 * (p.lateral_strain[0] + p.lateral_strain[1]), p.deviatoric_stress});
   r.elastic = elastic_from_curve(points);
+  r.initial = secant_at(points, initial_secant_fraction);
   // ν from the same half-peak point with the bulk strains of the balls instead of the walls.
   {
     std::vector<TriaxialPoint> bulk;
@@ -273,6 +275,7 @@ TriaxialResult run_triaxial_test(Simulation& sim, const TriaxialSettings& s, con
       bulk.push_back(
           {p.bulk_axial_strain, 0.5 * (p.bulk_lateral_strain[0] + p.bulk_lateral_strain[1]), p.deviatoric_stress});
     r.bulk_poisson_ratio = elastic_from_curve(bulk).poisson_ratio;
+    r.bulk_initial = secant_at(bulk, initial_secant_fraction);
   }
   // The quasi-static check of physics.md §3.5 over the loaded part of the curve: near q = 0 the
   // mean stress, and with it I's denominator, is not set by the loading.

@@ -101,6 +101,8 @@ struct TriaxialResult {
   bool peak_passed = false;          ///< q fell by post_peak_drop after the peak (else the peak is the last high point)
   ElasticFromCurve elastic;          ///< E50, ν and the peak (elastic_from_curve), strains from the walls
   double bulk_poisson_ratio = 0.0;   ///< ν at the same point from the balls' best-fit strain
+  /// The secants at q = 10 % of the peak (secant_at): the small-increment modulus and ν.
+  SecantProperties initial, bulk_initial;
   double inertial_number_max = 0.0;  ///< over the samples with q ≥ 10 % of the peak
   double platen_velocity = 0.0;      ///< each platen [m/s]
 };

@@ -17,15 +17,16 @@ from checks import expect, finish  # noqa: E402
 
 out, original, summary_file, dembreak = (pathlib.Path(a) for a in sys.argv[1:5])
 tri = json.loads(summary_file.read_text())["triaxial"]
-confined = [p["poisson"] for p in tri["peaks"] if p["sigma3_Pa"] > 0]
-nu = sum(confined) / len(confined)
 stage = [s for s in json.loads((out / "summary.json").read_text())["stages"] if s["type"] == "measure"][0]
+source = stage[("kirsch" if "kirsch" in stage else "risnes")]["properties_from"]["poisson_source"]
+confined = [p[source] for p in tri["peaks"] if p["sigma3_Pa"] > 0]
+nu = sum(confined) / len(confined)
 before = [s for s in json.loads((original / "summary.json").read_text())["stages"]
           if s["type"] == "measure" and s["file"] == stage["file"]][0]
 
 if "kirsch" in stage:
     k = stage["kirsch"]
-    expect(abs(k["poisson_ratio"] - nu) < 1e-12, f"ν = {k['poisson_ratio']:.4f}, the mean of {len(confined)} confined tests")
+    expect(abs(k["poisson_ratio"] - nu) < 1e-12, f"ν = {k['poisson_ratio']:.4f}, the mean '{source}' of {len(confined)} confined tests")
     expect(k["properties_from"]["summary"].endswith("summary.json"), "the stage names the summary it read")
     old_nu, old_amp = before["kirsch"]["poisson_ratio"], before["kirsch"]["szz_cos2theta_amplitude_analytic_MPa"]
     amp = k["szz_cos2theta_amplitude_analytic_MPa"]
@@ -38,7 +39,7 @@ else:
     r = stage["risnes"]
     expect(r["cohesion_Pa"] == tri["cohesion_Pa"], f"C = {r['cohesion_Pa'] / 1e6:.4f} MPa, the triaxial fit's")
     expect(r["friction_angle_deg"] == tri["friction_angle_deg"], f"φ = {r['friction_angle_deg']:.3f}°, the triaxial fit's")
-    expect(abs(r["poisson_ratio"] - nu) < 1e-12, f"ν = {r['poisson_ratio']:.4f}, the mean of {len(confined)} confined tests")
+    expect(abs(r["poisson_ratio"] - nu) < 1e-12, f"ν = {r['poisson_ratio']:.4f}, the mean '{source}' of {len(confined)} confined tests")
     expect(r["properties_from"]["summary"].endswith("summary.json"), "the stage names the summary it read")
     rc = float(subprocess.run(
         [str(dembreak), "analytic", "risnes", "--inner-radius", "4 mm", "--outer-radius", "30 mm", "--cohesion",

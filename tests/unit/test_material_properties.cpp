@@ -27,8 +27,8 @@ class MeasuredMaterialTest : public ::testing::Test {
   static constexpr const char* summary =
       R"({"triaxial": {"cohesion_Pa": 1.5e6, "friction_angle_deg": 41.0, "peaks": [
           {"sigma3_Pa": 0.0, "poisson": 6.0, "poisson_bulk": 1.9},
-          {"sigma3_Pa": 5e6, "poisson": 0.35, "poisson_bulk": 0.37},
-          {"sigma3_Pa": 1e7, "poisson": 0.25, "poisson_bulk": 0.31}]}})";
+          {"sigma3_Pa": 5e6, "poisson": 0.35, "poisson_bulk": 0.37, "poisson_10": 0.21, "poisson_bulk_10": 0.17},
+          {"sigma3_Pa": 1e7, "poisson": 0.25, "poisson_bulk": 0.31, "poisson_10": 0.19, "poisson_bulk_10": 0.15}]}})";
 };
 
 TEST_F(MeasuredMaterialTest, SummaryGivesTheFitAndTheConfinedMeanPoissonRatio) {
@@ -40,6 +40,8 @@ TEST_F(MeasuredMaterialTest, SummaryGivesTheFitAndTheConfinedMeanPoissonRatio) {
   EXPECT_DOUBLE_EQ(m.poisson_ratio, 0.30);
   EXPECT_EQ(m.poisson_sigma3_Pa, (std::vector<double>{5e6, 1e7}));
   EXPECT_DOUBLE_EQ(read_measured_material(dir.string(), PoissonSource::bulk).poisson_ratio, 0.34);
+  EXPECT_DOUBLE_EQ(read_measured_material(dir.string(), PoissonSource::walls_10).poisson_ratio, 0.20);
+  EXPECT_DOUBLE_EQ(read_measured_material(dir.string(), PoissonSource::bulk_10).poisson_ratio, 0.16);
 }
 
 TEST_F(MeasuredMaterialTest, CalibrationFolderGivesItsBestIteration) {

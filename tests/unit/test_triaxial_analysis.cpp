@@ -73,6 +73,24 @@ TEST(unitElasticFromCurve, SecantModulusOfAHardeningCurveIsTakenAtHalfPeak) {
   EXPECT_NEAR(e.young_modulus_50, 0.5 * qmax / ea_half, 0.01 * 0.5 * qmax / ea_half);
 }
 
+TEST(unitElasticFromCurve, SecantPoissonRatioAtAFractionOfThePeak) {
+  // q = E ε_a up to ε_a = 1 %, ε_lat = −(0.2 + 10 ε_a) ε_a: the secant ν = 0.2 + 10 ε_a grows
+  // with the load, 0.21 at q = 10 % of the peak (ε_a = 0.1 %) and 0.25 at half of it.
+  const double E = 3e9;
+  std::vector<TriaxialPoint> curve;
+  for (int k = 0; k <= 1000; ++k) {
+    const double ea = 1e-5 * k;
+    curve.push_back({ea, -(0.2 + 10.0 * ea) * ea, E * ea});
+  }
+  const SecantProperties small = secant_at(curve, 0.1), half = secant_at(curve, 0.5);
+  EXPECT_NEAR(small.poisson_ratio, 0.21, 1e-9);
+  EXPECT_NEAR(half.poisson_ratio, 0.25, 1e-9);
+  EXPECT_NEAR(small.modulus, E, 1e-6 * E);
+  EXPECT_EQ(half.poisson_ratio, elastic_from_curve(curve).poisson_ratio);
+  EXPECT_THROW(secant_at(curve, 0.0), std::invalid_argument);
+  EXPECT_THROW(secant_at(curve, 1.5), std::invalid_argument);
+}
+
 TEST(unitElasticFromCurve, RefusesCurvesWithoutARise) {
   EXPECT_THROW(elastic_from_curve({{0.0, 0.0, 1e6}}), std::invalid_argument);
   EXPECT_THROW(elastic_from_curve({{0.0, 0.0, 1e6}, {1e-3, 0.0, 1e6}}), std::invalid_argument);
