@@ -28,6 +28,16 @@ void set_threads(int threads) {
 #endif
 }
 
+/// `text` as one POSIX shell word (unchanged when it holds only safe characters).
+std::string shell_quote(const std::string& text) {
+  if (!text.empty() && text.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./:,@%") ==
+                           std::string::npos)
+    return text;
+  std::string q = "'";
+  for (const char ch : text) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
 void print_summary(const nlohmann::json& s) {
   std::printf("particles %s, contacts %s, steps %s, simulated time %.4g s, R_unb %.3g\n", s["particles"].dump().c_str(),
               s["contacts"].dump().c_str(), s["steps"].dump().c_str(), s["time_s"].get<double>(),
@@ -111,9 +121,14 @@ int main(int argc, char** argv) {
         const nlohmann::json summary = run_scenario(sc, ro);
         if (!quiet) print_summary(summary);
       } catch (const RunInterrupted& stop) {
-        std::fprintf(stderr, "\ndembreak: stopped by signal %d; checkpoint written to %s\n  continue with: dembreak run %s --out %s --resume %s\n",
-                     stop.signal, stop.checkpoint.c_str(), scenario_file.c_str(), out_dir.c_str(),
-                     stop.checkpoint.c_str());
+        // The same overrides and thread count: a resume checks the scenario, and the thread
+        // count is part of what makes a run bit-identical.
+        std::string again = fmt::format("dembreak run {} --out {}", shell_quote(scenario_file), shell_quote(out_dir));
+        for (const std::string& o : overrides) again += " --set " + shell_quote(o);
+        if (threads > 0) again += fmt::format(" --threads {}", threads);
+        again += " --resume " + shell_quote(stop.checkpoint);
+        std::fprintf(stderr, "\ndembreak: stopped by signal %d; checkpoint written to %s\n  continue with: %s\n",
+                     stop.signal, stop.checkpoint.c_str(), again.c_str());
         return 128 + stop.signal;
       }
       return 0;

@@ -301,7 +301,7 @@ for axis, target in (("x", 2e6), ("y", 1e6), ("z", 1.5e6)):
   fi
   # SIGINT during the loading stage: a checkpoint, exit 128+2, and a resume that ends identically.
   rm -rf "$WORK/genesis.int"
-  OMP_WAIT_POLICY=passive "$DEMBREAK" run "$GENESIS" --threads 2 --quiet --out "$WORK/genesis.int" \
+  OMP_WAIT_POLICY=passive "$DEMBREAK" run "$GENESIS" --threads 2 --quiet --out "$WORK/genesis.int" --set seed=5 \
     >"$WORK/genesis.int.stdout" 2>"$WORK/genesis.int.stderr" &
   pid=$!
   for _ in $(seq 600); do [[ -e "$WORK/genesis.int/mid.ckpt" ]] && break; sleep 0.02; done
@@ -309,7 +309,10 @@ for axis, target in (("x", 2e6), ("y", 1e6), ("z", 1.5e6)):
   wait $pid
   irc=$?
   if [[ $irc -eq 130 && -s "$WORK/genesis.int/interrupted.ckpt" ]]; then
-    pass "SIGINT: exit 130 with interrupted.ckpt and a resume hint"
+    pass "SIGINT: exit 130 with interrupted.ckpt"
+    check "SIGINT: the resume hint repeats the overrides and the thread count" \
+      grep -qE "continue with: dembreak run [^ ]*genesis.toml --out [^ ]*genesis.int --set seed=5 --threads 2 --resume [^ ]*interrupted.ckpt" \
+      "$WORK/genesis.int.stderr"
     check "SIGINT: no complete-looking summary.json or history.csv" \
       bash -c '[[ ! -e "$1/summary.json" && ! -e "$1/history.csv" && -e "$1/history.csv.part" ]]' _ "$WORK/genesis.int"
     if run_ok genesis.int "$GENESIS" --threads 2 --resume "$WORK/genesis.int/interrupted.ckpt"; then
