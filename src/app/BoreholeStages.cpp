@@ -545,10 +545,6 @@ class FigureStage final : public Stage {
   }
 };
 
-}  // namespace
-
-namespace {
-
 /// `properties_from` of a kirsch/risnes table: the macro-properties of a triaxial run or a
 /// calibration instead of the values written in the table (which it then refuses).
 std::optional<MeasuredMaterial> read_properties_from(Config& k, std::initializer_list<const char*> replaced) {
