@@ -351,7 +351,8 @@ class MeasureStage final : public Stage {
   nlohmann::json measured_json() const {
     return {{"summary", measured->summary},
             {"poisson_source", poisson_key(measured->poisson_source)},
-            {"poisson_ratio_confinements_Pa", measured->poisson_sigma3_Pa}};
+            {"poisson_ratio_confinements_Pa", measured->poisson_sigma3_Pa},
+            {"mohr_coulomb_refit_confinements_Pa", measured->fit_sigma3_Pa}};
   }
 
   nlohmann::json run_sectors(StageContext& ctx, const VerticalAxis& c) const {
@@ -547,9 +548,11 @@ class FigureStage final : public Stage {
 
 /// `properties_from` of a kirsch/risnes table: the macro-properties of a triaxial run or a
 /// calibration instead of the values written in the table (which it then refuses).
-std::optional<MeasuredMaterial> read_properties_from(Config& k, std::initializer_list<const char*> replaced) {
+std::optional<MeasuredMaterial> read_properties_from(Config& k, std::initializer_list<const char*> replaced,
+                                                     bool mohr_coulomb) {
   if (!k.has("properties_from")) {
-    if (k.has("poisson_source")) k.fail("poisson_source", "applies only with properties_from");
+    for (const char* key : {"poisson_source", "fit_sigma3_max"})
+      if (k.has(key)) k.fail(key, "applies only with properties_from");
     return std::nullopt;
   }
   for (const char* key : replaced)
@@ -560,8 +563,11 @@ std::optional<MeasuredMaterial> read_properties_from(Config& k, std::initializer
                                : name == "bulk"     ? PoissonSource::bulk
                                : name == "walls_10" ? PoissonSource::walls_10
                                                     : PoissonSource::bulk_10;
+  std::optional<double> fit_sigma3_max;
+  if (mohr_coulomb && k.has("fit_sigma3_max"))
+    fit_sigma3_max = k.quantity("fit_sigma3_max", Dimension::stress, std::nullopt, Range::non_negative());
   try {
-    return read_measured_material(path, source);
+    return read_measured_material(path, source, fit_sigma3_max);
   } catch (const InputError& e) {
     k.fail("properties_from", e.what());
   }
@@ -678,7 +684,7 @@ std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg,
       p.sigma_H = k.quantity("sigma_H", Dimension::stress, std::nullopt);
       p.sigma_h = k.quantity("sigma_h", Dimension::stress, std::nullopt);
       p.sigma_v = k.quantity("sigma_v", Dimension::stress, std::nullopt);
-      const std::optional<MeasuredMaterial> measured = read_properties_from(k, {"poisson_ratio"});
+      const std::optional<MeasuredMaterial> measured = read_properties_from(k, {"poisson_ratio"}, false);
       p.poisson_ratio = measured ? checked_poisson(k, *measured)
                                  : k.number("poisson_ratio", 0.2, {-1.0, 0.5, true, true});
       p.hole_radius = k.quantity("hole_radius", Dimension::length, std::nullopt, Range::positive());
@@ -695,7 +701,7 @@ std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg,
       p.inner_radius = k.quantity("inner_radius", Dimension::length, std::nullopt, Range::positive());
       p.outer_radius = k.quantity("outer_radius", Dimension::length, std::nullopt, Range::positive());
       const std::optional<MeasuredMaterial> measured =
-          read_properties_from(k, {"cohesion", "friction_angle", "poisson_ratio"});
+          read_properties_from(k, {"cohesion", "friction_angle", "poisson_ratio"}, true);
       if (measured) {
         if (!measured->has_mohr_coulomb)
           k.fail("properties_from", fmt::format("'{}' has no Mohr-Coulomb fit (it needs peaks at two or more "

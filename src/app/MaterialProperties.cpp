@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/Error.h"
+#include "triaxial/TriaxialAnalysis.h"
 
 namespace dembreak {
 
@@ -55,7 +56,8 @@ const char* poisson_key(PoissonSource source) {
   return "poisson";
 }
 
-MeasuredMaterial read_measured_material(const std::string& path, PoissonSource source) {
+MeasuredMaterial read_measured_material(const std::string& path, PoissonSource source,
+                                        std::optional<double> fit_sigma3_max) {
   MeasuredMaterial m;
   m.poisson_source = source;
   const std::filesystem::path file = summary_file(path);
@@ -64,7 +66,26 @@ MeasuredMaterial read_measured_material(const std::string& path, PoissonSource s
   if (!j.contains("triaxial") || !j["triaxial"].is_object())
     throw InputError(fmt::format("'{}': has no triaxial block (the run had no triaxial stage)", m.summary));
   const nlohmann::json& t = j["triaxial"];
-  if (t.contains("cohesion_Pa") && t.contains("friction_angle_deg")) {
+  if (fit_sigma3_max) {
+    std::vector<double> sigma3, sigma1;
+    if (t.contains("peaks"))
+      for (const auto& peak : t["peaks"])
+        if (peak.contains("sigma3_Pa") && peak.contains("peak_sigma1_Pa") &&
+            peak["sigma3_Pa"].get<double>() <= *fit_sigma3_max) {
+          sigma3.push_back(peak["sigma3_Pa"].get<double>());
+          sigma1.push_back(peak["peak_sigma1_Pa"].get<double>());
+        }
+    try {
+      const MohrCoulombFit f = fit_mohr_coulomb(sigma3, sigma1);
+      m.cohesion_Pa = f.cohesion;
+      m.friction_angle_deg = f.friction_angle_deg;
+      m.has_mohr_coulomb = true;
+      m.fit_sigma3_Pa = sigma3;
+    } catch (const std::invalid_argument& e) {
+      throw InputError(fmt::format("'{}': no Mohr-Coulomb fit of the {} peaks with σ3 ≤ {:g} MPa: {}", m.summary,
+                                   sigma3.size(), *fit_sigma3_max / 1e6, e.what()));
+    }
+  } else if (t.contains("cohesion_Pa") && t.contains("friction_angle_deg")) {
     m.has_mohr_coulomb = true;
     m.cohesion_Pa = t["cohesion_Pa"].get<double>();
     m.friction_angle_deg = t["friction_angle_deg"].get<double>();

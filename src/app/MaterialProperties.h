@@ -2,6 +2,7 @@
 // analytic comparisons of physics.md §8: Kirsch needs ν, Risnes C, φ and ν.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@ struct MeasuredMaterial {
   double cohesion_Pa = 0.0;            ///< Mohr–Coulomb fit of the peaks, σ1 = C0 + N σ3
   double friction_angle_deg = 0.0;
   bool has_mohr_coulomb = false;       ///< false when the fit did not exist (fewer than two peaks, N ≤ 1)
+  std::vector<double> fit_sigma3_Pa;   ///< the confinements of a refit (empty: the run's own fit)
   double poisson_ratio = 0.0;          ///< mean over the confined tests (σ3 > 0)
   PoissonSource poisson_source = PoissonSource::walls;
   std::vector<double> poisson_sigma3_Pa;  ///< the confinements averaged
@@ -28,7 +30,11 @@ struct MeasuredMaterial {
 /// Reads `path`: a summary.json of a run with a `triaxial` stage, a `dembreak calibrate` output
 /// folder (its best iteration, named in calibration.json), or a folder holding a summary.json.
 /// The unconfined test is left out of ν: its zero-stress walls follow protruding grains and read
-/// values far above 0.5 (README, triaxial). Throws InputError naming the file and what is missing.
-MeasuredMaterial read_measured_material(const std::string& path, PoissonSource source);
+/// values far above 0.5 (README, triaxial). With `fit_sigma3_max`, C and φ come from a new least-
+/// squares fit (fit_mohr_coulomb) of the peaks with σ3 ≤ it: the envelope of a bonded packing is
+/// concave, and a problem's plastic zone spans only part of the tested range. Throws InputError
+/// naming the file and what is missing.
+MeasuredMaterial read_measured_material(const std::string& path, PoissonSource source,
+                                        std::optional<double> fit_sigma3_max = std::nullopt);
 
 }  // namespace dembreak

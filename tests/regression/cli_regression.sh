@@ -380,6 +380,9 @@ assert s["bonds"]["installed"] > 0' "$OUT/summary.json"
   on_specimen risnes_from_unconfined "$risnes_from, properties_from = \"$WORK/unconfined_only.json\" }"
   expect_input_error risnes_from_unconfined "$(loc risnes_from_unconfined stages\\.0\\.risnes\\.properties_from):.*no confined test" \
     "$WORK/risnes_from_unconfined.toml"
+  on_specimen fit_range_alone "$risnes_from, fit_sigma3_max = \"10 MPa\" }"
+  expect_input_error fit_range_alone "$(loc fit_range_alone stages\\.0\\.risnes\\.fit_sigma3_max):.*only with properties_from" \
+    "$WORK/fit_range_alone.toml"
   on_specimen poisson_source_alone "$risnes_from, poisson_source = \"bulk\" }"
   expect_input_error poisson_source_alone "$(loc poisson_source_alone stages\\.0\\.risnes\\.poisson_source):.*only with properties_from" \
     "$WORK/poisson_source_alone.toml"

@@ -1,7 +1,9 @@
 // The analytic comparisons' material from a triaxial run or a calibration (properties_from).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <fstream>
 
 #include "app/MaterialProperties.h"
@@ -53,6 +55,23 @@ TEST_F(MeasuredMaterialTest, CalibrationFolderGivesItsBestIteration) {
   EXPECT_DOUBLE_EQ(m.cohesion_Pa, 1.5e6);
   EXPECT_DOUBLE_EQ(read_measured_material((dir / "calibration.json").string(), PoissonSource::walls).poisson_ratio,
                    0.30);
+}
+
+TEST_F(MeasuredMaterialTest, RefitOverAConfinementRangeRecoversItsEnvelope) {
+  // σ1 = C0 + N σ3 exactly at 0, 5 and 10 MPa (C0 = 5 MPa, N = 5: φ = asin(4/6), c = C0 / (2 √N));
+  // the 20 MPa peak lies below that line, as on a concave envelope, and the stored fit is other.
+  write(dir / "summary.json", R"({"triaxial": {"cohesion_Pa": 9e9, "friction_angle_deg": 10.0, "peaks": [
+      {"sigma3_Pa": 0.0, "peak_sigma1_Pa": 5e6, "poisson": 1.0},
+      {"sigma3_Pa": 5e6, "peak_sigma1_Pa": 30e6, "poisson": 0.3},
+      {"sigma3_Pa": 1e7, "peak_sigma1_Pa": 55e6, "poisson": 0.3},
+      {"sigma3_Pa": 2e7, "peak_sigma1_Pa": 80e6, "poisson": 0.3}]}})");
+  const MeasuredMaterial m = read_measured_material(dir.string(), PoissonSource::walls, 10e6);
+  EXPECT_NEAR(m.cohesion_Pa, 5e6 / (2.0 * std::sqrt(5.0)), 1e-6);
+  EXPECT_NEAR(m.friction_angle_deg, std::asin(4.0 / 6.0) * 180.0 / std::numbers::pi, 1e-9);
+  EXPECT_EQ(m.fit_sigma3_Pa, (std::vector<double>{0.0, 5e6, 1e7}));
+  EXPECT_DOUBLE_EQ(read_measured_material(dir.string(), PoissonSource::walls).cohesion_Pa, 9e9);
+  EXPECT_CONTAINS(error_of([&] { read_measured_material(dir.string(), PoissonSource::walls, 1e6); }),
+                  "no Mohr-Coulomb fit of the 1 peaks with σ3 ≤ 1 MPa");
 }
 
 TEST_F(MeasuredMaterialTest, MissingPiecesAreNamed) {
