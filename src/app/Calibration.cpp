@@ -34,30 +34,25 @@ namespace dembreak {
 
 namespace {
 
-enum class MacroProperty {
-  young_modulus_50,
-  poisson_ratio,
-  poisson_ratio_bulk,
-  peak_strength,
-  uniaxial_strength,
-  cohesion,
-  friction_angle
-};
-
+/// A macro-property a target may name: its name in the calibration file, its key in summary.json
+/// → triaxial (a peak entry's, or the Mohr–Coulomb fit's), and the dimension of its value.
 struct PropertyInfo {
-  MacroProperty property;
   const char* name;
+  const char* key;
   Dimension dimension;
   bool per_confinement;  ///< read from one peak entry (sigma3), not from the fit
 };
 constexpr PropertyInfo properties[] = {
-    {MacroProperty::young_modulus_50, "E50", Dimension::stress, true},
-    {MacroProperty::poisson_ratio, "poisson", Dimension::dimensionless, true},
-    {MacroProperty::poisson_ratio_bulk, "poisson_bulk", Dimension::dimensionless, true},
-    {MacroProperty::peak_strength, "peak_sigma1", Dimension::stress, true},
-    {MacroProperty::uniaxial_strength, "uniaxial_strength", Dimension::stress, false},
-    {MacroProperty::cohesion, "cohesion", Dimension::stress, false},
-    {MacroProperty::friction_angle, "friction_angle", Dimension::angle, false},
+    {"E50", "E50_Pa", Dimension::stress, true},
+    {"poisson", "poisson", Dimension::dimensionless, true},
+    {"poisson_bulk", "poisson_bulk", Dimension::dimensionless, true},
+    {"E10", "E10_Pa", Dimension::stress, true},
+    {"poisson_10", "poisson_10", Dimension::dimensionless, true},
+    {"poisson_bulk_10", "poisson_bulk_10", Dimension::dimensionless, true},
+    {"peak_sigma1", "peak_sigma1_Pa", Dimension::stress, true},
+    {"uniaxial_strength", "uniaxial_strength_Pa", Dimension::stress, false},
+    {"cohesion", "cohesion_Pa", Dimension::stress, false},
+    {"friction_angle", "friction_angle_deg", Dimension::angle, false},
 };
 
 struct Target {
@@ -98,7 +93,8 @@ CalibrationFile parse_calibration(const std::filesystem::path& file) {
     Target g;
     const std::string name =
         t.choice("property", std::nullopt,
-                 {"E50", "poisson", "poisson_bulk", "peak_sigma1", "uniaxial_strength", "cohesion", "friction_angle"});
+                 {"E50", "poisson", "poisson_bulk", "E10", "poisson_10", "poisson_bulk_10", "peak_sigma1",
+                  "uniaxial_strength", "cohesion", "friction_angle"});
     for (const PropertyInfo& p : properties)
       if (name == p.name) g.info = p;
     g.value = t.quantity("value", g.info.dimension, std::nullopt);
@@ -133,23 +129,22 @@ CalibrationFile parse_calibration(const std::filesystem::path& file) {
 
 /// The target's property from a summary.json's triaxial block; empty with the reason otherwise.
 std::optional<double> measure(const nlohmann::json& block, const Target& t, std::string& why) {
+  const char* key = t.info.key;
   if (!t.info.per_confinement) {
-    const char* key = t.info.property == MacroProperty::cohesion         ? "cohesion_Pa"
-                      : t.info.property == MacroProperty::friction_angle ? "friction_angle_deg"
-                                                                         : "uniaxial_strength_Pa";
     if (!block.contains(key)) {
       why = "no Mohr-Coulomb fit (it needs peaks at two or more confining stresses with N > 1 and C0 >= 0)";
       return std::nullopt;
     }
     return block[key].get<double>();
   }
-  const char* key = t.info.property == MacroProperty::young_modulus_50     ? "E50_Pa"
-                    : t.info.property == MacroProperty::poisson_ratio      ? "poisson"
-                    : t.info.property == MacroProperty::poisson_ratio_bulk ? "poisson_bulk"
-                                                                           : "peak_sigma1_Pa";
   for (const auto& peak : block["peaks"])
-    if (!t.sigma3 || std::abs(peak["sigma3_Pa"].get<double>() - *t.sigma3) <= 1e-9 * std::max(1.0, *t.sigma3))
+    if (!t.sigma3 || std::abs(peak["sigma3_Pa"].get<double>() - *t.sigma3) <= 1e-9 * std::max(1.0, *t.sigma3)) {
+      if (!peak.contains(key)) {
+        why = fmt::format("the triaxial stage's peak entry has no '{}' (a summary.json of an older dembreak?)", key);
+        return std::nullopt;
+      }
       return peak[key].get<double>();
+    }
   why = fmt::format("the triaxial stage has no confining stress of {:g} MPa", t.sigma3.value_or(0.0) / 1e6);
   return std::nullopt;
 }
