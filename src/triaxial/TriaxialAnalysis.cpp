@@ -39,12 +39,20 @@ MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& sigma3, const std::ve
   return f;
 }
 
-SecantProperties secant_at(const std::vector<TriaxialPoint>& curve, double fraction) {
-  if (curve.size() < 2) throw std::invalid_argument("triaxial curve: needs at least two points");
-  if (!(fraction > 0.0 && fraction <= 1.0)) throw std::invalid_argument("triaxial curve: fraction must be in (0, 1]");
+namespace {
+/// The first sample of largest q.
+std::size_t peak_index(const std::vector<TriaxialPoint>& curve) {
   std::size_t peak = 0;
   for (std::size_t k = 1; k < curve.size(); ++k)
     if (curve[k].deviatoric_stress > curve[peak].deviatoric_stress) peak = k;
+  return peak;
+}
+}  // namespace
+
+SecantProperties secant_at(const std::vector<TriaxialPoint>& curve, double fraction) {
+  if (curve.size() < 2) throw std::invalid_argument("triaxial curve: needs at least two points");
+  if (!(fraction > 0.0 && fraction <= 1.0)) throw std::invalid_argument("triaxial curve: fraction must be in (0, 1]");
+  const std::size_t peak = peak_index(curve);
   const TriaxialPoint& start = curve.front();
   if (!(curve[peak].deviatoric_stress > start.deviatoric_stress))
     throw std::invalid_argument("triaxial curve: the deviatoric stress never rises above its start");
@@ -67,9 +75,7 @@ SecantProperties secant_at(const std::vector<TriaxialPoint>& curve, double fract
 
 ElasticFromCurve elastic_from_curve(const std::vector<TriaxialPoint>& curve) {
   const SecantProperties half = secant_at(curve, 0.5);
-  std::size_t peak = 0;
-  for (std::size_t k = 1; k < curve.size(); ++k)
-    if (curve[k].deviatoric_stress > curve[peak].deviatoric_stress) peak = k;
+  const std::size_t peak = peak_index(curve);
   ElasticFromCurve e;
   e.peak_deviatoric_stress = curve[peak].deviatoric_stress;
   e.axial_strain_at_peak = curve[peak].axial_strain;
