@@ -564,6 +564,8 @@ std::optional<MeasuredMaterial> read_properties_from(Config& k, std::initializer
                                : name == "walls_10" ? PoissonSource::walls_10
                                                     : PoissonSource::bulk_10;
   std::optional<double> fit_sigma3_max;
+  if (!mohr_coulomb && k.has("fit_sigma3_max"))
+    k.fail("fit_sigma3_max", "applies to a risnes table only: Kirsch takes ν alone, not the Mohr–Coulomb fit");
   if (mohr_coulomb && k.has("fit_sigma3_max"))
     fit_sigma3_max = k.quantity("fit_sigma3_max", Dimension::stress, std::nullopt, Range::non_negative());
   try {

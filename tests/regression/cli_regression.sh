@@ -386,6 +386,9 @@ assert s["bonds"]["installed"] > 0' "$OUT/summary.json"
   on_specimen poisson_source_alone "$risnes_from, poisson_source = \"bulk\" }"
   expect_input_error poisson_source_alone "$(loc poisson_source_alone stages\\.0\\.risnes\\.poisson_source):.*only with properties_from" \
     "$WORK/poisson_source_alone.toml"
+  on_specimen kirsch_fit_range 'type = "measure"\nname = "m"\ninner_radius = "3 mm"\nouter_radius = "4 mm"\nkirsch = { sigma_H = "40 MPa", sigma_h = "20 MPa", sigma_v = "30 MPa", hole_radius = "2 mm", properties_from = "'"$WORK/unconfined_only.json"'", fit_sigma3_max = "10 MPa" }'
+  expect_input_error kirsch_fit_range "$(loc kirsch_fit_range stages\\.0\\.kirsch\\.fit_sigma3_max):.*risnes table only" \
+    "$WORK/kirsch_fit_range.toml"
   printf '[material]\ncontact_modulus = 1e9\n' >>"$WORK/from_specimen.toml"
   expect_input_error specimen_with_material "from_specimen\.toml:[0-9]+:[0-9]+: material: comes from the specimen" \
     "$WORK/from_specimen.toml"
