@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""Map of the compaction Δφ = φ_P − φ_F (physics.md §9 step 2, positive = compaction) of the
+`breakout` stage's cells (porosity_cells.csv), with the hole, the ±window about σh and the band
+cells outlined. With --control, a second panel shows the run's Δφ minus the control run's in the
+same cell, i.e. the compaction that damage added to the elastic response (cells are matched by
+their index on the 1-cell grid, which the two runs share up to the hole axis' sub-cell shift).
+Usage: plot_delta_porosity.py RUN_DIR figure.png [--control CONTROL_DIR] [--limit 0.01] [--title T]"""
+import argparse
+import csv
+import json
+import pathlib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Circle, Rectangle, Wedge  # noqa: E402
+
+
+def load(run: pathlib.Path):
+    report = json.loads((run / "breakout.json").read_text())
+    rows = list(csv.DictReader(open(run / report["files"]["porosity_cells"])))
+    h = report["geometry"]["cell_size_m"] * 1e3
+    x0 = min(float(r["x_mm"]) for r in rows)
+    y0 = min(float(r["y_mm"]) for r in rows)
+    cells = {}
+    for r in rows:
+        key = (round((float(r["x_mm"]) - x0) / h), round((float(r["y_mm"]) - y0) / h))
+        cells[key] = (float(r["x_mm"]), float(r["y_mm"]), float(r["delta_phi"]), r["band"] == "1")
+    return report, cells, h
+
+
+parser = argparse.ArgumentParser()
+parser.add_argument("run")
+parser.add_argument("figure")
+parser.add_argument("--control")
+parser.add_argument("--limit", type=float, default=0.01, help="colour scale ± limit of Δφ")
+parser.add_argument("--title", default="")
+args = parser.parse_args()
+
+report, cells, h = load(pathlib.Path(args.run))
+panels = [("Δφ = φ_P − φ_F (compaction > 0)", {k: v[2] for k, v in cells.items()})]
+if args.control:
+    _, control, _ = load(pathlib.Path(args.control))
+    shared = cells.keys() & control.keys()
+    panels.append(("Δφ − control run's Δφ (damage-induced)", {k: cells[k][2] - control[k][2] for k in shared}))
+
+geometry = report["geometry"]
+cx, cy = (1e3 * c for c in geometry["axis_m"])
+a = 1e3 * geometry["hole_radius_m"]
+window = geometry["window_half_width_deg"]
+fig, axes = plt.subplots(1, len(panels), figsize=(6.2 * len(panels), 5.8), squeeze=False)
+for ax, (label, values) in zip(axes[0], panels):
+    for key, value in values.items():
+        x, y, _, band = cells[key]
+        colour = plt.cm.RdBu_r(0.5 + 0.5 * max(-1.0, min(1.0, value / args.limit)))
+        ax.add_patch(Rectangle((x - h / 2, y - h / 2), h, h, facecolor=colour, edgecolor="none"))
+    for key, (x, y, _, band) in cells.items():
+        if band:
+            ax.add_patch(Rectangle((x - h / 2, y - h / 2), h, h, fill=False, edgecolor="k", linewidth=0.6))
+    reach = max(abs(v[0] - cx) for v in cells.values()) + h
+    for centre in (90.0, -90.0):
+        ax.add_patch(Wedge((cx, cy), reach, centre - window, centre + window, fill=False, linestyle=":",
+                           edgecolor="0.4", linewidth=0.8))
+    ax.add_patch(Circle((cx, cy), a, facecolor="white", edgecolor="k", linewidth=1.0, zorder=3))
+    xs = [v[0] for v in cells.values()]
+    ys = [v[1] for v in cells.values()]
+    ax.set_xlim(min(xs) - h, max(xs) + h)
+    ax.set_ylim(min(ys) - h, max(ys) + h)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [mm]  (σH along x)")
+    ax.set_ylabel("y [mm]  (σh along y)")
+    ax.set_title(label, fontsize=10)
+    mappable = plt.cm.ScalarMappable(cmap="RdBu_r", norm=plt.Normalize(-args.limit, args.limit))
+    fig.colorbar(mappable, ax=ax, shrink=0.8, label="Δφ")
+band = (f"band L/r = {report['length_over_radius']:.2f}" if report["band_found"]
+        else "no band: " + report.get("band_reason", "")[:90])
+title = args.title + ("\n" if args.title else "") + (
+    f"Δφ_th = {report['threshold']:g}; {band}; outlined: band cells; dotted: ±{window:g}° about σh")
+fig.suptitle(title, fontsize=9)
+fig.tight_layout()
+fig.savefig(args.figure, dpi=110)
+print(f"{args.figure}: {len(cells)} cells, largest Δφ {max(v[2] for v in cells.values()):.4f}")
