@@ -28,6 +28,7 @@ void parse_crushing(Config cfg, CrushingSettings& s) {
   s.force = cfg.choice("crush_force", "total", {"total", "linear_only"}) == "total" ? CrushForce::total
                                                                                   : CrushForce::linear_only;
   s.crushed_stiffness_factor = cfg.number("crushed_stiffness_factor", 0.5, {0.0, 1.0, true, false});
+  s.crushed_radius_factor = cfg.number("crushed_radius_factor", 1.0, {0.0, 1.0, true, false});
   const std::string recovery = cfg.choice("recovery", "relative", {"relative", "absolute", "none"});
   s.recovery = recovery == "relative"   ? CrushRecovery::relative
                : recovery == "absolute" ? CrushRecovery::absolute

@@ -23,6 +23,7 @@ std::uint64_t ParticleStore::add(const ParticleInit& p, double density_scale) {
   crush_strength.push_back(std::numeric_limits<double>::quiet_NaN());
   crush_porosity.push_back(std::numeric_limits<double>::quiet_NaN());
   crush_factor.push_back(1.0);
+  contact_radius_factor.push_back(1.0);
   id.push_back(new_id);
   flags.push_back(p.flags);
   update_mass(size() - 1, density_scale);
@@ -65,7 +66,7 @@ void ParticleStore::permute(std::span<const std::uint32_t> order) {
   std::vector<std::uint8_t> sf;
   for (auto* v : {&position, &velocity, &angular_velocity, &force, &torque}) apply_order(*v, order, sv);
   for (auto* v : {&radius, &density, &mass, &inertia, &inv_mass, &inv_inertia, &friction, &stiffness_factor,
-                  &crush_strength, &crush_porosity, &crush_factor})
+                  &crush_strength, &crush_porosity, &crush_factor, &contact_radius_factor})
     apply_order(*v, order, sd);
   apply_order(id, order, su);
   apply_order(flags, order, sf);
@@ -74,7 +75,7 @@ void ParticleStore::permute(std::span<const std::uint32_t> order) {
 void ParticleStore::remove_if(std::span<const std::uint8_t> remove) {
   for (auto* v : {&position, &velocity, &angular_velocity, &force, &torque}) compact(*v, remove);
   for (auto* v : {&radius, &density, &mass, &inertia, &inv_mass, &inv_inertia, &friction, &stiffness_factor,
-                  &crush_strength, &crush_porosity, &crush_factor})
+                  &crush_strength, &crush_porosity, &crush_factor, &contact_radius_factor})
     compact(*v, remove);
   compact(id, remove);
   compact(flags, remove);

@@ -39,6 +39,10 @@ class ParticleStore {
   std::vector<double> crush_strength;  ///< σ_crush,p [Pa]; NaN until assigned (never crushes)
   std::vector<double> crush_porosity;  ///< φ_c,p, local porosity when it crushed; NaN if intact
   std::vector<double> crush_factor;    ///< f_p of §6.3–6.4: 1 intact, then crushed factor … 1
+  /// The contact laws see radius × this (1, or `crushed_radius_factor` once the grain crushed:
+  /// its fragments repack into the neighbouring pores, so it is approached more closely while
+  /// its solid volume and mass, which use `radius`, stay).
+  std::vector<double> contact_radius_factor;
   std::vector<std::uint64_t> id;
   std::vector<std::uint8_t> flags;
 

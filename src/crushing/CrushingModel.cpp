@@ -366,6 +366,7 @@ void CrushingModel::check(Simulation& sim) {
   // f_p = f_c (physics.md §6.3). The stored shear forces are kept; the Coulomb limit re-applies
   // in the next force evaluation.
   set_factors(sim, slots, std::vector<double>(slots.size(), settings.crushed_stiffness_factor));
+  for (const std::uint32_t q : slots) p.contact_radius_factor[q] = settings.crushed_radius_factor;
   if (settings.breaks_bonds) {
     // crush_breaks_bonds: the grain's intact bonds are released (state `removed`: not cracks).
     std::vector<std::uint8_t> crushed_now(p.size(), 0);

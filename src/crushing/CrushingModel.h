@@ -40,6 +40,9 @@ struct CrushingSettings {
   double reference_diameter = 1.7e-3;  ///< D_ref of the size effect [m] (mean D of U(0.4, 1.3) mm radii)
   CrushForce force = CrushForce::total;
   double crushed_stiffness_factor = 0.5;  ///< f_p set on crushing (§6.3)
+  /// Contact radius of a crushed grain over its radius (1: the study's model). Below 1 the
+  /// fragments repack into the pores: an inelastic compaction the stiffness reduction lacks.
+  double crushed_radius_factor = 1.0;
   CrushRecovery recovery = CrushRecovery::relative;
   double recovery_porosity_drop = 0.015;     ///< Δφ_rec (relative law)
   double recovery_porosity_initial = 0.34;   ///< φ0 (absolute law)

@@ -362,6 +362,14 @@ LinearContactsFn linear_contacts_for(StiffnessConvention conv) {
 
 }  // namespace
 
+const double* Simulation::contact_radii(std::vector<double>& scratch) const {
+  const auto& f = particles.contact_radius_factor;
+  if (std::all_of(f.begin(), f.end(), [](double v) { return v == 1.0; })) return particles.radius.data();
+  scratch.resize(f.size());
+  for (std::size_t i = 0; i < f.size(); ++i) scratch[i] = particles.radius[i] * f[i];
+  return scratch.data();
+}
+
 template <bool Periodic, bool Bonded>
 void Simulation::compute_ball_forces_impl() {
   const std::size_t np = particles.size();
@@ -369,7 +377,7 @@ void Simulation::compute_ball_forces_impl() {
   in.x = particles.position.data();
   in.v = particles.velocity.data();
   in.w = particles.angular_velocity.data();
-  in.r = particles.radius.data();
+  in.r = contact_radii(contact_radius_);
   in.mu = particles.friction.data();
   in.sf = particles.stiffness_factor.data();
   in.ca = contacts.a.data();
@@ -531,7 +539,7 @@ void Simulation::compute_wall_forces() {
   const Vec3* x = particles.position.data();
   const Vec3* v = particles.velocity.data();
   const Vec3* w = particles.angular_velocity.data();
-  const double* r = particles.radius.data();
+  const double* r = contact_radii(contact_radius_);
   const double* mu = particles.friction.data();
   const double* sf = particles.stiffness_factor.data();
   const LinearContact law = contact_law;
@@ -742,7 +750,8 @@ double Simulation::critical_time_step() const {
   const std::size_t n = particles.size();
   if (n == 0) return std::numeric_limits<double>::infinity();
   std::vector<double> kt(n, 0.0), kr(n, 0.0);
-  const auto& r = particles.radius;
+  std::vector<double> scratch;
+  const double* r = contact_radii(scratch);
   const auto& sf = particles.stiffness_factor;
   for (std::size_t c = 0; c < contacts.size(); ++c) {
     if (!(contacts.state[c] & bits(ContactState::touching))) continue;
@@ -810,7 +819,8 @@ double Simulation::kinetic_energy() const {
 }
 
 double Simulation::strain_energy() const {
-  const auto& r = particles.radius;
+  std::vector<double> scratch;
+  const double* r = contact_radii(scratch);
   const auto& sf = particles.stiffness_factor;
   double e = chunked_sum(contacts.size(), [&](std::size_t c) {
     const std::uint32_t i = contacts.a[c], j = contacts.b[c];

@@ -118,6 +118,7 @@ class Simulation {
   std::uint64_t last_sort_step_ = 0;
   std::vector<Vec3> ref_position_;
   std::vector<double> ref_radius_;
+  std::vector<double> contact_radius_;  ///< scratch of contact_radii
   double affine_strain_since_rebuild_ = 0.0;
   double max_move_since_rebuild_ = 0.0;
   double skin_at_rebuild_ = 0.0;
@@ -126,6 +127,9 @@ class Simulation {
   std::vector<std::vector<std::pair<std::uint64_t, WallContact>>> wall_stash_;
   std::vector<BondBreak> pending_breaks_;
 
+  /// The radii the contact laws see: the ball radii, or radius × contact_radius_factor (in
+  /// `scratch`) once a crushed grain's contact radius was reduced (crushed_radius_factor).
+  const double* contact_radii(std::vector<double>& scratch) const;
   bool needs_rebuild() const;
   void stash_histories();
   void install_neighbors();

@@ -63,6 +63,7 @@ void members(V& v, P& p) {
   v(p.position), v(p.velocity), v(p.angular_velocity), v(p.force), v(p.torque), v(p.radius), v(p.density), v(p.mass),
       v(p.inertia), v(p.inv_mass), v(p.inv_inertia), v(p.friction), v(p.stiffness_factor), v(p.id), v(p.flags);
   v.since(3, p.crush_strength), v.since(3, p.crush_porosity), v.since(3, p.crush_factor);
+  v.since(4, p.contact_radius_factor);
 }
 template <class V, Is<CrushingSettings> S>
 void members(V& v, S& s) {
@@ -71,6 +72,7 @@ void members(V& v, S& s) {
       v(s.recovery_porosity_drop), v(s.recovery_porosity_initial), v(s.recovery_porosity_min),
       v(s.local_porosity_radius), v(s.lattice_spacing), v(s.check_interval), v(s.scales_bonds), v(s.breaks_bonds),
       v(s.seed);
+  v.since(4, s.crushed_radius_factor);
 }
 template <class V, Is<CrushEvent> E>
 void members(V& v, E& e) {
@@ -221,11 +223,14 @@ void Simulation::load_state(BinaryReader& in, std::uint32_t format_version) {
     p.crush_factor.assign(n, 1.0);
     for (auto& f : p.flags) f &= static_cast<std::uint8_t>(~static_cast<std::uint8_t>(ParticleFlag::crushed));
   }
+  // Before the crushed grains' contact radius (format 3): every factor is 1.
+  if (format_version < 4) p.contact_radius_factor.assign(n, 1.0);
   // The file passed its checksum; these checks refuse a consistent file that is not a model.
   for (std::size_t s : {p.position.size(), p.velocity.size(), p.angular_velocity.size(), p.force.size(),
                         p.torque.size(), p.radius.size(), p.density.size(), p.mass.size(), p.inertia.size(),
                         p.inv_mass.size(), p.inv_inertia.size(), p.friction.size(), p.stiffness_factor.size(),
-                        p.flags.size(), p.crush_strength.size(), p.crush_porosity.size(), p.crush_factor.size()})
+                        p.flags.size(), p.crush_strength.size(), p.crush_porosity.size(), p.crush_factor.size(),
+                        p.contact_radius_factor.size()})
     if (s != n) throw BinaryFormatError("particle arrays of different lengths");
   const auto& c = contacts;
   const std::size_t nc = c.a.size();

@@ -14,7 +14,7 @@
 namespace dembreak {
 
 // 2: contact history as arrays; 3: grain crushing state, bond failure switch.
-inline constexpr std::uint32_t checkpoint_format_version = 3;
+inline constexpr std::uint32_t checkpoint_format_version = 4;
 /// Oldest version read_checkpoint still reads (its missing fields take their defaults).
 inline constexpr std::uint32_t oldest_readable_checkpoint_version = 2;
 

@@ -228,6 +228,14 @@ crush_force = "linear_only"
   EXPECT_EQ(sc.table["crushing"]["recovery_porosity_drop"].value<double>(), 0.015);
 }
 
+TEST(unitCrushingConfig, CrushedRadiusFactorLiesInZeroToOne) {
+  EXPECT_EQ(parse("").prototype.crushing.settings.crushed_radius_factor, 1.0);
+  EXPECT_EQ(parse("[crushing]\ncrushed_radius_factor = 0.97\n").prototype.crushing.settings.crushed_radius_factor,
+            0.97);
+  EXPECT_ERROR("[crushing]\ncrushed_radius_factor = 0.0\n", "crushing.crushed_radius_factor");
+  EXPECT_ERROR("[crushing]\ncrushed_radius_factor = 1.2\n", "crushing.crushed_radius_factor");
+}
+
 TEST(unitCrushingConfig, UnknownKeysAreRefusedByName) {
   EXPECT_ERROR("[crushing]\nmean_strenght = \"60 MPa\"\n", "crushing.mean_strenght: unknown key");
   EXPECT_ERROR("[[stages]]\ntype = \"crushing\"\nenable = false\n", "stages.1.enable: unknown key");

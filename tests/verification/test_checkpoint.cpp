@@ -168,6 +168,7 @@ TEST_F(CheckpointTest, FormatTwoFileLoadsWithoutCrushingState) {
     EXPECT_TRUE(std::isnan(p.crush_porosity[i]));
     EXPECT_EQ(p.crush_factor[i], 1.0);
     EXPECT_EQ(p.stiffness_factor[i], 1.0);
+    EXPECT_EQ(p.contact_radius_factor[i], 1.0);
   }
   // Crushing switched on for the loaded specimen draws every strength once, from the seed.
   sim.crushing.settings.enabled = true;

@@ -118,6 +118,44 @@ TEST(verificationCrushing, GrainBetweenPlatensCrushesAtStrengthTimesDiameterSqua
   EXPECT_EQ(sim.crushing.events.size(), 1u);
 }
 
+// A crushed grain whose fragments repack (crushed_radius_factor s < 1): the wall springs see the
+// contact radius s R from the next cycle on, so with the platens at rest the overlap is
+// s R − d and the force K' (s R − d) (or nothing once s R < d); mass and solid radius stay.
+TEST(verificationCrushing, CrushedRadiusFactorShrinksTheContactRadiusNotTheGrain) {
+  const dembreak::verification::SingleThread one_thread;
+  const double r = 0.85 * mm, strength = 60e6, dt = 1e-7, v = 0.05;
+  for (const double s : {0.999, 0.9}) {
+    Simulation sim;
+    sim.contact_law = pfc4_law();
+    sim.integration.local_damping = 0.0;
+    sim.integration.fixed_timestep = dt;
+    sim.domain.lo = Vec3{-5 * mm, -5 * mm, -5 * mm};
+    sim.domain.hi = Vec3{5 * mm, 5 * mm, 5 * mm};
+    sim.walls.emplace_back("bottom", Vec3{0, 0, -r - 1e-6}, Vec3{0, 0, 1});
+    sim.walls.emplace_back("top", Vec3{0, 0, r + 1e-6}, Vec3{0, 0, -1});
+    for (auto& w : sim.walls) w.velocity = v;
+    sim.particles.add(fixed_ball(Vec3{}, r));
+    sim.crushing.settings = constant_strength(strength);
+    sim.crushing.settings.crushed_radius_factor = s;
+    const double mass = sim.particles.mass[0];
+    for (int k = 0; k < 20000 && sim.crushing.events.empty(); ++k) sim.cycle_once();
+    ASSERT_EQ(sim.crushing.events.size(), 1u) << "the grain did not crush";
+    for (auto& w : sim.walls) w.velocity = 0.0;
+    EXPECT_EQ(sim.particles.contact_radius_factor[0], s);
+    EXPECT_EQ(sim.particles.radius[0], r) << "the solid radius stays";
+    EXPECT_EQ(sim.particles.mass[0], mass);
+    sim.cycle_once();
+    const double d = sim.walls[0].distance(sim.particles.position[0]);
+    const double k_crushed = 2.0 * ec * (s * r) * 0.5;  // mirror wall 2 E_c R' at f_p = 0.5 (§1.2, §6.3)
+    const double expected = std::max(0.0, k_crushed * (s * r - d));
+    const double fn = sim.walls[0].contacts.empty() ? 0.0 : sim.walls[0].contacts.at(0).fn;
+    std::printf("  s = %.3f: d = %.6f mm, F = %.4f N (expected %.4f N)\n", s, d / mm, fn, expected);
+    EXPECT_NEAR(fn, expected, 1e-9 * std::max(1.0, expected));
+    if (s == 0.9) EXPECT_EQ(fn, 0.0) << "a 10 % smaller contact radius opens the contact";
+    else EXPECT_GT(fn, 0.0);
+  }
+}
+
 // ------------------------------------------------------------ two balls, series rule --------
 
 /// Normal force of an overlapping fixed pair of equal balls before and after crushing.
