@@ -16,6 +16,15 @@ if len(sys.argv) < 3:
     sys.exit(f"usage: {sys.argv[0]} figure.png RUN_DIR [RUN_DIR …]")
 
 
+def resolved_value(resolved: str, key: str, default: str) -> str:
+    """The value of `key = …` in the [crushing] table of a scenario.resolved.toml."""
+    table = resolved.split("[crushing]", 1)[1].split("\n[", 1)[0] if "[crushing]" in resolved else ""
+    for line in table.splitlines():
+        if line.split("=")[0].strip() == key:
+            return line.split("=", 1)[1].strip().strip("'\"")
+    return default
+
+
 def label(run: pathlib.Path, summary: dict) -> str:
     stages = summary["stages"]
     crushing = next((s for s in stages if s["type"] == "crushing"), {})
@@ -24,15 +33,18 @@ def label(run: pathlib.Path, summary: dict) -> str:
         text = "no crushing"
     else:
         resolved = (run / "scenario.resolved.toml").read_text()
-        recovery = next((ln.split("=")[1].strip().strip("'\"") for ln in resolved.splitlines()
-                         if ln.startswith("recovery =")), "?")
-        drop = next((ln.split("=")[1].strip() for ln in resolved.splitlines()
-                     if ln.startswith("recovery_porosity_drop =")), "?")
-        text = f"crushing, recovery {recovery}" + (f" (Δφ_rec {float(drop):.3g})" if recovery != "none" else "")
+        distribution = resolved_value(resolved, "strength_distribution", "weibull")
+        strength = resolved_value(resolved, "mean_strength", "60 MPa")
+        recovery = resolved_value(resolved, "recovery", "relative")
+        drop = resolved_value(resolved, "recovery_porosity_drop", "0.015")
+        radius = float(resolved_value(resolved, "crushed_radius_factor", "1"))
+        text = f"{distribution} {strength}, recovery {recovery}"
+        text += f" (Δφ_rec {float(drop):.3g})" if recovery != "none" else ""
+        text += f", contact radius {radius:g}" if radius != 1.0 else ""
     return text + ("" if failure.get("failure", False) else ", bonds unbreakable")
 
 
-fig, (ax_phi, ax_crushed) = plt.subplots(1, 2, figsize=(11, 4.5))
+fig, (ax_phi, ax_crushed) = plt.subplots(1, 2, figsize=(13, 5.5))
 for arg in sys.argv[2:]:
     run = pathlib.Path(arg)
     summary = json.loads((run / "summary.json").read_text())
@@ -55,20 +67,20 @@ for arg in sys.argv[2:]:
             crushed_p.append(p)
             crushed_fraction.append(crushed / n)
     text = label(run, summary)
-    line, = ax_phi.plot(load_p, load_phi, "o-", label=text + ": loading")
+    line, = ax_phi.plot(load_p, load_phi, "o-", label=text)
     if unload_p:
-        ax_phi.plot([load_p[-1]] + unload_p, [load_phi[-1]] + unload_phi, "s--", color=line.get_color(),
-                    label=text + ": unloading")
+        ax_phi.plot([load_p[-1]] + unload_p, [load_phi[-1]] + unload_phi, "s--", color=line.get_color())
     ax_crushed.plot(crushed_p, crushed_fraction, "o-", color=line.get_color(), label=text)
 ax_phi.set_xlabel("isotropic stress p [MPa]")
 ax_phi.set_ylabel("specimen porosity")
 ax_phi.grid(alpha=0.3)
-ax_phi.legend(fontsize=7)
-ax_phi.set_title("porosity under isotropic loading and unloading", fontsize=10)
+ax_phi.set_title("porosity on loading (circles) and unloading (squares, dashed)", fontsize=10)
 ax_crushed.set_xlabel("isotropic stress p on loading [MPa]")
 ax_crushed.set_ylabel("fraction of the grains crushed")
 ax_crushed.set_ylim(0, 1)
 ax_crushed.grid(alpha=0.3)
 ax_crushed.set_title("grains crushed (σ_ch = F_max/D² ≥ σ_crush)", fontsize=10)
-fig.tight_layout()
+handles, labels = ax_phi.get_legend_handles_labels()
+fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
+fig.tight_layout(rect=(0, 0.13, 1, 1))
 fig.savefig(sys.argv[1], dpi=110)
