@@ -60,21 +60,26 @@ CrushingSettings constant_strength(double strength) {
 
 // ------------------------------------------------------------ single grain, platens ---------
 
-TEST(verificationCrushing, GrainBetweenPlatensCrushesAtStrengthTimesDiameterSquared) {
-  const dembreak::verification::SingleThread one_thread;
-  const double r = 0.85 * mm, strength = 60e6, dt = 1e-7, v = 0.05;
+/// Two platens closing at speed v on a fixed grain of radius r: both carry the same force.
+Simulation grain_between_platens(double r, double strength, double dt, double v) {
   Simulation sim;
   sim.contact_law = pfc4_law();
   sim.integration.local_damping = 0.0;
   sim.integration.fixed_timestep = dt;
   sim.domain.lo = Vec3{-5 * mm, -5 * mm, -5 * mm};
   sim.domain.hi = Vec3{5 * mm, 5 * mm, 5 * mm};
-  // Two platens closing on a fixed grain at the same speed: both carry the same force.
   sim.walls.emplace_back("bottom", Vec3{0, 0, -r - 1e-6}, Vec3{0, 0, 1});
   sim.walls.emplace_back("top", Vec3{0, 0, r + 1e-6}, Vec3{0, 0, -1});
   for (auto& w : sim.walls) w.velocity = v;
   sim.particles.add(fixed_ball(Vec3{}, r));
   sim.crushing.settings = constant_strength(strength);
+  return sim;
+}
+
+TEST(verificationCrushing, GrainBetweenPlatensCrushesAtStrengthTimesDiameterSquared) {
+  const dembreak::verification::SingleThread one_thread;
+  const double r = 0.85 * mm, strength = 60e6, dt = 1e-7, v = 0.05;
+  Simulation sim = grain_between_platens(r, strength, dt, v);
 
   const double threshold = strength * (2 * r) * (2 * r);  // 173.4 N (physics.md §6.1)
   const double k_intact = 2.0 * ec * r;                   // mirror wall, K = 2 E_c R (§1.2)
@@ -125,17 +130,7 @@ TEST(verificationCrushing, CrushedRadiusFactorShrinksTheContactRadiusNotTheGrain
   const dembreak::verification::SingleThread one_thread;
   const double r = 0.85 * mm, strength = 60e6, dt = 1e-7, v = 0.05;
   for (const double s : {0.999, 0.9}) {
-    Simulation sim;
-    sim.contact_law = pfc4_law();
-    sim.integration.local_damping = 0.0;
-    sim.integration.fixed_timestep = dt;
-    sim.domain.lo = Vec3{-5 * mm, -5 * mm, -5 * mm};
-    sim.domain.hi = Vec3{5 * mm, 5 * mm, 5 * mm};
-    sim.walls.emplace_back("bottom", Vec3{0, 0, -r - 1e-6}, Vec3{0, 0, 1});
-    sim.walls.emplace_back("top", Vec3{0, 0, r + 1e-6}, Vec3{0, 0, -1});
-    for (auto& w : sim.walls) w.velocity = v;
-    sim.particles.add(fixed_ball(Vec3{}, r));
-    sim.crushing.settings = constant_strength(strength);
+    Simulation sim = grain_between_platens(r, strength, dt, v);
     sim.crushing.settings.crushed_radius_factor = s;
     const double mass = sim.particles.mass[0];
     for (int k = 0; k < 20000 && sim.crushing.events.empty(); ++k) sim.cycle_once();
