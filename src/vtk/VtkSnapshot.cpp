@@ -75,7 +75,7 @@ PolyData particles_polydata(const Simulation& sim, const std::vector<std::uint8_
   for (std::size_t i = 0; i < n; ++i) d.verts.push_back({i});
   DataArray id{"id", 1, true, {}}, radius{"radius", 1, false, {}}, velocity{"velocity", 3, false, {}},
       spin{"angular_velocity", 3, false, {}}, stiffness{"stiffness_factor", 1, false, {}},
-      crush{"crushed", 1, true, {}}, stress{"stress", 9, false, {}};
+      crush{"crushed", 1, true, {}}, contact_radius{"contact_radius", 1, false, {}}, stress{"stress", 9, false, {}};
   const std::vector<StressTensor> s = particle_stresses(sim);
   for (std::size_t i = 0; i < n; ++i) {
     id.values.push_back(static_cast<double>(p.id[i]));
@@ -84,10 +84,11 @@ PolyData particles_polydata(const Simulation& sim, const std::vector<std::uint8_
     for (int k = 0; k < 3; ++k) spin.values.push_back(p.angular_velocity[i][k]);
     stiffness.values.push_back(p.stiffness_factor[i]);
     crush.values.push_back(i < crushed.size() && crushed[i] ? 1.0 : 0.0);
+    contact_radius.values.push_back(p.radius[i] * p.contact_radius_factor[i]);
     const StressTensor& t = s[i];
     for (const double v : {t.xx, t.xy, t.xz, t.xy, t.yy, t.yz, t.xz, t.yz, t.zz}) stress.values.push_back(v);
   }
-  d.point_data = {id, radius, velocity, spin, stiffness, crush, stress};
+  d.point_data = {id, radius, velocity, spin, stiffness, crush, contact_radius, stress};
   return d;
 }
 

@@ -18,7 +18,8 @@ namespace dembreak::vtk {
 std::vector<StressTensor> particle_stresses(const Simulation& sim);
 
 /// Points at the particle centres: id, radius, velocity, angular_velocity, stiffness_factor,
-/// crushed (0/1 per slot; empty = none), stress (9 components, Pa, compression positive).
+/// crushed (0/1 per slot; empty = none), contact_radius (what the contact laws see:
+/// crushed_radius_factor), stress (9 components, Pa, compression positive).
 PolyData particles_polydata(const Simulation& sim, const std::vector<std::uint8_t>& crushed);
 /// Intact bonds as lines between the bonded centres (state 0); each logged failure as a vertex
 /// at its contact point x_c (state 1 tension, 2 shear); cell arrays state and step.

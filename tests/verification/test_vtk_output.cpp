@@ -101,6 +101,7 @@ TEST(verificationVtk, PiecesHoldOnePointPerParticleAndOneQuadPerPlane) {
   const std::string xml = vtk::polydata_xml(p);
   EXPECT_NE(xml.find("NumberOfPoints=\"24\""), std::string::npos);
   EXPECT_NE(xml.find("Name=\"stiffness_factor\""), std::string::npos);
+  EXPECT_NE(xml.find("Name=\"contact_radius\""), std::string::npos);
   // Six box planes: quads spanning the particles' box; a cylinder adds `segments` quads.
   sim.walls.push_back(Wall::cylinder("core", Vec3{4 * mm, 3 * mm, 0}, Vec3{0, 0, 1}, 0.5 * mm, false));
   const vtk::PolyData w = vtk::walls_polydata(sim, 16);
