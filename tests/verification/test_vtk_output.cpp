@@ -95,9 +95,11 @@ TEST(verificationVtk, PiecesHoldOnePointPerParticleAndOneQuadPerPlane) {
   const vtk::PolyData p = vtk::particles_polydata(sim, {});
   EXPECT_EQ(p.points.size(), 24u);
   EXPECT_EQ(p.verts.size(), 24u);
-  ASSERT_EQ(p.point_data.size(), 7u);
-  EXPECT_EQ(p.point_data[6].name, "stress");
-  EXPECT_EQ(p.point_data[6].values.size(), 9u * 24u);
+  ASSERT_EQ(p.point_data.size(), 8u);
+  EXPECT_EQ(p.point_data[7].name, "stress");
+  EXPECT_EQ(p.point_data[7].values.size(), 9u * 24u);
+  EXPECT_EQ(p.point_data[6].name, "contact_radius");
+  EXPECT_EQ(p.point_data[6].values, p.point_data[1].values) << "nothing crushed: the contact radius is the radius";
   const std::string xml = vtk::polydata_xml(p);
   EXPECT_NE(xml.find("NumberOfPoints=\"24\""), std::string::npos);
   EXPECT_NE(xml.find("Name=\"stiffness_factor\""), std::string::npos);
