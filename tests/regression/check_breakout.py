@@ -97,7 +97,7 @@ n = int(p.get("NumberOfPoints"))
 check(n == summary["particles"], f"particles: {n} points = the final particle count {summary['particles']}")
 pd = arrays(p.find("PointData"))
 for name, comps in (("id", 1), ("radius", 1), ("velocity", 3), ("angular_velocity", 3), ("stiffness_factor", 1),
-                    ("crushed", 1), ("stress", 9)):
+                    ("crushed", 1), ("contact_radius", 1), ("stress", 9)):
     check(name in pd and pd[name][0] == comps and len(pd[name][1]) == comps * n, f"particles: array {name} ({comps} per point)")
 check(len(p.find("./Points/DataArray").text.split()) == 3 * n, "particles: 3 coordinates per point")
 stress = [float(v) for v in pd["stress"][1]]
