@@ -4,7 +4,8 @@
 cells outlined. With --control, a second panel shows the run's Δφ minus the control run's in the
 same cell, i.e. the compaction that damage added to the elastic response (cells are matched by
 their index on the 1-cell grid, which the two runs share up to the hole axis' sub-cell shift).
-Usage: plot_delta_porosity.py RUN_DIR figure.png [--control CONTROL_DIR] [--limit 0.01] [--title T]"""
+Usage: plot_delta_porosity.py RUN_DIR figure.png [--control CONTROL_DIR] [--limit 0.01] [--extent MM]
+                              [--title T]"""
 import argparse
 import csv
 import json
@@ -35,6 +36,7 @@ parser.add_argument("run")
 parser.add_argument("figure")
 parser.add_argument("--control")
 parser.add_argument("--limit", type=float, default=0.01, help="colour scale ± limit of Δφ")
+parser.add_argument("--extent", type=float, help="half-width [mm] of the plotted square about the hole axis")
 parser.add_argument("--title", default="")
 args = parser.parse_args()
 
@@ -65,8 +67,12 @@ for ax, (label, values) in zip(axes[0], panels):
     ax.add_patch(Circle((cx, cy), a, facecolor="white", edgecolor="k", linewidth=1.0, zorder=3))
     xs = [v[0] for v in cells.values()]
     ys = [v[1] for v in cells.values()]
-    ax.set_xlim(min(xs) - h, max(xs) + h)
-    ax.set_ylim(min(ys) - h, max(ys) + h)
+    if args.extent:
+        ax.set_xlim(cx - args.extent, cx + args.extent)
+        ax.set_ylim(cy - args.extent, cy + args.extent)
+    else:
+        ax.set_xlim(min(xs) - h, max(xs) + h)
+        ax.set_ylim(min(ys) - h, max(ys) + h)
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]  (σH along x)")
     ax.set_ylabel("y [mm]  (σh along y)")
