@@ -38,6 +38,26 @@ add_test(NAME specimen.quick.checks
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_specimen.py ${QUICK_SPECIMEN_DIR} 1500 6000)
 set_tests_properties(specimen.quick.checks PROPERTIES FIXTURES_REQUIRED quick_specimen TIMEOUT 60 LABELS specimen)
 
+# The compaction cap (README, "Breakout"): the quick specimen loaded isotropically to 70 MPa and
+# back, with the study's crushing and with repacking fragments (crushed_radius_factor 0.95).
+foreach(variant IN ITEMS study repacking)
+  set(extra "")
+  if(variant STREQUAL "repacking")
+    set(extra --set crushing.crushed_radius_factor=0.95)
+  endif()
+  add_test(NAME crushing.quick.cap_${variant}
+           COMMAND $<TARGET_FILE:dembreak> run ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/hydrostatic-cap.toml
+                   --set specimen=${QUICK_SPECIMEN_DIR}/specimen.ckpt ${extra}
+                   --out ${CMAKE_BINARY_DIR}/fixtures/cap-${variant} --threads 1 --quiet)
+  set_tests_properties(crushing.quick.cap_${variant} PROPERTIES FIXTURES_REQUIRED quick_specimen
+                       FIXTURES_SETUP cap_${variant} TIMEOUT 300 LABELS crushing)
+endforeach()
+add_test(NAME crushing.quick.cap_checks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_compaction_cap.py
+                 ${CMAKE_BINARY_DIR}/fixtures/cap-study ${CMAKE_BINARY_DIR}/fixtures/cap-repacking)
+set_tests_properties(crushing.quick.cap_checks PROPERTIES FIXTURES_REQUIRED "cap_study;cap_repacking" TIMEOUT 60
+                     LABELS crushing)
+
 # Grain-size distribution (physics.md §10.3 `psd`): the quick specimen's curve in summary.json and
 # psd.csv recounted from its radii (dumped from its checkpoint), and a table packed and recounted.
 add_test(NAME specimen.quick.psd_dump
