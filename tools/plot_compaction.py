@@ -6,6 +6,7 @@ legend). Usage: plot_compaction.py figure.png RUN_DIR [RUN_DIR …]"""
 import json
 import pathlib
 import sys
+import tomllib
 
 import matplotlib
 
@@ -16,15 +17,6 @@ if len(sys.argv) < 3:
     sys.exit(f"usage: {sys.argv[0]} figure.png RUN_DIR [RUN_DIR …]")
 
 
-def resolved_value(resolved: str, key: str, default: str) -> str:
-    """The value of `key = …` in the [crushing] table of a scenario.resolved.toml."""
-    table = resolved.split("[crushing]", 1)[1].split("\n[", 1)[0] if "[crushing]" in resolved else ""
-    for line in table.splitlines():
-        if line.split("=")[0].strip() == key:
-            return line.split("=", 1)[1].strip().strip("'\"")
-    return default
-
-
 def label(run: pathlib.Path, summary: dict) -> str:
     stages = summary["stages"]
     crushing = next((s for s in stages if s["type"] == "crushing"), {})
@@ -32,14 +24,13 @@ def label(run: pathlib.Path, summary: dict) -> str:
     if not crushing.get("enabled", False):
         text = "no crushing"
     else:
-        resolved = (run / "scenario.resolved.toml").read_text()
-        distribution = resolved_value(resolved, "strength_distribution", "weibull")
-        strength = resolved_value(resolved, "mean_strength", "60 MPa")
-        recovery = resolved_value(resolved, "recovery", "relative")
-        drop = resolved_value(resolved, "recovery_porosity_drop", "0.015")
-        radius = float(resolved_value(resolved, "crushed_radius_factor", "1"))
-        text = f"{distribution} {strength}, recovery {recovery}"
-        text += f" (Δφ_rec {float(drop):.3g})" if recovery != "none" else ""
+        # The resolved scenario holds every [crushing] key, defaults in SI units.
+        c = tomllib.loads((run / "scenario.resolved.toml").read_text())["crushing"]
+        strength = c["mean_strength"]
+        strength = strength if isinstance(strength, str) else f"{strength / 1e6:g} MPa"
+        text = f"{c['strength_distribution']} {strength}, recovery {c['recovery']}"
+        text += f" (Δφ_rec {c['recovery_porosity_drop']:.3g})" if c["recovery"] != "none" else ""
+        radius = c.get("crushed_radius_factor", 1.0)  # runs before the key existed: 1
         text += f", contact radius {radius:g}" if radius != 1.0 else ""
     return text + ("" if failure.get("failure", False) else ", bonds unbreakable")
 
