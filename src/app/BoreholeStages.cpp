@@ -564,10 +564,11 @@ std::optional<MeasuredMaterial> read_properties_from(Config& k, std::initializer
                                : name == "walls_10" ? PoissonSource::walls_10
                                                     : PoissonSource::bulk_10;
   std::optional<double> fit_sigma3_max;
-  if (!mohr_coulomb && k.has("fit_sigma3_max"))
-    k.fail("fit_sigma3_max", "applies to a risnes table only: Kirsch takes ν alone, not the Mohr–Coulomb fit");
-  if (mohr_coulomb && k.has("fit_sigma3_max"))
+  if (k.has("fit_sigma3_max")) {
+    if (!mohr_coulomb)
+      k.fail("fit_sigma3_max", "applies to a risnes table only: Kirsch takes ν alone, not the Mohr–Coulomb fit");
     fit_sigma3_max = k.quantity("fit_sigma3_max", Dimension::stress, std::nullopt, Range::non_negative());
+  }
   try {
     return read_measured_material(path, source, fit_sigma3_max);
   } catch (const InputError& e) {

@@ -371,13 +371,13 @@ const double* Simulation::contact_radii(std::vector<double>& scratch) const {
 }
 
 template <bool Periodic, bool Bonded>
-void Simulation::compute_ball_forces_impl() {
+void Simulation::compute_ball_forces_impl(const double* contact_radius) {
   const std::size_t np = particles.size();
   ForceLoopInput in{};
   in.x = particles.position.data();
   in.v = particles.velocity.data();
   in.w = particles.angular_velocity.data();
-  in.r = contact_radii(contact_radius_);
+  in.r = contact_radius;
   in.mu = particles.friction.data();
   in.sf = particles.stiffness_factor.data();
   in.ca = contacts.a.data();
@@ -519,27 +519,27 @@ void Simulation::compute_ball_forces_impl() {
   }
 }
 
-void Simulation::compute_ball_forces() {
+void Simulation::compute_ball_forces(const double* contact_radius) {
   // One instantiation per case, so that unbonded and non-periodic models pay for neither.
   const bool periodic = domain.any_periodic(), bonded = !bonds.bonds.empty();
   if (periodic) {
     if (bonded)
-      compute_ball_forces_impl<true, true>();
+      compute_ball_forces_impl<true, true>(contact_radius);
     else
-      compute_ball_forces_impl<true, false>();
+      compute_ball_forces_impl<true, false>(contact_radius);
   } else {
     if (bonded)
-      compute_ball_forces_impl<false, true>();
+      compute_ball_forces_impl<false, true>(contact_radius);
     else
-      compute_ball_forces_impl<false, false>();
+      compute_ball_forces_impl<false, false>(contact_radius);
   }
 }
 
-void Simulation::compute_wall_forces() {
+void Simulation::compute_wall_forces(const double* contact_radius) {
   const Vec3* x = particles.position.data();
   const Vec3* v = particles.velocity.data();
   const Vec3* w = particles.angular_velocity.data();
-  const double* r = contact_radii(contact_radius_);
+  const double* r = contact_radius;
   const double* mu = particles.friction.data();
   const double* sf = particles.stiffness_factor.data();
   const LinearContact law = contact_law;
@@ -708,9 +708,11 @@ void Simulation::cycle_once() {
     rebuild(resort || counters.rebuilds == 0);
   }
   lap(t, counters.neighbor_s);
-  compute_ball_forces();
+  // The radii the contact laws see, once per cycle (crushed_radius_factor).
+  const double* contact_radius = contact_radii(contact_radius_);
+  compute_ball_forces(contact_radius);
   lap(t, counters.ball_forces_s);
-  compute_wall_forces();
+  compute_wall_forces(contact_radius);
   apply_servo();
   lap(t, counters.wall_forces_s);
   if (crushing.settings.enabled) {

@@ -134,10 +134,11 @@ class Simulation {
   void stash_histories();
   void install_neighbors();
   void rebuild(bool resort);
-  void compute_ball_forces();
+  /// `contact_radius`: contact_radii of this cycle.
+  void compute_ball_forces(const double* contact_radius);
   template <bool Periodic, bool Bonded>
-  void compute_ball_forces_impl();
-  void compute_wall_forces();
+  void compute_ball_forces_impl(const double* contact_radius);
+  void compute_wall_forces(const double* contact_radius);
   /// Sets the velocity of every servo wall from its stress of this cycle (physics.md §4.4).
   void apply_servo();
   void gather_forces();

@@ -25,6 +25,7 @@ expect(study_crushed > 0.5 and repacking_crushed > 0.5,
        f"most grains crushed at 70 MPa ({study_crushed:.2f}, {repacking_crushed:.2f})")
 # Elastic softening: the porosity returns to within a few thousandths (0.0003 measured).
 expect(abs(study) < 0.005, f"study's crushing: permanent compaction {study:.4f} < 0.005")
-# A 5 % smaller contact radius for most grains: several hundredths (0.06–0.07 measured).
+# A 5 % smaller contact radius for every grain, contacts kept, shrinks the packing by 5 % in each
+# direction: φ from 0.392 to 1 − 0.608/0.95³ = 0.291, so at most about 0.10 (0.06–0.07 measured).
 expect(repacking > 0.02, f"repacking fragments: permanent compaction {repacking:.4f} > 0.02")
 finish()
