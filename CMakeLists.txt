@@ -43,6 +43,7 @@ add_library(dembreak_lib
   src/io/Units.cpp
   src/io/Config.cpp
   src/io/AtomicFile.cpp
+  src/io/JsonFile.cpp
   src/io/PackingFile.cpp
   src/io/Checkpoint.cpp
   src/app/Scenario.cpp

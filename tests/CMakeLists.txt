@@ -197,6 +197,15 @@ add_test(NAME breakout.quick.checks
                  ${CMAKE_BINARY_DIR}/fixtures/breakout-quick ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control)
 set_tests_properties(breakout.quick.checks PROPERTIES FIXTURES_REQUIRED "breakout_quick_run;breakout_quick_control"
                      TIMEOUT 60 LABELS breakout)
+# The breakout stage's `control` option (§9 step 2's threshold from a control run) on the same
+# two runs, and its bad input.
+add_test(NAME breakout.quick.control_threshold
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_breakout_control.py $<TARGET_FILE:dembreak>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/breakout-reanalyse.toml
+                 ${CMAKE_BINARY_DIR}/fixtures/breakout-quick ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control
+                 ${CMAKE_BINARY_DIR}/fixtures/breakout-control-threshold)
+set_tests_properties(breakout.quick.control_threshold PROPERTIES
+                     FIXTURES_REQUIRED "breakout_quick_run;breakout_quick_control" TIMEOUT 300 LABELS breakout)
 # The compaction-band half of the quick-case acceptance is not met yet (README, "Breakout"): it
 # runs on request, `ctest -L open`, and fails today.
 add_test(NAME breakout.quick.band
@@ -213,9 +222,10 @@ add_test(NAME breakout.quick.repacking_run
          COMMAND $<TARGET_FILE:dembreak> run ${PROJECT_SOURCE_DIR}/examples/quick-breakout.toml
                  --out ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-repacking --quiet
                  --set crushing.strength_distribution=constant --set "crushing.mean_strength=120 MPa"
-                 --set crushing.crushed_radius_factor=0.95 --set stages.12.threshold=0.008)
-set_tests_properties(breakout.quick.repacking_run PROPERTIES FIXTURES_SETUP breakout_quick_repacking TIMEOUT 600
-                     LABELS "breakout;open")
+                 --set crushing.crushed_radius_factor=0.95
+                 --set stages.12.control=${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control)
+set_tests_properties(breakout.quick.repacking_run PROPERTIES FIXTURES_SETUP breakout_quick_repacking
+                     FIXTURES_REQUIRED breakout_quick_control TIMEOUT 600 LABELS "breakout;open")
 add_test(NAME breakout.quick.repacking_band
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_quick_breakout.py band
                  ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-repacking ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control)

@@ -15,6 +15,7 @@
 #include "core/Error.h"
 #include "io/AtomicFile.h"
 #include "io/Checkpoint.h"
+#include "io/JsonFile.h"
 #include "measure/Measurement.h"
 #include "specimen/SpecimenMetrics.h"
 
@@ -47,6 +48,48 @@ breakout::StateInput state_of(const Simulation& sim) {
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+/// The control run of physics.md §9 step 2: the same case with bond failure and crushing
+/// disabled, whose largest Δφ inside the window sets the floor of the compaction threshold.
+struct ControlRun {
+  std::string summary;
+  double max_delta_porosity_in_window = 0.0;
+};
+
+/// Reads the `breakout` block of a control run's summary.json (`path`, or a folder holding it) and
+/// checks that it is a control run analysed like this one. `analysis` is this stage's block of
+/// analysis parameters (analysis_parameters()).
+ControlRun read_control_run(const std::string& path, const nlohmann::json& analysis) {
+  namespace fs = std::filesystem;
+  fs::path file = path;
+  if (fs::is_directory(file)) file /= "summary.json";
+  const nlohmann::json summary = read_json_file(file);
+  if (!summary.contains("breakout") || !summary["breakout"].is_object())
+    throw InputError(fmt::format("'{}' has no breakout block: run the control case with its breakout stage",
+                                 file.string()));
+  const nlohmann::json& b = summary["breakout"];
+  for (const char* key : {"max_delta_porosity_in_window", "crushed_total", "broken_bonds_tension", "broken_bonds_shear"})
+    if (!b.contains(key) || !b[key].is_number())
+      throw InputError(fmt::format("'{}': breakout.{} is missing or not a number", file.string(), key));
+  const auto crushed = b["crushed_total"].get<std::int64_t>();
+  const auto broken = b["broken_bonds_tension"].get<std::int64_t>() + b["broken_bonds_shear"].get<std::int64_t>();
+  if (crushed != 0 || broken != 0)
+    throw InputError(fmt::format("'{}' is not a control run: {} grains crushed and {} bonds broke after its pre-drilling "
+                                 "state (a control run disables crushing and bond failure, physics.md §9 step 2)",
+                                 file.string(), crushed, broken));
+  if (b.contains("analysis") && b["analysis"].is_object())
+    for (const auto& [key, value] : analysis.items()) {
+      const auto it = b["analysis"].find(key);
+      if (it == b["analysis"].end()) continue;
+      const bool same = value.is_number() && it->is_number()
+                            ? std::abs(value.get<double>() - it->get<double>()) <= 1e-9 * std::abs(value.get<double>())
+                            : value == *it;
+      if (!same)
+        throw InputError(fmt::format("'{}' was analysed with {} = {}, this stage with {}: its Δφ field is not comparable",
+                                     file.string(), key, it->dump(), value.dump()));
+    }
+  return {file.string(), b["max_delta_porosity_in_window"].get<double>()};
+}
+
 class BreakoutStage final : public Stage {
  public:
   std::string pre_drill;
@@ -55,6 +98,8 @@ class BreakoutStage final : public Stage {
   std::optional<double> initial_porosity;
   std::optional<double> section_z;
   BreakoutParameters params;
+  std::optional<std::string> control;
+  double control_factor = 2.0;
   std::string density_file, cells_file, section_file, damage_file, report_file;
 
   std::string type() const override { return "breakout"; }
@@ -77,6 +122,17 @@ class BreakoutStage final : public Stage {
     }
     const VerticalAxis c = axis ? *axis : lateral_extent(sim).centre();
 
+    BreakoutParameters used = params;
+    std::optional<ControlRun> control_run;
+    if (control) {
+      try {
+        control_run = read_control_run(*control, analysis_parameters());
+      } catch (const InputError& e) {
+        throw InputError(fmt::format("stage '{}': control = \"{}\": {}", name, *control, e.what()));
+      }
+      used.threshold = std::max(params.threshold, control_factor * control_run->max_delta_porosity_in_window);
+    }
+
     breakout::BreakoutInput in;
     in.axis = c;
     in.hole_radius = radius;
@@ -94,7 +150,7 @@ class BreakoutStage final : public Stage {
     in.stage_names = sim.stage_names;
     BreakoutResult r;
     try {
-      r = breakout::analyse_breakout(in, params);
+      r = breakout::analyse_breakout(in, used);
     } catch (const InputError& e) {
       throw InputError(fmt::format("stage '{}': radius = {} m, pre_drill = \"{}\": {}", name, radius, pre_drill,
                                    e.what()));
@@ -107,14 +163,19 @@ class BreakoutStage final : public Stage {
     write_section(ctx, in, z_section);
     write_damage(ctx, in);
 
-    nlohmann::json block = report(r, in, phi0);
+    nlohmann::json block = report(r, in, phi0, used);
+    if (control_run)
+      block["threshold_from_control"] = {{"summary", control_run->summary},
+                                         {"max_delta_porosity_in_window", control_run->max_delta_porosity_in_window},
+                                         {"factor", control_factor},
+                                         {"threshold_set", params.threshold}};
     nlohmann::json file_report = block;
     file_report["geometry"] = {{"axis_m", {c.x, c.y}},
                                {"hole_radius_m", radius},
                                {"extent_m", {in.x_lo, in.y_lo, in.x_hi, in.y_hi}},
                                {"section_z_m", z_section},
-                               {"cell_size_m", params.cell_size},
-                               {"window_half_width_deg", params.window_half_width_deg}};
+                               {"cell_size_m", used.cell_size},
+                               {"window_half_width_deg", used.window_half_width_deg}};
     file_report["files"] = {{"bond_density", density_file},
                             {"porosity_cells", cells_file},
                             {"cross_section", section_file},
@@ -130,7 +191,17 @@ class BreakoutStage final : public Stage {
   }
 
  private:
-  nlohmann::json report(const BreakoutResult& r, const breakout::BreakoutInput& in, double phi0) const {
+  /// What makes two runs' Δφ fields comparable: a control run must share them (read_control_run).
+  nlohmann::json analysis_parameters() const {
+    return {{"hole_radius_m", radius},
+            {"cell_size_m", params.cell_size},
+            {"smoothing_radius_m", params.smoothing_radius},
+            {"window_half_width_deg", params.window_half_width_deg},
+            {"hole_cells", params.exclude_cells_overlapping_hole ? "overlap" : "centre"}};
+  }
+
+  nlohmann::json report(const BreakoutResult& r, const breakout::BreakoutInput& in, double phi0,
+                        const BreakoutParameters& used) const {
     const auto& b = r.band;
     nlohmann::json j;
     j["band_found"] = b.found;
@@ -157,9 +228,10 @@ class BreakoutStage final : public Stage {
     j["crushed_in_band"] = r.crushed_in_band;
     j["broken_bonds_in_band"] = r.bonds_in_band;
     j["broken_bonds_near_band"] = r.bonds_in_band_dilated;
-    j["threshold"] = params.threshold;
+    j["threshold"] = used.threshold;
     j["max_delta_porosity_in_window"] = number_or_null(b.max_delta_porosity_in_window);
-    j["band_rule"] = params.band_rule == breakout::BandRule::porosity ? "porosity" : "porosity_or_crushed";
+    j["analysis"] = analysis_parameters();
+    j["band_rule"] = used.band_rule == breakout::BandRule::porosity ? "porosity" : "porosity_or_crushed";
     j["pre_drill_step"] = in.pre_drill_step;
     j["particles_deleted"] = r.deleted_particles;
     j["whole_run"] = {{"tension", r.whole_run.tension}, {"shear", r.whole_run.shear}, {"crushed", r.whole_run.crushed}};
@@ -243,6 +315,14 @@ std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg,
   p.cell_size = cfg.quantity("cell_size", Dimension::length, 1e-3, Range::positive());
   p.smoothing_radius = cfg.quantity("smoothing_radius", Dimension::length, 2e-3, Range::non_negative());
   p.threshold = cfg.number("threshold", 0.005, Range::positive());
+  // §9 step 2: Δφ_th ≥ control_factor × the control run's largest Δφ in the window.
+  if (cfg.has("control")) {
+    s->control = cfg.string("control", std::nullopt);
+    if (s->control->empty()) cfg.fail("control", "must name a control run's summary.json or its folder");
+    s->control_factor = cfg.number("control_factor", 2.0, Range::closed(1.0, 100.0));
+  } else if (cfg.has("control_factor")) {
+    cfg.fail("control_factor", "applies only with control");
+  }
   p.window_half_width_deg = cfg.quantity("window", Dimension::angle, 30.0, {0.0, 90.0, true, false});
   p.station_spacing = cfg.quantity("station_spacing", Dimension::length, 1e-3, Range::positive());
   p.station_first_offset = cfg.quantity("station_from_wall", Dimension::length, 2e-3, Range::non_negative());

@@ -3,23 +3,15 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "core/Error.h"
+#include "io/JsonFile.h"
 #include "triaxial/TriaxialAnalysis.h"
 
 namespace dembreak {
 
 namespace {
-
-nlohmann::json parse_json_file(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(fmt::format("'{}': cannot be opened", file.string()));
-  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded()) throw InputError(fmt::format("'{}': not valid JSON", file.string()));
-  return j;
-}
 
 /// The summary.json that `path` stands for (see the header).
 std::filesystem::path summary_file(const std::filesystem::path& path) {
@@ -38,7 +30,7 @@ std::filesystem::path summary_file(const std::filesystem::path& path) {
   } else {
     return path;
   }
-  const nlohmann::json c = parse_json_file(calibration);
+  const nlohmann::json c = read_json_file(calibration);
   if (!c.contains("best_summary") || !c["best_summary"].is_string())
     throw InputError(fmt::format("'{}': has no best_summary", calibration.string()));
   return calibration.parent_path() / c["best_summary"].get<std::string>();
@@ -62,7 +54,7 @@ MeasuredMaterial read_measured_material(const std::string& path, PoissonSource s
   m.poisson_source = source;
   const std::filesystem::path file = summary_file(path);
   m.summary = file.string();
-  const nlohmann::json j = parse_json_file(file);
+  const nlohmann::json j = read_json_file(file);
   if (!j.contains("triaxial") || !j["triaxial"].is_object())
     throw InputError(fmt::format("'{}': has no triaxial block (the run had no triaxial stage)", m.summary));
   const nlohmann::json& t = j["triaxial"];
