@@ -215,22 +215,30 @@ set_tests_properties(breakout.quick.band PROPERTIES FIXTURES_REQUIRED "breakout_
                      TIMEOUT 60 LABELS "breakout;open")
 
 # The same quick case with grains whose fragments repack (README, "Breakout": constant 120 MPa
-# strengths and crushed contact radius 0.95, not the study's crushing), and the band half of the
-# acceptance on it against the same control run. It passes here for seeds 2024 and 11; at seed
-# 7 one noisy cell at the control's wall doubles the §9 threshold. On request: `ctest -L open`.
+# strengths and crushed contact radius 0.95, not the study's crushing), the threshold from the
+# control run (§9 step 2) and §9's `porosity_or_crushed` rule, against the quick-case acceptance
+# plus a band that compacted against the same cells before drilling. Seeds 2024, 7, 11 and 3
+# all pass here (README); with the `porosity` rule seed 7 does not.
 add_test(NAME breakout.quick.repacking_run
          COMMAND $<TARGET_FILE:dembreak> run ${PROJECT_SOURCE_DIR}/examples/quick-breakout.toml
                  --out ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-repacking --quiet
                  --set crushing.strength_distribution=constant --set "crushing.mean_strength=120 MPa"
-                 --set crushing.crushed_radius_factor=0.95
+                 --set crushing.crushed_radius_factor=0.95 --set stages.12.band_rule=porosity_or_crushed
                  --set stages.12.control=${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control)
 set_tests_properties(breakout.quick.repacking_run PROPERTIES FIXTURES_SETUP breakout_quick_repacking
-                     FIXTURES_REQUIRED breakout_quick_control TIMEOUT 600 LABELS "breakout;open")
-add_test(NAME breakout.quick.repacking_band
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_quick_breakout.py band
-                 ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-repacking ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control)
-set_tests_properties(breakout.quick.repacking_band PROPERTIES
-                     FIXTURES_REQUIRED "breakout_quick_repacking;breakout_quick_control" TIMEOUT 60 LABELS "breakout;open")
+                     FIXTURES_REQUIRED breakout_quick_control TIMEOUT 600 LABELS breakout)
+foreach(part damage band)
+  set(extra "")
+  if(part STREQUAL "band")
+    set(extra "--compacted")
+  endif()
+  add_test(NAME breakout.quick.repacking_${part}
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_quick_breakout.py ${part}
+                   ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-repacking ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control
+                   ${extra})
+  set_tests_properties(breakout.quick.repacking_${part} PROPERTIES
+                       FIXTURES_REQUIRED "breakout_quick_repacking;breakout_quick_control" TIMEOUT 60 LABELS breakout)
+endforeach()
 
 # Triaxial tests (issue 7): a tiny 2:1 specimen with its own genesis, compressed at 0 and 5 MPa,
 # then its curves, peaks, Mohr-Coulomb fit and figure checked.

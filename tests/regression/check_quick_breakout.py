@@ -6,11 +6,14 @@ quick-case acceptance (physics.md §9).
       the damage after the pre-drilling state lies along σh (orientation within 15° of 90°),
       bonds broke and grains crushed after it, and the control run (no bond failure, no
       crushing) breaks and crushes nothing.
-  check_quick_breakout.py band RUN_DIR CONTROL_DIR
+  check_quick_breakout.py band RUN_DIR CONTROL_DIR [--compacted]
       the compaction band: the threshold is at least twice the control run's largest Δφ in the
       window (§9 step 2), a band is found with L/r > 1.3, its porosity is below the specimen's
-      initial porosity, and the control run finds no band or one less than half as long. This
-      part is not met yet (README, "Breakout"): ctest runs it only on request (label `open`)."""
+      initial porosity, and the control run finds no band or one less than half as long. With
+      --compacted its porosity must also be below that of the same cells before drilling: a band
+      of crushed grains (`porosity_or_crushed`) can lie below the specimen's porosity without
+      having compacted (README, "Breakout"). With the study's crushing this part is not met
+      (README, "Breakout"): ctest runs it only on request (label `open`)."""
 import json
 import pathlib
 import sys
@@ -19,8 +22,9 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from checks import expect, finish  # noqa: E402
 
 part = sys.argv[1]
-if part not in ("damage", "band"):
-    sys.exit(f"usage: {sys.argv[0]} damage|band RUN_DIR CONTROL_DIR")
+compacted = "--compacted" in sys.argv[4:]
+if part not in ("damage", "band") or len(sys.argv) - compacted != 4:
+    sys.exit(f"usage: {sys.argv[0]} damage|band RUN_DIR CONTROL_DIR [--compacted]")
 run = json.loads((pathlib.Path(sys.argv[2]) / "summary.json").read_text())["breakout"]
 control = json.loads((pathlib.Path(sys.argv[3]) / "summary.json").read_text())["breakout"]
 
@@ -45,6 +49,10 @@ else:
     expect(phi is not None and phi < run["initial_porosity"],
            f"band porosity {phi} below the specimen's initial porosity {run['initial_porosity']:.4f} "
            f"(same cells before drilling: {run['band_porosity_before']})")
+    if compacted:
+        before = run["band_porosity_before"]
+        expect(phi is not None and before is not None and phi < before,
+               f"band porosity {phi} below that of the same cells before drilling ({before}): compacted")
     clr = control["length_over_radius"] if control["band_found"] else 0.0
     expect(not control["band_found"] or clr < 0.5 * lr,
            f"control run: band_found = {control['band_found']}, L/r = {clr} (< half of {lr:.3f})"
