@@ -252,6 +252,13 @@ add_test(NAME triaxial.quick.checks
                  ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial 0 5)
 set_tests_properties(triaxial.quick.checks PROPERTIES FIXTURES_REQUIRED quick_triaxial TIMEOUT 60 LABELS triaxial)
 
+add_test(NAME triaxial.quick.threads
+         COMMAND bash -c "OMP_WAIT_POLICY=passive \"$0\" run \"$1\" --out \"$2\" --threads 2 --quiet && python3 \"$3\" \"$4\" \"$2\""
+                 $<TARGET_FILE:dembreak> ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-triaxial.toml
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial-2-threads
+                 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_same_triaxial.py ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial)
+set_tests_properties(triaxial.quick.threads PROPERTIES FIXTURES_REQUIRED quick_triaxial TIMEOUT 300 LABELS triaxial)
+
 # `dembreak calibrate` (issue 7) on the tiny specimen the quick triaxial run saves: the ball
 # friction for a target peak strength, then its table, resume and an unreachable target.
 # Starts from an empty folder: a calibration resumes from the iterations it finds.

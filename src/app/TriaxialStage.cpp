@@ -3,9 +3,16 @@
 // E50, ν and the Mohr–Coulomb fit σ1 = C0 + N σ3 of the peaks (physics.md §8b's C0 and N).
 #include <fmt/format.h>
 
+#include <omp.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <functional>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include "app/Progress.h"
 #include "app/Stages.h"
@@ -86,38 +93,13 @@ class TriaxialStage final : public Stage {
                          {"particles", ctx.sim.particles.size()}};
     nlohmann::json peaks = nlohmann::json::array(), warnings = nlohmann::json::array();
     std::vector<double> sigma3, sigma1;
-    std::uint64_t total_cycles = 0;
     const TriaxialBox box = find_triaxial_box(ctx.sim, settings.axis);
-    for (const double confining : confining_stresses) {
-      Simulation model = ctx.sim;
-      // No history rows and no periodic checkpoints from the copies (see above).
-      StageContext sub{.sim = model,
-                       .rng = ctx.rng,
-                       .history = ctx.history,
-                       .progress = ctx.progress,
-                       .stage_name = ctx.stage_name,
-                       .stage_index = ctx.stage_index,
-                       .stage_count = ctx.stage_count,
-                       .history_interval = 0,
-                       .out_dir = ctx.out_dir,
-                       .unbalanced_ratio = {},  // the copy's whole-specimen R_unb
-                       .checkpoint_interval = 0,
-                       .save_checkpoint = [&ctx](const std::filesystem::path& path, const nlohmann::json*) {
-                         ctx.stage_aux[0] = 1;
-                         ctx.save_checkpoint(path, nullptr);
-                       }};
-      TriaxialSettings s = settings;
-      s.confining_stress = confining;
-      ctx.progress.begin_stage(fmt::format("{} sigma3={:g} MPa", ctx.stage_name, confining / 1e6), 0);
-      TriaxialResult r;
-      try {
-        r = run_triaxial_test(model, s, [&sub](std::uint64_t n) { run_cycles(sub, n, 0.0); });
-      } catch (const std::invalid_argument& e) {
-        throw SimulationError(fmt::format("stage '{}' at sigma3 = {:g} MPa: no E50 or nu from the curve: {}", name,
-                                          confining / 1e6, e.what()));
-      }
-      ctx.progress.end_stage();
-      total_cycles += sub.stage_cycles;
+    const std::vector<Confinement> runs = run_confinements(ctx);
+    std::uint64_t total_cycles = 0;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const double confining = confining_stresses[k];
+      const TriaxialResult& r = runs[k].result;
+      total_cycles += runs[k].cycles;
       const std::string file = fmt::format("{}_{:g}MPa.csv", file_prefix, confining / 1e6);
       write_file_atomically(ctx.out_dir / file, curve_csv(r, box));
       peaks.push_back(peak_report(r, file));
@@ -158,6 +140,96 @@ class TriaxialStage final : public Stage {
     file_block["file_prefix"] = file_prefix;
     write_file_atomically(ctx.out_dir / report_file, file_block.dump(2) + "\n");
     return {{"triaxial", block}, {"report_file", report_file}, {"cycles", total_cycles}};
+  }
+
+ private:
+  struct Confinement {
+    TriaxialResult result;
+    std::uint64_t cycles = 0;
+  };
+
+  /// One confinement on a copy of the current model. No history rows and no periodic
+  /// checkpoints from the copy; an interrupt saves the model as it was at the start of the stage
+  /// (`save_start`).
+  Confinement run_confinement(StageContext& ctx, std::size_t k, Progress& progress,
+                              const std::function<void(const std::filesystem::path&)>& save_start) const {
+    const double confining = confining_stresses[k];
+    Simulation model = ctx.sim;
+    StageContext sub{.sim = model,
+                     .rng = ctx.rng,
+                     .history = ctx.history,
+                     .progress = progress,
+                     .stage_name = ctx.stage_name,
+                     .stage_index = ctx.stage_index,
+                     .stage_count = ctx.stage_count,
+                     .history_interval = 0,
+                     .out_dir = ctx.out_dir,
+                     .unbalanced_ratio = {},  // the copy's whole-specimen R_unb
+                     .checkpoint_interval = 0,
+                     .save_checkpoint = [&save_start](const std::filesystem::path& path, const nlohmann::json*) {
+                       save_start(path);
+                     }};
+    TriaxialSettings s = settings;
+    s.confining_stress = confining;
+    Confinement c;
+    try {
+      c.result = run_triaxial_test(model, s, [&sub](std::uint64_t n) { run_cycles(sub, n, 0.0); });
+    } catch (const std::invalid_argument& e) {
+      throw SimulationError(fmt::format("stage '{}' at sigma3 = {:g} MPa: no E50 or nu from the curve: {}", name,
+                                        confining / 1e6, e.what()));
+    }
+    c.cycles = sub.stage_cycles;
+    return c;
+  }
+
+  /// Every confinement, from the same starting state. With more than one OpenMP thread and more
+  /// than one confinement the copies run side by side, one thread each: the force loop of a few
+  /// thousand balls gains little from a second thread, independent copies gain it all. Each
+  /// copy's result is then the one --threads 1 gives, whatever order the copies finish in.
+  std::vector<Confinement> run_confinements(StageContext& ctx) const {
+    const std::size_t n = confining_stresses.size();
+    std::vector<Confinement> out(n);
+    std::mutex save_mutex;
+    bool saved = false;
+    // stage_aux[0] = 1 marks the stage as begun; a resume reruns every confinement.
+    const std::function<void(const std::filesystem::path&)> save_start = [&](const std::filesystem::path& path) {
+      const std::lock_guard<std::mutex> lock(save_mutex);
+      if (saved) return;
+      ctx.stage_aux[0] = 1;
+      ctx.save_checkpoint(path, nullptr);
+      saved = true;
+    };
+    const std::size_t workers = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
+    if (workers <= 1) {
+      for (std::size_t k = 0; k < n; ++k) {
+        ctx.progress.begin_stage(fmt::format("{} sigma3={:g} MPa", ctx.stage_name, confining_stresses[k] / 1e6), 0);
+        out[k] = run_confinement(ctx, k, ctx.progress, save_start);
+        ctx.progress.end_stage();
+      }
+      return out;
+    }
+    ctx.progress.begin_stage(fmt::format("{}: {} confinements, {} at a time", ctx.stage_name, n, workers), 0);
+    std::vector<std::exception_ptr> errors(n);
+    std::atomic<std::size_t> next{0};
+    std::vector<std::thread> pool;
+    pool.reserve(workers);
+    for (std::size_t w = 0; w < workers; ++w)
+      pool.emplace_back([&] {
+        omp_set_num_threads(1);
+        Progress silent(false);
+        for (std::size_t k = next++; k < n; k = next++) {
+          try {
+            out[k] = run_confinement(ctx, k, silent, save_start);
+          } catch (...) {
+            errors[k] = std::current_exception();
+          }
+        }
+      });
+    for (auto& t : pool) t.join();
+    ctx.progress.end_stage();
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);  // in confinement order, so the error reported does not depend on timing
+    return out;
   }
 };
 
