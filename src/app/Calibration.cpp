@@ -1,23 +1,20 @@
 // The calibration search. Every iteration runs the base scenario (with its `triaxial` stage)
 // with all micro-parameters at their current values and reads the macro-properties from
 // summary.json → triaxial. Then one parameter moves, that of the next target (in file order,
-// round-robin after the last one moved) not yet within its tolerance:
-//   - secant through the two latest evaluations at different values of that parameter,
-//     p = p1 + (t − y1)(p1 − p0)/(y1 − y0);
-//   - with one value only, a proportional guess p = p1 t/y1 (modulus ∝ stiffness, strength ∝
-//     bond strength to first order);
-//   - kept strictly inside the bracket of the evaluations on either side of the target, else the
-//     bracket's midpoint (bisection); clamped to [min, max].
-// The other parameters change between evaluations too, so the secant is an approximation that
-// the alternation corrects. A step that the bounds hold at the value already evaluated means the
-// target is out of reach there. The search is a function of the evaluated history only, so a
-// rerun replays it and reuses every finished iteration_<k>/ whose parameters match.
+// round-robin after the last one moved) not yet within its tolerance, by calibration_step
+// (Calibration.h): a Newton step in log space with the elasticity of the latest evaluation pair
+// in which only that parameter changed. The other parameters change between a parameter's moves,
+// so a pair in which they did would mix their effects with this one's (a first version did, and
+// read the drop of c caused by a K_n/K_s step as a negative response to the bond strength); the
+// alternation corrects the coupling. The search is a function of the evaluated history only, so
+// a rerun replays it and reuses every finished iteration_<k>/ whose parameters match.
 #include "app/Calibration.h"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -149,10 +146,7 @@ std::optional<double> measure(const nlohmann::json& block, const Target& t, std:
   return std::nullopt;
 }
 
-struct Evaluation {
-  std::vector<double> parameters, values;
-  double worst_miss = 0.0;  ///< largest |y − t| / |t| over the targets
-};
+using Evaluation = CalibrationEvaluation;
 
 double relative_miss(double y, const Target& t) { return std::abs(y - t.value) / std::max(std::abs(t.value), 1e-300); }
 
@@ -208,32 +202,6 @@ Evaluation evaluate(const CalibrationFile& c, const std::filesystem::path& out, 
   return e;
 }
 
-/// The 1-D update of parameter j (see the file comment).
-double next_value(const std::vector<Evaluation>& history, std::size_t j, const Target& t) {
-  const Evaluation& now = history.back();
-  const double p1 = now.parameters[j], y1 = now.values[j];
-  double p = std::numeric_limits<double>::quiet_NaN();
-  for (auto it = history.rbegin() + 1; it != history.rend(); ++it)
-    if (it->parameters[j] != p1) {
-      const double slope = (y1 - it->values[j]) / (p1 - it->parameters[j]);
-      if (slope != 0.0 && std::isfinite(slope)) p = p1 + (t.value - y1) / slope;
-      break;
-    }
-  if (!std::isfinite(p)) p = (y1 != 0.0 && t.value / y1 > 0.0) ? p1 * t.value / y1 : p1 + 0.5 * (t.max - t.min);
-  // Bracket: the evaluations nearest the target from below and from above.
-  std::optional<std::size_t> below, above;
-  for (std::size_t k = 0; k < history.size(); ++k) {
-    const double y = history[k].values[j];
-    if (y < t.value && (!below || y > history[*below].values[j])) below = k;
-    if (y > t.value && (!above || y < history[*above].values[j])) above = k;
-  }
-  if (below && above) {
-    const double a = history[*below].parameters[j], b = history[*above].parameters[j];
-    if (!(p > std::min(a, b) && p < std::max(a, b))) p = 0.5 * (a + b);
-  }
-  return std::clamp(p, t.min, t.max);
-}
-
 void write_outputs(const CalibrationFile& c, const std::filesystem::path& out, const std::vector<Evaluation>& history,
                    const std::vector<std::string>& moved, bool met) {
   std::string csv = "iteration";
@@ -274,6 +242,72 @@ void write_outputs(const CalibrationFile& c, const std::filesystem::path& out, c
 
 }  // namespace
 
+CalibrationStep calibration_step(const std::vector<CalibrationEvaluation>& history, std::size_t j, double target,
+                                 double lo, double hi) {
+  const CalibrationEvaluation& now = history.back();
+  const double p1 = now.parameters[j], y1 = now.values[j];
+  const auto others_equal = [j](const CalibrationEvaluation& a, const CalibrationEvaluation& b) {
+    for (std::size_t i = 0; i < a.parameters.size(); ++i)
+      if (i != j && a.parameters[i] != b.parameters[i]) return false;
+    return true;
+  };
+  // The latest clean pair: consecutive evaluations that differ in parameter j only.
+  const CalibrationEvaluation *a = nullptr, *b = nullptr;
+  for (std::size_t k = history.size() - 1; k >= 1 && !a; --k)
+    if (history[k].parameters[j] != history[k - 1].parameters[j] && others_equal(history[k], history[k - 1])) {
+      a = &history[k - 1];
+      b = &history[k];
+    }
+  const bool logarithmic = p1 > 0.0 && y1 > 0.0 && target > 0.0 &&
+                           (!a || (a->parameters[j] > 0.0 && b->parameters[j] > 0.0 && a->values[j] > 0.0 &&
+                                   b->values[j] > 0.0));
+  CalibrationStep step;
+  double p = 0.0;
+  if (logarithmic) {
+    const double e = a ? std::log(b->values[j] / a->values[j]) / std::log(b->parameters[j] / a->parameters[j]) : 1.0;
+    if (!(std::abs(e) >= calibration_min_elasticity)) {
+      step.value = p1;
+      step.stop = fmt::format("it does not respond to the parameter: {:.6g} → {:.6g} moved it from {:.6g} to {:.6g} "
+                              "(elasticity {:.3g})",
+                              a->parameters[j], b->parameters[j], a->values[j], b->values[j], e);
+      return step;
+    }
+    // The first step is written p1 t / y1, so that calibrations begun before the clean-pair
+    // rule replay their finished iterations to the last bit.
+    p = a ? p1 * std::pow(target / y1, 1.0 / e) : p1 * target / y1;
+    p = std::clamp(p, p1 / calibration_max_factor, p1 * calibration_max_factor);
+  } else {
+    // Linear scale: the clean pair's slope, else half the bounds' span towards the target.
+    const double slope = a ? (b->values[j] - a->values[j]) / (b->parameters[j] - a->parameters[j]) : 0.0;
+    if (a && !(slope != 0.0 && std::isfinite(slope))) {
+      step.value = p1;
+      step.stop = fmt::format("it does not respond to the parameter: {:.6g} → {:.6g} moved it from {:.6g} to {:.6g}",
+                              a->parameters[j], b->parameters[j], a->values[j], b->values[j]);
+      return step;
+    }
+    p = a ? p1 + (target - y1) / slope : p1 + (target > y1 ? 0.5 : -0.5) * (hi - lo);
+  }
+  // Bracket among the evaluations at the current values of the other parameters.
+  const CalibrationEvaluation *below = nullptr, *above = nullptr;
+  for (const CalibrationEvaluation& h : history) {
+    if (!others_equal(h, now)) continue;
+    const double y = h.values[j];
+    if (y < target && (!below || y > below->values[j])) below = &h;
+    if (y > target && (!above || y < above->values[j])) above = &h;
+  }
+  if (below && above) {
+    const double pa = below->parameters[j], pb = above->parameters[j];
+    if (!(p > std::min(pa, pb) && p < std::max(pa, pb))) p = 0.5 * (pa + pb);
+  }
+  step.value = std::clamp(p, lo, hi);
+  if (step.value == p1)
+    step.stop = p1 == lo || p1 == hi
+                    ? fmt::format("the parameter is at its bound {:.6g} ([{:.6g}, {:.6g}]) and the search would go past it",
+                                  p1, lo, hi)
+                    : fmt::format("the search returned to the current value {:.6g}", p1);
+  return step;
+}
+
 int run_calibration(const CalibrationOptions& o) {
   CalibrationFile c = parse_calibration(o.file);
   c.fixed_overrides.insert(c.fixed_overrides.end(), o.overrides.begin(), o.overrides.end());
@@ -306,18 +340,18 @@ int run_calibration(const CalibrationOptions& o) {
       return 0;
     }
     const Target& t = c.targets[*next];
-    const double p = next_value(history, *next, t);
-    if (p == parameters[*next]) {
+    const CalibrationStep step = calibration_step(history, *next, t.value, t.min, t.max);
+    if (step.stop) {
       moved.emplace_back("");
       write_outputs(c, o.out_dir, history, moved, false);
       std::cerr << fmt::format(
-          "dembreak: calibration stopped: target {} = {:.6g} is out of reach: {} is at its bound {:.6g} "
-          "([{:.6g}, {:.6g}]) and gives {:.6g}, and the search would go past it. Widen the bounds or calibrate {} "
-          "with another parameter; best parameters in {}\n",
-          t.label(), t.value, t.parameter, p, t.min, t.max, e.values[*next], t.label(),
+          "dembreak: calibration stopped: target {} = {:.6g} is out of reach with {} (now {:.6g}, giving {:.6g}): {}. "
+          "Widen the bounds or calibrate {} with another parameter; best parameters in {}\n",
+          t.label(), t.value, t.parameter, parameters[*next], e.values[*next], *step.stop, t.label(),
           (o.out_dir / "calibrated.toml").string());
       return calibration_not_reached_exit_code;
     }
+    const double p = step.value;
     parameters[*next] = p;
     last_moved = *next;
     moved.push_back(t.parameter);

@@ -56,7 +56,8 @@ unreachable = out.parent / (out.name + "-unreachable")
 shutil.rmtree(unreachable, ignore_errors=True)  # from scratch: a calibration resumes what it finds
 bad = calibrate("quick-calibration-unreachable.toml", unreachable)
 expect(bad.returncode == 4, f"an unreachable target exits 4 (got {bad.returncode})")
-expect(re.search(r"peak_sigma1@2MPa = 6e\+07 is out of reach: stages\.0\.friction is at its bound 1\.5", bad.stderr)
+expect(re.search(r"peak_sigma1@2MPa = 6e\+07 is out of reach with stages\.0\.friction \(now 1\.5, giving [0-9.e+]+\): "
+                  r"the parameter is at its bound 1\.5", bad.stderr)
        is not None, f"the message names the target and the bound: {bad.stderr.strip()[:300]}")
 rows_bad = list(csv.DictReader(open(unreachable / "calibration.csv")))
 expect(len(rows_bad) == 1, "it stops after the first iteration, with its table written")
