@@ -252,6 +252,7 @@ add_test(NAME triaxial.quick.checks
                  ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial 0 5)
 set_tests_properties(triaxial.quick.checks PROPERTIES FIXTURES_REQUIRED quick_triaxial TIMEOUT 60 LABELS triaxial)
 
+# The same scenario on 2 threads, its confinements side by side: byte-identical outputs.
 add_test(NAME triaxial.quick.threads
          COMMAND bash -c "OMP_WAIT_POLICY=passive \"$0\" run \"$1\" --out \"$2\" --threads 2 --quiet && python3 \"$3\" \"$4\" \"$2\""
                  $<TARGET_FILE:dembreak> ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-triaxial.toml
