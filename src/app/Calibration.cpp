@@ -26,6 +26,7 @@
 #include "core/Error.h"
 #include "io/AtomicFile.h"
 #include "io/Config.h"
+#include "io/JsonFile.h"
 
 namespace dembreak {
 
@@ -185,8 +186,7 @@ Evaluation evaluate(const CalibrationFile& c, const std::filesystem::path& out, 
     // Written last: an iteration counts as finished only with its summary and this stamp.
     write_file_atomically(stamp, wanted.dump(2) + "\n");
   }
-  std::ifstream in(dir / "summary.json");
-  const nlohmann::json summary = nlohmann::json::parse(in);
+  const nlohmann::json summary = read_json_file(dir / "summary.json");
   if (!summary.contains("triaxial"))
     throw InputError(fmt::format("scenario '{}' has no triaxial stage: calibration reads summary.json → triaxial",
                                  c.scenario.string()));
