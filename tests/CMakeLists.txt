@@ -205,10 +205,15 @@ foreach(seed 2024 7 11)
                    ${QUICK_CONTROL_SET})
   set_tests_properties(breakout.quick.control${tag} PROPERTIES FIXTURES_SETUP breakout_quick_control${tag}
                        TIMEOUT 600 LABELS "${labels}")
+  set(QUICK_RUN_SET --set seed=${seed}
+                    --set stages.breakout.control=${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control${tag})
+  if(seed STREQUAL "2024")
+    # Every 1100th step kept as checkpoint-STEP-STAGE.ckpt, for the resume proof below.
+    list(APPEND QUICK_RUN_SET --set output.checkpoint_interval=1100 --set output.keep_checkpoints=true)
+  endif()
   add_test(NAME breakout.quick.run${tag}
            COMMAND $<TARGET_FILE:dembreak> run --overwrite ${PROJECT_SOURCE_DIR}/examples/quick-breakout.toml
-                   --out ${CMAKE_BINARY_DIR}/fixtures/breakout-quick${tag} --quiet --set seed=${seed}
-                   --set stages.breakout.control=${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control${tag})
+                   --out ${CMAKE_BINARY_DIR}/fixtures/breakout-quick${tag} --quiet ${QUICK_RUN_SET})
   set_tests_properties(breakout.quick.run${tag} PROPERTIES FIXTURES_SETUP breakout_quick_run${tag}
                        FIXTURES_REQUIRED breakout_quick_control${tag} TIMEOUT 600 LABELS "${labels}")
   foreach(part damage band)
@@ -224,6 +229,26 @@ foreach(seed 2024 7 11)
                          FIXTURES_REQUIRED "breakout_quick_run${tag};breakout_quick_control${tag}" TIMEOUT 60
                          LABELS "${labels}")
   endforeach()
+endforeach()
+# Resume proof (README, "Checkpoints"): the quick breakout resumed from a periodic checkpoint
+# inside the floater removal, the far-field servo and the drilling ends with every output file
+# byte-identical to the uninterrupted run; every stage with a checkpoint under the label `study`.
+foreach(scope suite study)
+  if(scope STREQUAL "suite")
+    set(which --stages floaters,far-field,drill)
+    set(labels breakout)
+  else()
+    set(which --all)
+    set(labels study)
+  endif()
+  add_test(NAME breakout.quick.resume_${scope}
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_resume.py $<TARGET_FILE:dembreak>
+                   ${PROJECT_SOURCE_DIR}/examples/quick-breakout.toml ${CMAKE_BINARY_DIR}/fixtures/breakout-quick
+                   ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-resume-${scope} ${which}
+                   -- --set seed=2024 --set stages.breakout.control=${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control
+                   --set output.checkpoint_interval=1100 --set output.keep_checkpoints=true)
+  set_tests_properties(breakout.quick.resume_${scope} PROPERTIES
+                       FIXTURES_REQUIRED "breakout_quick_run;breakout_quick_control" TIMEOUT 900 LABELS "${labels}")
 endforeach()
 # The breakout stage's `control` option (§9 step 2's threshold from a control run) on the same
 # two runs, and its bad input.

@@ -157,6 +157,20 @@ def finished(run: pathlib.Path, cmd: list[str]) -> bool:
     return case.get("exit_code") == 0 and case.get("inputs") == inputs_digest(cmd)
 
 
+def current(study: "Study", row, seed: int, args) -> bool:
+    """Whether a row's run is the case the CASES file asks for now (the same resolved scenario, see
+    inputs_digest); a run made from an earlier version of the file or of its base scenario is left
+    out of a table, with a warning, rather than shown under a label that no longer describes it."""
+    run = study.row_dir(row, seed)
+    cmd = command(args.dembreak, study.base, run, study.row_overrides(row, seed), 1)
+    if finished(run, cmd):
+        return True
+    if (run / "summary.json").exists():
+        print(f"warning: {run}: left out, its scenario is not the one {study.file} now asks for "
+              f"(rerun with `run`)", file=sys.stderr)
+    return False
+
+
 def execute(job) -> tuple[str, int, float, str]:
     run, cmd, meta = job
     if finished(run, cmd):
@@ -310,7 +324,7 @@ def specimen_table(study: Study, args) -> int:
     for row in study.rows:
         for seed in study.row_seeds(row):
             m = specimen_metrics(study.row_dir(row, seed))
-            if m is None:
+            if m is None or not current(study, row, seed, args):
                 continue
             lines.append(f"| {row.get('label', row['name'])} | {m['seed']} | {m['particles']} | {m['porosity']:.4f} "
                          f"| {fmt(m['interior_porosity'], 4)} | {m['coordination']:.2f} | {m['floaters_removed']} "
@@ -346,7 +360,7 @@ def onset_table(study: Study, args) -> int:
     for row in study.rows:
         for seed in study.row_seeds(row):
             m = onset_metrics(study.row_dir(row, seed))
-            if m is None:
+            if m is None or not current(study, row, seed, args):
                 continue
             p1 = f"{m['p1'] / 1e6:.1f}" if m["p1"] is not None else "not reached"
             p10 = f"{m['p10'] / 1e6:.1f}" if m["p10"] is not None else "not reached"
@@ -369,7 +383,7 @@ def table(study: Study, args) -> int:
     for row in study.rows:
         for seed in study.row_seeds(row):
             m = seed_metrics(study.row_dir(row, seed))
-            if m is None:
+            if m is None or not current(study, row, seed, args):
                 continue
             cdir = study.control_dir(row, seed)
             cm = seed_metrics(cdir) if cdir is not None else None

@@ -42,8 +42,15 @@ class DrillStage final : public Stage {
   }
   nlohmann::json run(StageContext& ctx) override {
     Simulation& sim = ctx.sim;
-    const VerticalAxis centre = axis ? *axis : lateral_extent(sim).centre();
-    // stage_aux: [0] reductions applied, [1] stage cycle when the current cycling began.
+    // The axis is fixed when drilling begins (the servo walls move on while it is drilled), and
+    // kept in checkpoints so that a resumed stage drills and measures about the same axis.
+    if (ctx.stage_values.size() != 2) {
+      const VerticalAxis c = axis ? *axis : lateral_extent(sim).centre();
+      ctx.stage_values = {c.x, c.y};
+    }
+    const VerticalAxis centre{ctx.stage_values[0], ctx.stage_values[1]};
+    // stage_aux: [0] reductions applied, [1] stage cycle when the current cycling began, [2] balls
+    // deleted by the last reduction.
     if (ratio_radius > 0.0)
       ctx.unbalanced_ratio = [this, centre](const Simulation& s) { return s.unbalanced_force_ratio(near_axis(s, centre)); };
     auto& done = ctx.stage_aux[0];
@@ -54,9 +61,10 @@ class DrillStage final : public Stage {
       check_rock_left(sim, centre, d_max);
     }
     bool resuming = ctx.resumed;
-    std::size_t deleted = 0;
+    auto& deleted = ctx.stage_aux[2];
     ctx.progress.begin_stage(ctx.stage_name, 0);
-    while (done < steps) {
+    // A stage resumed in its final cycling (done == steps) continues that cycling.
+    while (done < steps || resuming) {
       if (!resuming) {
         const std::uint64_t k = done + 1;
         if (k == steps) {

@@ -62,6 +62,12 @@ std::uint64_t equilibrate(StageContext& ctx, const EquilibriumCriteria& eq, std:
   Simulation& sim = ctx.sim;
   for (;;) {
     const std::uint64_t used = ctx.stage_cycles - origin;
+    // Checks fall on multiples of 100 stage cycles, so a resumed stage checks at the same steps;
+    // a stage resumed from a checkpoint written on such a step (before that step's check) checks
+    // first.
+    if (used > 0 && ctx.stage_cycles % ratio_check_interval == 0 && servo_targets_met(sim, eq.tolerance, nullptr) &&
+        sim.unbalanced_force_ratio() < eq.until_ratio)
+      return used;
     if (used >= eq.max_cycles) {
       std::string worst;
       const bool met = servo_targets_met(sim, eq.tolerance, &worst);
@@ -76,12 +82,8 @@ std::uint64_t equilibrate(StageContext& ctx, const EquilibriumCriteria& eq, std:
           "until_ratio, or check the targets",
           ctx.stage_name, eq.max_cycles, cause, wall_stress_list(sim)));
     }
-    // Checks fall on multiples of 100 stage cycles, so a resumed stage checks at the same steps.
     const std::uint64_t to_check = ratio_check_interval - ctx.stage_cycles % ratio_check_interval;
     run_cycles(ctx, std::min(to_check, eq.max_cycles - used), 0.0);
-    if (ctx.stage_cycles % ratio_check_interval != 0) continue;
-    if (!servo_targets_met(sim, eq.tolerance, nullptr)) continue;
-    if (sim.unbalanced_force_ratio() < eq.until_ratio) return ctx.stage_cycles - origin;
   }
 }
 

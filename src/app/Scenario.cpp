@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -18,6 +19,7 @@
 #include "core/Error.h"
 #include "io/AtomicFile.h"
 #include "io/Checkpoint.h"
+#include "measure/InertialNumber.h"
 #include "specimen/SizeDistribution.h"
 #include "specimen/SpecimenMetrics.h"
 
@@ -51,7 +53,8 @@ void parse_material(Config cfg, Simulation& sim, MaterialDefaults& defaults) {
 void write_crack_log(const std::filesystem::path& path, const Simulation& sim) {
   std::string out = "step,time,stage,mode,x,y,z,id_a,id_b,radius_multiplier,sigma_max,tau_max\n";
   for (const BondBreak& e : sim.bonds.breaks)
-    out += fmt::format("{},{:.10e},{},{},{:.9e},{:.9e},{:.9e},{},{},{:.6f},{:.6e},{:.6e}\n", e.step, e.time,
+    // The strengths at the failure, in full double precision (they are compared with σ̄_c, c̄).
+    out += fmt::format("{},{:.10e},{},{},{:.9e},{:.9e},{:.9e},{},{},{:.6f},{:.17g},{:.17g}\n", e.step, e.time,
                        sim.stage_names.at(e.stage), e.mode == BondState::broken_tension ? "tension" : "shear",
                        e.point.x, e.point.y, e.point.z, e.id_a, e.id_b, e.radius_multiplier, e.sigma_max, e.tau_max);
   write_file_atomically(path, out);
@@ -198,12 +201,19 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
     Config cfg = root.table("output");
     sc.history_interval = static_cast<std::uint64_t>(cfg.integer("history_interval", 100, 0));
     sc.checkpoint_interval = static_cast<std::uint64_t>(cfg.integer("checkpoint_interval", 0, 0));
+    sc.keep_checkpoints = cfg.boolean("keep_checkpoints", false);
     cfg.finish();
   }
   auto stage_tables = root.array_of_tables("stages");
   if (stage_tables.empty()) root.fail("stages", "a scenario needs at least one [[stages]] table");
-  for (std::size_t k = 0; k < stage_tables.size(); ++k)
+  for (std::size_t k = 0; k < stage_tables.size(); ++k) {
     sc.stages.push_back(make_stage(stage_tables[k], sim, material, k));
+    for (std::size_t j = 0; j < k; ++j)
+      if (sc.stages[j]->name == sc.stages[k]->name)
+        throw InputError(fmt::format("{}: stages.{}.name: '{}' is already the name of stages.{}; stage names must be "
+                                     "unique",
+                                     file_label, k, sc.stages[k]->name, j));
+  }
   root.finish();
   double largest = 0.0;
   for (const double r : sim.particles.radius) largest = std::max(largest, r);
@@ -381,6 +391,34 @@ nlohmann::json specimen_summary(const Simulation& sim, const nlohmann::json& sta
   return j;
 }
 
+/// What a resume must share with the run that wrote its checkpoint: the resolved scenario but its
+/// [output] table (intervals and file settings may change between the two).
+std::string resume_identity(const toml::table& resolved) {
+  toml::table t = resolved;
+  t.erase("output");
+  std::ostringstream text;
+  text << t;
+  return text.str();
+}
+
+/// Refuses a resume whose resolved scenario differs from the writer's, quoting the first
+/// differing line of each.
+void check_same_scenario(const std::filesystem::path& checkpoint, const std::string& written, const std::string& now) {
+  if (written.empty() || written == now) return;
+  std::istringstream a(written), b(now);
+  std::string la, lb;
+  while (true) {
+    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
+    if (!ga) la = "(nothing)";
+    if (!gb) lb = "(nothing)";
+    if (la != lb || (!ga && !gb)) break;
+  }
+  throw InputError(fmt::format("--resume {}: the checkpoint was written under another scenario (there `{}`, here `{}`); "
+                               "resume with the same file and the same --set overrides (only [output] keys may "
+                               "differ)",
+                               checkpoint.string(), la, lb));
+}
+
 }  // namespace
 
 nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
@@ -397,6 +435,7 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
   Progress progress(options.progress);
   nlohmann::json stages = nlohmann::json::array();
   const std::string signature = stage_signature(sc);
+  const std::string identity = resume_identity(sc.table);
   RunPosition resume_at;
   if (!options.resume.empty()) {
     read_checkpoint(options.resume, sim, resume_at);
@@ -404,6 +443,11 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       throw InputError(fmt::format("--resume {}: the checkpoint was written by a scenario with stages [{}], this one "
                                    "has [{}]; resume with the scenario that wrote it",
                                    options.resume.string(), resume_at.stage_signature, signature));
+    if (resume_at.next_stage >= sc.stages.size())
+      throw InputError(fmt::format("--resume {}: the checkpoint's next stage is {} of {}: a finished run has nothing "
+                                   "to resume",
+                                   options.resume.string(), resume_at.next_stage, sc.stages.size()));
+    check_same_scenario(options.resume, resume_at.resolved_scenario, resume_identity(sc.table));
     std::istringstream(resume_at.rng_state) >> rng.engine();
     stages = nlohmann::json::parse(resume_at.reports_json);
     history.restore(resume_at.history_csv);
@@ -419,16 +463,19 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       sim.stage_index = static_cast<std::uint32_t>(sim.stage_names.size() - 1);
     }
     StageContext ctx{sim, rng, history, progress, stage.name, k, sc.stages.size(), sc.history_interval,
-                     options.out_dir, 0, {}, 0.0, {}, resumed, sc.checkpoint_interval, {}};
+                     options.out_dir, 0, {}, {}, 0.0, {}, resumed, sc.checkpoint_interval, sc.keep_checkpoints, {}};
     if (resumed) {
       ctx.stage_cycles = resume_at.stage_cycles;
       ctx.stage_aux = resume_at.stage_aux;
+      ctx.max_inertial_number = resume_at.max_inertial_number;
+      ctx.stage_values = resume_at.stage_values;
     }
     // Steps of this stage so far, counting those before a resume.
     const std::uint64_t step0 = sim.step - (resumed ? resume_at.stage_cycles : 0);
     ctx.save_checkpoint = [&](const std::filesystem::path& path, const nlohmann::json* finished) {
       RunPosition pos;
       pos.stage_signature = signature;
+      pos.resolved_scenario = identity;
       std::ostringstream engine_state;
       engine_state << rng.engine();
       pos.rng_state = engine_state.str();
@@ -438,12 +485,15 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
         r["name"] = stage.name;
         r["type"] = stage.type();
         r["steps"] = sim.step - step0;
+        if (sim.step > step0) r["inertial_number_max"] = ctx.max_inertial_number;
         reports.push_back(std::move(r));
         pos.next_stage = k + 1;
       } else {
         pos.next_stage = k;
         pos.stage_cycles = ctx.stage_cycles;
         pos.stage_aux = ctx.stage_aux;
+        pos.max_inertial_number = ctx.max_inertial_number;
+        pos.stage_values = ctx.stage_values;
       }
       pos.reports_json = reports.dump();
       pos.history_csv = history.text();
@@ -465,7 +515,17 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
     report["name"] = stage.name;
     report["type"] = stage.type();
     report["steps"] = sim.step - step0;
-    if (sim.step > step0) report["inertial_number_max"] = ctx.max_inertial_number;
+    if (sim.step > step0) {
+      report["inertial_number_max"] = ctx.max_inertial_number;
+      if (ctx.max_inertial_number > quasi_static_inertial_number) {
+        const std::string warning = fmt::format(
+            "inertial number {:.3g} > {:g}: not quasi-static for part of the stage (docs/model.md §3.5); the "
+            "walls moved too fast for the grains: slow the loading (servo max_step_fraction, ramp_cycles)",
+            ctx.max_inertial_number, quasi_static_inertial_number);
+        report["warnings"].push_back(warning);
+        std::fprintf(stderr, "dembreak: warning: stage '%s': %s\n", stage.name.c_str(), warning.c_str());
+      }
+    }
     timing.push_back({{"name", stage.name},
                       {"type", stage.type()},
                       {"cycles", sim.step - step0},

@@ -37,14 +37,19 @@ struct StageContext {
   /// Stage-specific progress kept in checkpoints (e.g. the floater pass), so a resumed stage
   /// continues where it stopped.
   std::array<std::uint64_t, 3> stage_aux{};
+  /// Stage-specific real-valued state kept in checkpoints (e.g. the drill axis).
+  std::vector<double> stage_values{};
   /// Largest inertial number seen in this stage's cycling (docs/model.md §3.5), sampled every 100
-  /// cycles; since the resume only, for a resumed stage.
+  /// cycles, across resumes (kept in checkpoints).
   double max_inertial_number = 0.0;
   /// The R_unb that run_cycles checks and records; empty: the whole specimen's.
   std::function<double(const Simulation&)> unbalanced_ratio;
   bool resumed = false;
   /// Cycles between automatic checkpoints to out_dir/checkpoint.ckpt (0 = none).
   std::uint64_t checkpoint_interval = 0;
+  /// Each periodic checkpoint in a file of its own, checkpoint-STEP-STAGE.ckpt, instead of
+  /// overwriting checkpoint.ckpt.
+  bool keep_checkpoints = false;
   /// Writes a checkpoint of the run to a path. With `finished_report`, the current stage is
   /// recorded as done (with that report) and a resume starts at the next stage.
   std::function<void(const std::filesystem::path&, const nlohmann::json* finished_report)> save_checkpoint;
@@ -73,6 +78,7 @@ struct Scenario {
   std::uint64_t seed = 1;
   std::uint64_t history_interval = 100;
   std::uint64_t checkpoint_interval = 0;
+  bool keep_checkpoints = false;
   std::string specimen;  ///< checkpoint the model starts from (empty: from nothing)
   Simulation prototype;  ///< settings and walls; no particles yet
   std::vector<std::unique_ptr<Stage>> stages;

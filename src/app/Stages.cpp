@@ -76,7 +76,10 @@ std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ra
       throw RunInterrupted{sig, file};
     }
     if (ctx.checkpoint_interval > 0 && sim.step % ctx.checkpoint_interval == 0)
-      ctx.save_checkpoint(ctx.out_dir / "checkpoint.ckpt", nullptr);
+      ctx.save_checkpoint(ctx.out_dir / (ctx.keep_checkpoints
+                                             ? fmt::format("checkpoint-{:010d}-{}.ckpt", sim.step, ctx.stage_name)
+                                             : std::string("checkpoint.ckpt")),
+                          nullptr);
   }
   if (steps > 0) check_finite(ctx);
   return sim.step - start;
@@ -407,6 +410,11 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
     stage = std::move(s);
   }
   stage->name = cfg.string("name", fmt::format("{}-{}", type, index));
+  // Names address stages in --set (stages.NAME.key) and name kept checkpoint files.
+  if (stage->name.empty() || stage->name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                           "0123456789_-") != std::string::npos ||
+      std::all_of(stage->name.begin(), stage->name.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    cfg.fail("name", fmt::format("'{}': a stage name is letters, digits, '_' and '-', not only digits", stage->name));
   cfg.finish();
   return stage;
 }

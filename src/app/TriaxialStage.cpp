@@ -18,6 +18,7 @@
 #include "app/Stages.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
+#include "measure/InertialNumber.h"
 #include "triaxial/TriaxialTest.h"
 
 namespace dembreak {
@@ -25,7 +26,6 @@ namespace dembreak {
 namespace {
 
 /// I of docs/model.md §3.5 above which a run is no longer quasi-static.
-constexpr double quasi_static_inertial_number = 1e-3;
 
 std::string curve_csv(const TriaxialResult& r, const TriaxialBox& box) {
   const char* axes = "xyz";

@@ -58,6 +58,30 @@ void ContactStore::install_pairs(std::vector<std::pair<std::uint32_t, std::uint3
   }
 }
 
+bool ContactStore::layout_consistent(std::size_t particle_count) const {
+  const std::size_t n = a.size();
+  if (b.size() != n || cross_slot.size() != n) return false;
+  if (n == 0 && owner_offset.empty() && incidence_offset.empty()) return cross_force.empty() && cross_torque.empty();
+  if (owner_offset.size() != particle_count + 1 || incidence_offset.size() != particle_count + 1) return false;
+  if (owner_offset.front() != 0 || owner_offset.back() != n || incidence_offset.front() != 0) return false;
+  for (std::size_t p = 0; p < particle_count; ++p) {
+    if (owner_offset[p + 1] < owner_offset[p] || incidence_offset[p + 1] < incidence_offset[p]) return false;
+    for (std::size_t c = owner_offset[p]; c < owner_offset[p + 1]; ++c)
+      if (a[c] >= particle_count || b[c] >= particle_count || std::min(a[c], b[c]) != p) return false;
+  }
+  const std::size_t entries = incidence_offset.back();
+  if (cross_force.size() != entries || cross_torque.size() != entries) return false;
+  std::vector<std::uint32_t> fill(incidence_offset.begin(), incidence_offset.end() - 1);
+  for (std::size_t c = 0; c < n; ++c) {
+    if (!crosses_blocks(a[c], b[c])) continue;
+    const std::uint32_t other = std::max(a[c], b[c]);
+    if (fill[other] >= incidence_offset[other + 1] || cross_slot[c] != fill[other]++) return false;
+  }
+  for (std::size_t p = 0; p < particle_count; ++p)
+    if (fill[p] != incidence_offset[p + 1]) return false;
+  return true;
+}
+
 std::size_t ContactStore::touching_count() const {
   std::size_t n = 0;
   for (const std::uint8_t s : state) n += (s & bits(ContactState::touching)) ? 1 : 0;

@@ -64,6 +64,11 @@ class ContactStore {
 
   std::size_t size() const { return a.size(); }
 
+  /// Whether the force loop's layout (owner_offset, incidence_offset, cross_slot and the cross
+  /// lists' sizes) is the one install_pairs builds from a and b for particle_count balls. A loaded
+  /// checkpoint is checked with it: the loops index with these arrays unchecked.
+  bool layout_consistent(std::size_t particle_count) const;
+
   /// One contact's history, as stashed across rebuilds.
   struct History {
     Vec3 shear_force{};

@@ -242,12 +242,20 @@ void Simulation::load_state(BinaryReader& in, std::uint32_t format_version) {
     if (c.bond[k] >= static_cast<std::int64_t>(bonds.bonds.size()))
       throw BinaryFormatError("contact refers to a missing bond");
   }
+  // Until the next neighbour rebuild the force loop indexes with the stored layout; a model whose
+  // next cycle rebuilds it first is not bound by it.
+  if (!rebuild_requested_ && ref_position_.size() == n && !c.layout_consistent(n))
+    throw BinaryFormatError("contact layout (owner offsets, cross-block slots) does not match the contacts");
   for (const auto& w : walls) {
     if (w.shape != WallShape::plane && w.shape != WallShape::cylinder) throw BinaryFormatError("unknown wall shape");
     for (const auto& wc : w.contacts)
       if (wc.slot >= n) throw BinaryFormatError("wall contact refers to a missing particle");
   }
   if (stage_index >= stage_names.size()) throw BinaryFormatError("stage index out of range");
+  for (const auto& e : bonds.breaks)
+    if (e.stage >= stage_names.size()) throw BinaryFormatError("bond failure of a missing stage");
+  for (const auto& e : crushing.events)
+    if (e.stage >= stage_names.size()) throw BinaryFormatError("crushing event of a missing stage");
 }
 
 }  // namespace dembreak

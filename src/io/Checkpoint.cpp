@@ -39,6 +39,9 @@ void write_checkpoint(const std::filesystem::path& path, const Simulation& sim, 
   payload.put_string(run.rng_state);
   payload.put_string(run.reports_json);
   payload.put_string(run.history_csv);
+  payload.put(run.max_inertial_number);
+  payload.put_string(run.resolved_scenario);
+  payload.put_vector(run.stage_values);
   sim.save_state(payload);
 
   BinaryWriter file;
@@ -87,6 +90,11 @@ void read_checkpoint(const std::filesystem::path& path, Simulation& sim, RunPosi
     pos.rng_state = r.get_string();
     pos.reports_json = r.get_string();
     pos.history_csv = r.get_string();
+    if (version >= 5) {
+      r.get(pos.max_inertial_number);
+      pos.resolved_scenario = r.get_string();
+      r.get_vector(pos.stage_values);
+    }
     Simulation restored;
     restored.load_state(r, version);
     if (r.remaining() != 0) throw BinaryFormatError(fmt::format("{} unread bytes at the end", r.remaining()));

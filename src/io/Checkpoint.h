@@ -8,13 +8,14 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "engine/Simulation.h"
 
 namespace dembreak {
 
 // 2: contact history as arrays; 3: grain crushing state, bond failure switch.
-inline constexpr std::uint32_t checkpoint_format_version = 4;
+inline constexpr std::uint32_t checkpoint_format_version = 5;
 /// Oldest version read_checkpoint still reads (its missing fields take their defaults).
 inline constexpr std::uint32_t oldest_readable_checkpoint_version = 2;
 
@@ -27,6 +28,14 @@ struct RunPosition {
   std::string rng_state;           ///< the seeded generator's state
   std::string reports_json;        ///< summary reports of the finished stages
   std::string history_csv;         ///< history rows written so far
+  /// The running stage's largest inertial number so far (format 5; 0 from older files), so that a
+  /// resumed stage reports the maximum over all its cycles, not only those after the resume.
+  double max_inertial_number = 0.0;
+  /// The writing run's resolved scenario without its [output] table (format 5; empty from older
+  /// files): a resume under other settings is refused instead of mixing two scenarios.
+  std::string resolved_scenario;
+  /// Stage-specific real-valued state (format 5), e.g. the drill axis fixed when drilling began.
+  std::vector<double> stage_values;
 };
 
 void write_checkpoint(const std::filesystem::path& path, const Simulation& sim, const RunPosition& run);

@@ -5,6 +5,9 @@ namespace dembreak {
 
 class Simulation;
 
+/// The quasi-static limit of the inertial number (§3.5): a cycling stage above it is warned of.
+inline constexpr double quasi_static_inertial_number = 1e-3;
+
 /// ε̇ of the walls: the largest closing rate |v_a + v_b| / L of a pair of facing planes (each
 /// velocity along its own inward normal, L their separation), |v| / R of a cylinder, and |v| over
 /// the domain's extent for a plane that faces none. 0 when no wall moves.

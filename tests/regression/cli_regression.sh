@@ -164,6 +164,10 @@ expect_input_error() {
 # In files: FILE:LINE:COLUMN: dotted.key
 loc() { printf '%s:[0-9]+:[0-9]+: %s' "$1.toml" "$2"; }
 
+expect_input_error stage_name_duplicate "stages\.1\.name: 'generate' is already the name of stages\.0" \
+  "$SCEN/genesis.toml" --set stages.1.name=generate
+expect_input_error stage_name_characters "stages\.0\.name: 'a b': a stage name is letters" \
+  "$SCEN/genesis.toml" --set "stages.0.name=a b"
 expect_input_error malformed_toml   "malformed_toml\.toml:12:[0-9]+: malformed TOML" "$BAD/malformed_toml.toml"
 expect_input_error unknown_key_top  "$(loc unknown_key_top colour): unknown key"                "$BAD/unknown_key_top.toml"
 expect_input_error unknown_key_table "$(loc unknown_key_table material\\.poisson): unknown key" "$BAD/unknown_key_table.toml"
@@ -295,6 +299,15 @@ assert sp["particles"] > 100 and 0.2 < sp["porosity"] < 0.7 and sp["coordination
 assert sp["floaters_removed"] > 0
 for axis, target in (("x", 2e6), ("y", 1e6), ("z", 1.5e6)):
     assert abs(sp["wall_stress_by_axis_Pa"][axis] / target - 1) < 0.005, (axis, sp)' "$WORK/genesis.a/summary.json"
+  check "a stage above the quasi-static inertial number (the isotropic servo's start) is warned of, on stderr and in its report" \
+    python3 -c '
+import json, re, sys
+err = open(sys.argv[2]).read()
+assert re.search(r"warning: stage .isotropic.: inertial number [0-9.e-]+ > 0.001", err), err
+st = {s["name"]: s for s in json.load(open(sys.argv[1]))["stages"]}
+assert st["isotropic"]["inertial_number_max"] > 1e-3 and "not quasi-static" in st["isotropic"]["warnings"][0]
+assert st["load"]["inertial_number_max"] < 1e-3 and "warnings" not in st["load"]' \
+    "$WORK/genesis.a/summary.json" "$WORK/genesis.a.stderr"
   if run_ok genesis.resume "$GENESIS" --threads 2 --resume "$WORK/genesis.a/mid.ckpt"; then
     check "resume from a save stage: final checkpoint, summary and history byte-identical to the straight run" \
       same_run "$WORK/genesis.a" "$WORK/genesis.resume"
@@ -330,6 +343,19 @@ for axis, target in (("x", 2e6), ("y", 1e6), ("z", 1.5e6)):
   expect_input_error resume_foreign "not a dembreak checkpoint" "$GENESIS" --resume "$SMALL"
   expect_input_error resume_other_scenario "stages \[.*resume with the scenario that wrote it" \
     "$SMALL" --resume "$WORK/genesis.a/mid.ckpt"
+  expect_input_error resume_other_settings "written under another scenario \(there .friction = 0\.0., here .friction = 0\.2" \
+    "$GENESIS" --set material.friction=0.2 --resume "$WORK/genesis.a/mid.ckpt"
+  # A periodic checkpoint written on a step where the servo checks its targets (step 9100 of the
+  # load stage, where the straight run stops): the resumed stage checks before cycling on, and
+  # reports the largest inertial number of all its cycles, as the straight run does.
+  if run_ok genesis.periodic "$GENESIS" --threads 2 --set output.checkpoint_interval=700; then
+    cp "$WORK/genesis.periodic/checkpoint.ckpt" "$WORK/periodic.ckpt"
+    if run_ok genesis.periodic_resume "$GENESIS" --threads 2 --set output.checkpoint_interval=700 \
+         --resume "$WORK/periodic.ckpt"; then
+      check "resume from a periodic checkpoint on a check step: summary, history and final checkpoint byte-identical" \
+        same_run "$WORK/genesis.periodic" "$WORK/genesis.periodic_resume"
+    fi
+  fi
   # A scenario that starts from the saved specimen.
   printf 'specimen = "%s"\n[[stages]]\ntype = "servo"\nname = "reload"\ntargets = { all = "0.5 MPa" }\nramp_cycles = 500\n' \
     "$WORK/genesis.a/mid.ckpt" >"$WORK/from_specimen.toml"

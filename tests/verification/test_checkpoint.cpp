@@ -86,6 +86,9 @@ TEST_F(CheckpointTest, ResumeContinuesBitIdentically) {
   pos.next_stage = 3;
   pos.stage_cycles = n;
   pos.rng_state = "rng";
+  pos.max_inertial_number = 1.25e-3;
+  pos.resolved_scenario = "seed = 5\n";
+  pos.stage_values = {0.09, -0.5};
   write_checkpoint(dir / "mid.ckpt", first, pos);
   Simulation resumed;
   RunPosition back;
@@ -93,6 +96,10 @@ TEST_F(CheckpointTest, ResumeContinuesBitIdentically) {
   EXPECT_EQ(back.next_stage, 3u);
   EXPECT_EQ(back.stage_cycles, n);
   EXPECT_EQ(back.rng_state, "rng");
+  // Format 5: the stage's running maximum, the writer's scenario and the stage's real values.
+  EXPECT_EQ(back.max_inertial_number, 1.25e-3);
+  EXPECT_EQ(back.resolved_scenario, "seed = 5\n");
+  EXPECT_EQ(back.stage_values, pos.stage_values);
   EXPECT_SAME_STATE(resumed, first);
   resumed.cycle(m);
   EXPECT_EQ(resumed.step, straight.step);
@@ -213,6 +220,20 @@ TEST_F(CheckpointTest, DamagedFilesAreRefusedWithTheirFault) {
   std::string other_version = good;
   other_version[16] = static_cast<char>(checkpoint_format_version + 1);  // the u32 after the magic
   refused_with(other_version, "format version");
+  // Correctly signed files whose contents index out of their arrays (written from a tampered
+  // model, so the checksum holds): refused, not loaded into a crash of the force loop.
+  auto tampered = [&](auto&& change, const std::string& fault) {
+    Simulation bad = sim;
+    change(bad);
+    write_checkpoint(dir / "signed.ckpt", bad, RunPosition{});
+    refused_with(read_bytes(dir / "signed.ckpt"), fault);
+  };
+  ASSERT_GT(sim.contacts.size(), 4u);
+  tampered([](Simulation& m) { m.contacts.owner_offset[1] += 3; }, "contact layout");
+  tampered([](Simulation& m) { m.contacts.owner_offset.pop_back(); }, "contact layout");
+  tampered([](Simulation& m) { m.contacts.incidence_offset.back() += 1; }, "contact layout");
+  tampered([](Simulation& m) { std::swap(m.contacts.a[0], m.contacts.a[m.contacts.size() - 1]); }, "contact layout");
+  tampered([](Simulation& m) { m.stage_index = 7; }, "stage index");
   // The good file still loads.
   Simulation target;
   RunPosition pos;
