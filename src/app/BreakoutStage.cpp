@@ -354,6 +354,11 @@ std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg,
   p.wall_touch_distance = cfg.quantity("wall_touch", Dimension::length, 3e-3, Range::non_negative());
   p.exclude_cells_overlapping_hole = cfg.choice("hole_cells", "centre", {"centre", "overlap"}) == "overlap";
   p.lattice_spacing = cfg.quantity("lattice_spacing", Dimension::length, 1e-4, Range::positive());
+  // The column partition samples every cell on (h / δ)² columns: bounded before any allocation.
+  if (p.cell_size / p.lattice_spacing > 1000.0)
+    cfg.fail("lattice_spacing", fmt::format("{} m would sample each {} m cell on about {:.3g} columns; it must be at "
+                                            "least cell_size / 1000",
+                                            p.lattice_spacing, p.cell_size, std::pow(p.cell_size / p.lattice_spacing, 2)));
   if (p.lattice_spacing > 0.25 * p.cell_size)
     cfg.fail("lattice_spacing", fmt::format("{} m is coarser than a quarter of cell_size = {} m: the column partition "
                                             "(docs/model.md §7.3) would not resolve a cell",

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "app/HistoryWriter.h"
@@ -49,6 +50,14 @@ void parse_crushing(Config cfg, CrushingSettings& s) {
   if (!(s.lattice_spacing < s.local_porosity_radius))
     cfg.fail("lattice_spacing", fmt::format("{} m must be below local_porosity_radius = {} m", s.lattice_spacing,
                                             s.local_porosity_radius));
+  // Each crushed grain's disc is sampled on (2 R / δ)² lattice columns (§6.4): bounded so that a
+  // mistyped spacing stops here rather than in an allocation of the recovery pass.
+  if (s.local_porosity_radius / s.lattice_spacing > 1000.0)
+    cfg.fail("lattice_spacing", fmt::format("{} m would sample each local-porosity disc on about {:.3g} columns; "
+                                            "it must be at least local_porosity_radius / 1000 = {} m",
+                                            s.lattice_spacing,
+                                            std::pow(2.0 * s.local_porosity_radius / s.lattice_spacing, 2),
+                                            s.local_porosity_radius / 1000.0));
   s.check_interval = static_cast<std::uint64_t>(cfg.integer("check_interval", 500, 1, std::int64_t{1} << 40));
   s.scales_bonds = cfg.boolean("crush_scales_bonds", false);
   s.breaks_bonds = cfg.boolean("crush_breaks_bonds", false);

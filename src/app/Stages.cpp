@@ -95,7 +95,20 @@ class PackStage final : public Stage {
     return settings.size_distribution ? settings.size_distribution->max_radius() : settings.radius_max;
   }
   nlohmann::json run(StageContext& ctx) override {
-    const std::size_t placed = pack_random(ctx.sim, settings, ctx.rng);
+    // A signal during the insertion: the model is untouched and the generator is put back, so the
+    // checkpoint resumes by repeating the insertion as begun (stage_aux[0] marks it begun, so that
+    // the resume keeps this stage's name once).
+    const Random before = ctx.rng;
+    std::size_t placed = 0;
+    try {
+      placed = pack_random(ctx.sim, settings, ctx.rng, [] { return interrupt_requested() != 0; });
+    } catch (const PackingStopped&) {
+      ctx.rng = before;
+      ctx.stage_aux[0] = 1;
+      const std::filesystem::path file = ctx.out_dir / "interrupted.ckpt";
+      ctx.save_checkpoint(file, nullptr);
+      throw RunInterrupted{interrupt_requested(), file};
+    }
     ctx.sim.update_time_step();
     nlohmann::json report{{"placed", placed}};
     const SizeDistribution law = settings.size_distribution
@@ -341,6 +354,21 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
     if (p.count == 0 && p.target_porosity < 0.26)
       cfg.fail("target_porosity", fmt::format("{} is below the densest sphere packing (0.26); no packing can reach it",
                                               p.target_porosity));
+    // The ball count is bounded before anything is allocated: (1 − n_t) V / ⟨V⟩ balls (§5.1 step 2)
+    // at about 1.5 kB each (the full-scale far field's resident memory per ball).
+    const auto max_particles = static_cast<std::uint64_t>(cfg.integer("max_particles", 10'000'000, 1));
+    {
+      const double mean_volume = p.size_distribution
+                                     ? p.size_distribution->mean_volume()
+                                     : SizeDistribution::uniform(p.radius_min, p.radius_max).mean_volume();
+      const double expected = p.count ? static_cast<double>(p.count)
+                                      : (1.0 - p.target_porosity) * pack_region_volume(p) / mean_volume;
+      if (!(expected <= static_cast<double>(max_particles)))
+        cfg.fail(p.count ? "count" : "target_porosity",
+                 fmt::format("this pack would create about {:.3g} balls (about {:.3g} GiB), above max_particles = {}; "
+                             "check the region and the radii, or raise max_particles",
+                             expected, expected * 1.5e3 / 1073741824.0, max_particles));
+    }
     p.density = cfg.quantity("density", Dimension::density, material.density, Range::positive());
     p.friction = cfg.number("friction", material.friction, Range::non_negative());
     p.max_attempts = static_cast<std::uint64_t>(cfg.integer("max_attempts", 20000, 1));

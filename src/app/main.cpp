@@ -56,8 +56,12 @@ void clear_earlier_run(const std::filesystem::path& out, bool overwrite) {
   static constexpr const char* outputs[] = {"summary.json", "history.csv", "history.csv.part", "timing.json",
                                             "scenario.resolved.toml"};
   std::error_code ec;
+  if (out.empty()) throw InputError("--out '': an output folder is needed");
   if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec))
     throw InputError(fmt::format("--out '{}' is a file, not a folder", out.string()));
+  for (auto up = out.parent_path(); !up.empty() && up != up.root_path(); up = up.parent_path())
+    if (std::filesystem::exists(up, ec) && !std::filesystem::is_directory(up, ec))
+      throw InputError(fmt::format("--out '{}': '{}' is a file, not a folder", out.string(), up.string()));
   std::vector<std::string> found;
   for (const char* name : outputs)
     if (std::filesystem::exists(out / name, ec)) found.emplace_back(name);
@@ -234,6 +238,13 @@ int main(int argc, char** argv) {
   } catch (const SimulationError& e) {
     std::fprintf(stderr, "dembreak: simulation stopped: %s\n", e.what());
     return 3;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A folder that cannot be made or written, a full disk: the user's to mend, with the path.
+    std::fprintf(stderr, "dembreak: error: %s\n", e.what());
+    return 2;
+  } catch (const std::ios_base::failure& e) {
+    std::fprintf(stderr, "dembreak: error: reading or writing a file failed: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dembreak: internal error: %s\n", e.what());
     return 1;

@@ -55,6 +55,9 @@ void write_checkpoint(const std::filesystem::path& path, const Simulation& sim, 
 }
 
 void read_checkpoint(const std::filesystem::path& path, Simulation& sim, RunPosition& run) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(fmt::format("checkpoint '{}': is a folder, not a checkpoint file", path.string()));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("checkpoint '{}': cannot open it", path.string()));
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

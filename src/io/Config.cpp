@@ -44,14 +44,27 @@ const toml::node* Config::get(std::string_view key) {
 }
 
 double Config::to_si(std::string_view key, const toml::node& node, Dimension dim) const {
+  // Magnitudes the engine's arithmetic holds: no physical input of a DEM model in SI units lies
+  // outside [1e-30, 1e30] (or is 0), and within it products of a few factors stay finite.
+  constexpr double smallest = 1e-30, largest = 1e30;
+  auto representable = [&](double v) {
+    if (v != 0.0 && (std::abs(v) < smallest || std::abs(v) > largest))
+      fail(key, fmt::format("value {} ({}) is outside the magnitudes the engine holds: 0 or |value| in [{:g}, {:g}] "
+                            "in SI units",
+                            v, dimension_name(dim), smallest, largest));
+    return v;
+  };
   if (auto v = node.value<double>(); v && (node.is_floating_point() || node.is_integer())) {
     if (!std::isfinite(*v)) fail(key, fmt::format("{} is not a finite number", *v));
-    return *v;
+    return representable(*v);
   }
   if (node.is_string()) {
     std::string err;
     const std::string text = *node.value<std::string>();
-    if (auto q = parse_quantity(text, dim, err)) return *q;
+    if (auto q = parse_quantity(text, dim, err)) {
+      if (!std::isfinite(*q)) fail(key, fmt::format("\"{}\" is not a finite quantity", text));
+      return representable(*q);
+    }
     fail(key, fmt::format("\"{}\": {}", text, err));
   }
   fail(key, fmt::format("expected a number or a quantity string for a {}", dimension_name(dim)));

@@ -41,7 +41,8 @@ std::vector<double> draw_radii(const PackSettings& s, Random& rng) {
   return radii;
 }
 
-std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng) {
+std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng,
+                        const std::function<bool()>& stop_requested) {
   const std::vector<double> radii = draw_radii(s, rng);
   if (radii.empty()) return 0;
   const double rmax = radii.front() * s.radius_scale;
@@ -60,6 +61,7 @@ std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng) {
   const auto& periodic = sim.domain.periodic;
 
   for (std::size_t k = 0; k < radii.size(); ++k) {
+    if (stop_requested && stop_requested()) throw PackingStopped{};
     const double r = radii[k] * s.radius_scale;
     bool ok = false;
     Vec3 x;

@@ -2,6 +2,7 @@
 // Random sequential insertion of non-overlapping spheres, and radius expansion: the first two
 // steps of specimen genesis (docs/model.md §5.1 steps 2–3).
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -34,9 +35,14 @@ struct PackSettings {
 double pack_region_volume(const PackSettings& s);
 /// Draws the full-size radii (seeded), largest first.
 std::vector<double> draw_radii(const PackSettings& s, Random& rng);
+/// Thrown out of pack_random when `stop_requested` turned true; the model is left untouched.
+struct PackingStopped {};
+
 /// Inserts balls at radius_scale × R; returns the number inserted. Throws InputError naming
-/// the porosity/count if the region cannot take them.
-std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng);
+/// the porosity/count if the region cannot take them. `stop_requested` is polled once per ball
+/// (a signal during a long insertion).
+std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng,
+                        const std::function<bool()>& stop_requested = {});
 /// Multiplies every radius by `ratio` and updates masses.
 void scale_radii(Simulation& sim, double ratio);
 /// Grows every radius by `factor` over `cycles` cycles in `increments` equal ratio steps

@@ -480,21 +480,20 @@ expect_analytic_error negative_radius "--inner-radius '-8 mm'" \
 expect_analytic_error friction_angle "--friction-angle '95'.*\(0, 90\)" \
   risnes --inner-radius "8 mm" --outer-radius "80 mm" --cohesion 4.3e6 --friction-angle 95 --nu 0.2 --outer-stress 5e7
 
-# ---------------------------------------------------------------- diverging states ----------------
-# Finite but absurd values make the state inf or NaN: the run stops with exit 3, the step, the
-# quantity and the ball, instead of writing inf and NaN into its outputs.
-expect_divergence() {
-  local name=$1; shift
-  run "diverge.$name" "$SMALL" --threads 1 "$@"
-  if [[ $RC -eq 3 ]] && grep -Eq "step [0-9]+: (ball [0-9]+ has a non-finite|wall .* non-finite|the time step)" "$ERR" \
-     && [[ ! -e "$OUT/summary.json" ]]; then
-    pass "diverging '$name': exit 3 naming the step and the quantity, no summary.json"
-  else
-    fail "diverging '$name': exit $RC (want 3), stderr: $(head -c 400 "$ERR")"
-  fi
-}
-expect_divergence gravity --set "integration.gravity=[1e308, 0, 0]"
-expect_divergence density --set "material.density=1e-300"
+# ---------------------------------------------------------------- absurd magnitudes ---------------
+# Finite values the engine's arithmetic cannot hold (they made the state inf or NaN) are refused
+# before the run, naming the key and the value; a state that still diverges stops with exit 3
+# (tests/unit/test_state_check.cpp).
+expect_input_error gravity_1e308 "integration\.gravity: value 1e\+308 .*outside the magnitudes the engine holds" \
+  "$SMALL" --set "integration.gravity=[1e308, 0, 0]"
+expect_input_error density_1e-300 "material\.density: value 1e-300 .*outside the magnitudes" \
+  "$SMALL" --set "material.density=1e-300"
+expect_input_error modulus_1e300 "material\.contact_modulus: value 1e\+300 .*outside the magnitudes" \
+  "$SMALL" --set "material.contact_modulus=1e300"
+expect_input_error radius_1e-300 "stages\.0\.radius_min: value 1e-300 .*outside the magnitudes" \
+  "$SMALL" --set "stages.0.radius_min=1e-300"
+expect_input_error timestep_1e-300 "integration\.timestep: value 1e-300 .*outside the magnitudes" \
+  "$SMALL" --set "integration.timestep=1e-300"
 
 # ---------------------------------------------------------------- validate, --version, names ---
 QUICK_BREAKOUT="$HERE/../../examples/quick-breakout.toml"
@@ -534,6 +533,66 @@ check "a second run into the same --out without --overwrite is refused with exit
   bash -c '[[ $0 -eq 2 ]] && grep -q "holds the outputs of an earlier run (summary.json" "$1"' "$RC" "$ERR"
 run again.first "$SMALL" --threads 1
 check "with --overwrite it runs (exit $RC)" bash -c '[[ $0 -eq 0 && -s "$1/summary.json" ]]' "$RC" "$OUT"
+# Sizes that would take the host's memory are refused before any allocation (under a 2 GB
+# address-space limit, so a regression allocates and fails instead of passing).
+(ulimit -v 2000000; timeout 20 "$DEMBREAK" run "$SMALL" --out "$WORK/huge" --quiet --threads 1 \
+   --set 'domain.hi=["10 m", "10 m", "10 m"]' --set stages.0.radius_min=1e-6 --set stages.0.radius_max=1e-6 \
+   >/dev/null 2>"$WORK/huge.stderr"); RC=$?
+check "a pack of ~1e20 balls is refused naming the estimate and max_particles (exit $RC)" \
+  bash -c '[[ $0 -eq 2 ]] && grep -q "target_porosity: this pack would create about 1.43e+20 balls.*max_particles" "$1"' \
+  "$RC" "$WORK/huge.stderr"
+(ulimit -v 2000000; timeout 20 "$DEMBREAK" run "$SMALL" --out "$WORK/lattice" --quiet --threads 1 \
+   --set crushing.lattice_spacing=1e-9 >/dev/null 2>"$WORK/lattice.stderr"); RC=$?
+check "a crushing lattice of 1e-9 m is refused naming the bound (exit $RC)" \
+  bash -c '[[ $0 -eq 2 ]] && grep -q "crushing.lattice_spacing: 1e-09 m would sample" "$1"' "$RC" "$WORK/lattice.stderr"
+# SIGTERM during a long pack (about 450,000 insertions): exit 143 with interrupted.ckpt, and the
+# resume repeats the insertion to the same packing as the straight run.
+cat >"$WORK/pack_only.toml" <<'EOF_PACK'
+seed = 9
+[domain]
+hi = ["8 cm", "8 cm", "4 cm"]
+[material]
+contact_modulus = "7 GPa"
+[[stages]]
+type = "pack"
+name = "generate"
+radius_min = "0.3 mm"
+radius_max = "0.5 mm"
+radius_scale = 0.5
+target_porosity = 0.5
+[[stages]]
+type = "save"
+name = "packed"
+file = "packed.ckpt"
+EOF_PACK
+if run_ok pack.straight "$WORK/pack_only.toml" --threads 1; then
+  rm -rf "$WORK/pack.term"
+  "$DEMBREAK" run "$WORK/pack_only.toml" --out "$WORK/pack.term" --quiet --threads 1 >/dev/null 2>"$WORK/pack.term.stderr" &
+  pid=$!
+  sleep 0.5
+  kill -TERM $pid 2>/dev/null
+  wait $pid; RC=$?
+  check "SIGTERM during pack: exit 143 with interrupted.ckpt (exit $RC)" \
+    bash -c '[[ $0 -eq 143 && -s "$1/interrupted.ckpt" && ! -e "$1/summary.json" ]]' "$RC" "$WORK/pack.term"
+  RUN_OVERWRITE="" run pack.term "$WORK/pack_only.toml" --threads 1 --resume "$WORK/pack.term/interrupted.ckpt"
+  check "resume after SIGTERM during pack: summary and saved packing byte-identical to the straight run (exit $RC)" \
+    bash -c '[[ $0 -eq 0 ]] && cmp -s "$1/summary.json" "$2/summary.json" && cmp -s "$1/packed.ckpt" "$2/packed.ckpt"' \
+    "$RC" "$WORK/pack.straight" "$WORK/pack.term"
+fi
+# Filesystem problems a user causes: exit 2 with the path, never an internal error.
+touch "$WORK/a_file"
+mkdir -p "$WORK/a_folder"
+printf 'specimen = "%s"\n[[stages]]\ntype = "cycle"\nname = "c"\nsteps = 10\n' "$WORK/a_folder" >"$WORK/folder_specimen.toml"
+for case in "out_is_file|is a file, not a folder|$SMALL --out $WORK/a_file" \
+            "out_below_file|'$WORK/a_file' is a file, not a folder|$SMALL --out $WORK/a_file/sub" \
+            "out_empty|an output folder is needed|$SMALL --out ''" \
+            "resume_folder|checkpoint '$WORK/a_folder': is a folder|$SMALL --out $WORK/fs.resume --resume $WORK/a_folder" \
+            "specimen_folder|specimen: checkpoint '$WORK/a_folder': is a folder|$WORK/folder_specimen.toml --out $WORK/fs.specimen"; do
+  IFS='|' read -r name pattern args <<<"$case"
+  eval "timeout 20 \"\$DEMBREAK\" run $args --quiet --threads 1" >/dev/null 2>"$WORK/fs.$name.stderr"; RC=$?
+  check "filesystem: $name exits 2 naming the path (exit $RC)" \
+    bash -c '[[ $0 -eq 2 ]] && grep -qF -- "$2" "$1" && ! grep -q "internal error" "$1"' "$RC" "$WORK/fs.$name.stderr" "$pattern"
+done
 # The production bench runs the base case's mix: bonds, servo walls, grains crushing in the window.
 timeout 120 "$DEMBREAK" bench --production --particles 2000 --steps 100 --warmup 50 --threads 1 --json \
   >"$WORK/bench.json" 2>"$WORK/bench.stderr"; RC=$?
