@@ -6,7 +6,7 @@ DEBIAN_PACKAGES := cmake g++ make pkg-config libtomlplusplus-dev libcli11-dev li
 
 PREFIX ?= /usr/local
 
-.PHONY: deps configure build build-demo demo test test-all install clean
+.PHONY: deps configure build build-demo demo test test-all test-sanitize fuzz install clean
 
 deps:
 	@missing=""; for p in $(DEBIAN_PACKAGES); do \
@@ -41,6 +41,41 @@ test: build
 
 test-all: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The CI's sanitizer and fuzz jobs (docs/verification.md, "Sanitizers and fuzzing").
+# AddressSanitizer + UndefinedBehaviorSanitizer (GCC) on the unit, verification and CLI tests;
+# warnings are not errors there (GCC 12 reports -Wmaybe-uninitialized inside std::regex and
+# std::function under the sanitizers).
+SAN_BUILD ?= build-asan
+test-sanitize: deps
+	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-g -DDEMBREAK_SANITIZE=address,undefined \
+	  -DDEMBREAK_WERROR=OFF -DDEMBREAK_BUILD_BENCHMARKS=OFF
+	cmake --build $(SAN_BUILD) -j $(JOBS) --target dembreak unit_tests verification_tests
+	cd $(SAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS) -R '^(unit|verification|cli)'
+
+# libFuzzer (clang) on the scenario parser and the checkpoint reader, FUZZ_SECONDS each, from the
+# seed corpora in fuzz/corpus (copied, so the findings of a run stay in $(FUZZ_BUILD)).
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_PACKAGES := clang libclang-rt-14-dev libomp-14-dev
+fuzz: deps
+	@missing=""; for p in $(FUZZ_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	fi
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-g \
+	  -DDEMBREAK_FUZZ=ON -DDEMBREAK_SANITIZE=address,undefined -DDEMBREAK_WERROR=OFF \
+	  -DDEMBREAK_BUILD_TESTS=OFF -DDEMBREAK_BUILD_BENCHMARKS=OFF
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_scenario fuzz_checkpoint
+	for t in scenario checkpoint; do \
+	  rm -rf $(FUZZ_BUILD)/corpus-$$t && mkdir -p $(FUZZ_BUILD)/corpus-$$t && cp fuzz/corpus/$$t/* $(FUZZ_BUILD)/corpus-$$t/ && \
+	  (cd $(FUZZ_BUILD) && ./fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 -timeout=20 \
+	     -print_final_stats=1 corpus-$$t) || exit 1; \
+	done
 
 install: build-demo
 	cmake --install $(BUILD) --prefix $(PREFIX)

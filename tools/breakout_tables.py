@@ -17,6 +17,8 @@ and is replaced in place. NAME is one of the tables below; each names the folder
   sensitivity-quick, sensitivity-slab12, genesis, hydrostatic
                     the sensitivity tables of examples/sensitivity/*.toml (tools/sensitivity.py)
   triaxial          the triaxial tests of examples/castlegate-triaxial.toml (--triaxial: its run folder)
+  wall-touch        the base runs analysed again with wall_touch 5 and 7 mm (--reanalysis: a folder of
+                    examples/breakout-reanalyse.toml runs named base-SEED-wtMM, beside --full's base)
 """
 import argparse
 import json
@@ -147,6 +149,38 @@ def full_scale(full: pathlib.Path) -> str:
     return "\n".join(lines)
 
 
+def wall_touch_table(full: pathlib.Path, reanalysis: pathlib.Path) -> str:
+    """Where the compaction lies: §9 with its wall_touch (3 mm) and again with 5 and 7 mm, a
+    diagnostic outside the admissible settings (the criteria use 3 mm)."""
+    spec = tomllib.loads((ROOT / "examples/sensitivity/full.toml").read_text())
+    lines = ["| seed | wall_touch | band L/r (L₊, L₋ mm) | width (mm; d̄) | band φ − same cells in P | band φ − specimen φ "
+             "| crushed in band | bonds in band / near it | rev. |", "|---|---|---|---|---|---|---|---|---|"]
+    for seed in [int(x) for x in spec["seeds"]]:
+        runs = [(3, full / spec.get("default_row", "base") / f"seed-{seed}")]
+        runs += [(wt, reanalysis / f"base-{seed}-wt{wt}") for wt in (5, 7)]
+        for wt, run in runs:
+            try:
+                s = json.loads((run / "summary.json").read_text())
+            except (OSError, ValueError):
+                continue
+            b = s["breakout"]
+            d_mm = 2e3 * s.get("specimen", {}).get("size_distribution", {}).get("equivalent_radius_m", 0.0)
+            rev = s.get("build", {}).get("git_revision", "–")
+            if not b.get("band_found"):
+                lines.append(f"| {seed} | {wt} mm | none | – | – | – | – | – | {rev} |")
+                continue
+            lp, lm = b.get("length_plus_m"), b.get("length_minus_m")
+            sides = ", ".join(f"{1e3 * x:.1f}" if x else "–" for x in (lp, lm))
+            width = f"{1e3 * b['width_mean_m']:.1f} ± {1e3 * b['width_sd_m']:.1f}" if b.get("width_mean_m") else "–"
+            if width != "–" and d_mm:
+                width += f" ({1e3 * b['width_mean_m'] / d_mm:.1f} d̄)"
+            lines.append(f"| {seed} | {wt} mm | {b['length_over_radius']:.2f} ({sides}) | {width} "
+                         f"| {b['band_porosity'] - b['band_porosity_before']:.4f} "
+                         f"| {b['band_porosity'] - b['initial_porosity']:.4f} | {b['crushed_in_band']} "
+                         f"| {b['broken_bonds_in_band']} / {b['broken_bonds_near_band']} | {rev} |")
+    return "\n".join(lines)
+
+
 def criteria_table(full: pathlib.Path, quick: pathlib.Path | None) -> str:
     """The five criteria of a sensible base case (docs/breakout.md), each against the full-scale
     seeds of the base row and, for the quick acceptance, the quick slab's base row."""
@@ -229,7 +263,7 @@ def triaxial_table(run: pathlib.Path) -> str:
 
 
 def sensitivity_table(cases: str, out: pathlib.Path) -> str:
-    args = argparse.Namespace(markdown=None, csv=None)
+    args = argparse.Namespace(markdown=None, csv=None, dembreak=str(ROOT / "build" / "dembreak"))
     study = sensitivity.Study((ROOT / cases).resolve(), out.resolve())
     import contextlib
     import io
@@ -272,7 +306,7 @@ def copy_figures(full: pathlib.Path) -> None:
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("files", nargs="+", type=pathlib.Path)
-    for key in ("quick", "slab12", "full", "genesis", "hydrostatic", "triaxial"):
+    for key in ("quick", "slab12", "full", "genesis", "hydrostatic", "triaxial", "reanalysis"):
         p.add_argument(f"--{key}", type=pathlib.Path)
     a = p.parse_args()
     blocks = {}
@@ -282,6 +316,8 @@ def main() -> int:
         copy_figures(a.full)
     if a.triaxial:
         blocks["triaxial"] = triaxial_table(a.triaxial)
+    if a.full and a.reanalysis:
+        blocks["wall-touch"] = wall_touch_table(a.full, a.reanalysis)
     for name, key, cases in (("sensitivity-full", "full", "examples/sensitivity/full.toml"),
                              ("sensitivity-quick", "quick", "examples/sensitivity/quick.toml"),
                              ("sensitivity-slab12", "slab12", "examples/sensitivity/slab12.toml"),

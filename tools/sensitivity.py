@@ -247,6 +247,11 @@ def run_study(study: Study, args) -> int:
     return 1 if failures else 0
 
 
+def axis(deg) -> str:
+    """The damage axis, or a dash for a run without damage after P (a control run)."""
+    return "–" if deg is None else f"{deg:.0f}°"
+
+
 def fmt(v, digits=3):
     if v is None:
         return "–"
@@ -387,7 +392,8 @@ def table(study: Study, args) -> int:
                 continue
             cdir = study.control_dir(row, seed)
             cm = seed_metrics(cdir) if cdir is not None else None
-            m["control_L_over_r"] = (cm["L_over_r"] if cm and cm["band_found"] else 0.0) if cm else None
+            # The control's band at its own threshold: its L/r, "none", or no control run ("–").
+            m["control_L_over_r"] = (cm["L_over_r"] if cm["band_found"] else "none") if cm else None
             out_rows.append({"row": row["name"], "label": row.get("label", row["name"]), **m})
     if args.csv:
         with open(args.csv, "w", newline="") as f:
@@ -409,7 +415,7 @@ def table(study: Study, args) -> int:
             f"| {r['max_dphi_window']:.4f} ({r['threshold']:.4f}) | {band} | {width} "
             f"| {fmt(r['band_minus_before'], 4)} | {fmt(r['band_minus_initial'], 4)} | {r['bonds_after_P']} "
             f"| {r['crushed_after_P']} ({fmt(r['crushed_in_band'])}) | {fmt(r['control_L_over_r'], 2)} "
-            f"| {r['orientation_deg']:.0f}° | {r['revision']} |")
+            f"| {axis(r['orientation_deg'])} | {r['revision']} |")
     text = "\n".join(lines) + "\n"
     if args.markdown:
         pathlib.Path(args.markdown).write_text(text)

@@ -1,0 +1,9 @@
+# libFuzzer targets (clang): the scenario parser and the checkpoint reader. `make fuzz` builds them
+# with AddressSanitizer and UndefinedBehaviorSanitizer and runs each for FUZZ_SECONDS on its seed
+# corpus (corpus/scenario: the example and test scenarios; corpus/checkpoint: small checkpoints'
+# payloads, written by the corpus stage of `make fuzz`).
+foreach(target fuzz_scenario fuzz_checkpoint)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE dembreak_lib)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()

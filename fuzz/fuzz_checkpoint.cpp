@@ -1,0 +1,52 @@
+// libFuzzer target: any bytes as a checkpoint's payload, wrapped in a valid header and checksum so
+// that the fuzzer reaches the payload's reader and its consistency checks instead of stopping at
+// the checksum. The reader must load the model or refuse it with an InputError; any other
+// exception, a crash or a sanitizer report is a finding. Seed corpus: corpus/checkpoint (the
+// payloads of small real checkpoints).
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/Error.h"
+#include "engine/Simulation.h"
+#include "io/Checkpoint.h"
+
+namespace {
+
+std::uint64_t fnv1a(const char* data, std::size_t size) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (std::size_t k = 0; k < size; ++k) {
+    h ^= static_cast<unsigned char>(data[k]);
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("dembreak-fuzz-" + std::to_string(getpid()) + ".ckpt");
+  const char magic[16] = {'D', 'E', 'M', 'B', 'R', 'E', 'A', 'K', '-', 'C', 'K', 'P', 'T', '\n', 0, 0};
+  std::string bytes(magic, sizeof magic);
+  const std::uint32_t version = dembreak::checkpoint_format_version, bom = 0x01020304u;
+  const std::uint64_t length = size, sum = fnv1a(reinterpret_cast<const char*>(data), size);
+  bytes.append(reinterpret_cast<const char*>(&version), 4);
+  bytes.append(reinterpret_cast<const char*>(&bom), 4);
+  bytes.append(reinterpret_cast<const char*>(&length), 8);
+  bytes.append(reinterpret_cast<const char*>(data), size);
+  bytes.append(reinterpret_cast<const char*>(&sum), 8);
+  std::ofstream(file, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  dembreak::Simulation sim;
+  dembreak::RunPosition pos;
+  try {
+    dembreak::read_checkpoint(file, sim, pos);
+  } catch (const dembreak::InputError&) {
+  }
+  return 0;
+}
