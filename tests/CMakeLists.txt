@@ -23,9 +23,13 @@ endif()
 
 # Command-line regression tests: determinism and bad input, through the real binary.
 add_test(NAME cli.regression
-         COMMAND ${CMAKE_COMMAND} -E env DEMBREAK=$<TARGET_FILE:dembreak>
+         COMMAND ${CMAKE_COMMAND} -E env DEMBREAK=$<TARGET_FILE:dembreak> "DEMBREAK_SANITIZE=${DEMBREAK_SANITIZE}"
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/cli_regression.sh ${CMAKE_CURRENT_SOURCE_DIR}/regression)
-set_tests_properties(cli.regression PROPERTIES TIMEOUT 300)
+if(DEMBREAK_SANITIZE)
+  set_tests_properties(cli.regression PROPERTIES TIMEOUT 900)  # the sanitized binary is 3-5 × slower
+else()
+  set_tests_properties(cli.regression PROPERTIES TIMEOUT 300)
+endif()
 
 # The quick specimen is generated once and shared by the tests that need one (ctest fixture).
 set(QUICK_SPECIMEN_DIR ${CMAKE_BINARY_DIR}/fixtures/quick-specimen)

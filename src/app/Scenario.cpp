@@ -447,7 +447,7 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       throw InputError(fmt::format("--resume {}: the checkpoint's next stage is {} of {}: a finished run has nothing "
                                    "to resume",
                                    options.resume.string(), resume_at.next_stage, sc.stages.size()));
-    check_same_scenario(options.resume, resume_at.resolved_scenario, resume_identity(sc.table));
+    check_same_scenario(options.resume, resume_at.resolved_scenario, identity);
     std::istringstream(resume_at.rng_state) >> rng.engine();
     stages = nlohmann::json::parse(resume_at.reports_json);
     history.restore(resume_at.history_csv);

@@ -438,7 +438,8 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
     stage = std::move(s);
   }
   stage->name = cfg.string("name", fmt::format("{}-{}", type, index));
-  // Names address stages in --set (stages.NAME.key) and name kept checkpoint files.
+  // Names address stages in --set (stages.NAME.key; a name of digits only would read as an index)
+  // and name kept checkpoint files.
   if (stage->name.empty() || stage->name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
                                                            "0123456789_-") != std::string::npos ||
       std::all_of(stage->name.begin(), stage->name.end(), [](char c) { return c >= '0' && c <= '9'; }))

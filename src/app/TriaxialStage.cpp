@@ -25,8 +25,6 @@ namespace dembreak {
 
 namespace {
 
-/// I of docs/model.md §3.5 above which a run is no longer quasi-static.
-
 std::string curve_csv(const TriaxialResult& r, const TriaxialBox& box) {
   const char* axes = "xyz";
   std::string out = fmt::format(

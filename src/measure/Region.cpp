@@ -13,6 +13,9 @@ template <class... F>
 struct Overloaded : F... {
   using F::operator()...;
 };
+// Explicit for compilers without aggregate deduction (clang before 17, used by `make fuzz`).
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
 
 bool in_cross_section(const DiscColumn& d, double x, double y) {
   return std::hypot(x - d.x, y - d.y) < d.radius;

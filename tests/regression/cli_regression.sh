@@ -534,14 +534,16 @@ check "a second run into the same --out without --overwrite is refused with exit
 run again.first "$SMALL" --threads 1
 check "with --overwrite it runs (exit $RC)" bash -c '[[ $0 -eq 0 && -s "$1/summary.json" ]]' "$RC" "$OUT"
 # Sizes that would take the host's memory are refused before any allocation (under a 2 GB
-# address-space limit, so a regression allocates and fails instead of passing).
-(ulimit -v 2000000; timeout 20 "$DEMBREAK" run "$SMALL" --out "$WORK/huge" --quiet --threads 1 \
+# address-space limit, so a regression allocates and fails instead of passing; not in a sanitizer
+# build, whose shadow memory reserves far more address space).
+limit_memory() { [[ -n "${DEMBREAK_SANITIZE:-}" ]] || ulimit -v 2000000; }
+(limit_memory; timeout 20 "$DEMBREAK" run "$SMALL" --out "$WORK/huge" --quiet --threads 1 \
    --set 'domain.hi=["10 m", "10 m", "10 m"]' --set stages.0.radius_min=1e-6 --set stages.0.radius_max=1e-6 \
    >/dev/null 2>"$WORK/huge.stderr"); RC=$?
 check "a pack of ~1e20 balls is refused naming the estimate and max_particles (exit $RC)" \
   bash -c '[[ $0 -eq 2 ]] && grep -q "target_porosity: this pack would create about 1.43e+20 balls.*max_particles" "$1"' \
   "$RC" "$WORK/huge.stderr"
-(ulimit -v 2000000; timeout 20 "$DEMBREAK" run "$SMALL" --out "$WORK/lattice" --quiet --threads 1 \
+(limit_memory; timeout 20 "$DEMBREAK" run "$SMALL" --out "$WORK/lattice" --quiet --threads 1 \
    --set crushing.lattice_spacing=1e-9 >/dev/null 2>"$WORK/lattice.stderr"); RC=$?
 check "a crushing lattice of 1e-9 m is refused naming the bound (exit $RC)" \
   bash -c '[[ $0 -eq 2 ]] && grep -q "crushing.lattice_spacing: 1e-09 m would sample" "$1"' "$RC" "$WORK/lattice.stderr"

@@ -172,11 +172,12 @@ TEST(verificationCylinderWall, RadialServoReachesItsTargetWithFixedPlatens) {
   Wall& cyl = sim.walls[0];
   cyl.servo.start_ramp(sim.wall_stress(0), 1e6, 2000);
   const double platen_gap = sim.walls[2].point.z - sim.walls[1].point.z;
-  // The unbonded frictional packing keeps creeping after the wall first meets the tolerance: the
-  // 500 cycles right after it read a 0.74 % mean miss on one CPU (the -march=native rounding
-  // gives another packing), later 1000-cycle windows 0.1–0.6 %. The hold is 4000 cycles, as on
-  // the planar wall, and the mean over its second half is the steady state checked.
-  const HoldResult r = servo_and_hold(sim, 0.005, 40000, 4000);
+  // The unbonded frictional packing keeps creeping after the wall first meets the tolerance, and
+  // how long depends on the packing, which the compiler's rounding changes (another -march, or
+  // the sanitizer build, packs differently): the first 4000 cycles of the hold read a 0.23 % mean
+  // miss in the Release build and 0.68 % under ASan+UBSan, the next 4000 0.26 % and 0.14 %. The
+  // hold is therefore 8000 cycles and the mean over its second half is the steady state checked.
+  const HoldResult r = servo_and_hold(sim, 0.005, 40000, 8000);
   ASSERT_TRUE(r.reached) << "miss " << r.last_miss << ", R_unb " << r.last_ratio;
   EXPECT_LE(r.mean_miss[1], 0.005);
   EXPECT_EQ(sim.walls[2].point.z - sim.walls[1].point.z, platen_gap);  // fixed platens: plane strain
