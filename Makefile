@@ -8,8 +8,9 @@ PREFIX ?= /usr/local
 
 .PHONY: deps configure build build-demo demo test test-all test-sanitize fuzz install clean
 
-deps:
-	@missing=""; for p in $(DEBIAN_PACKAGES); do \
+# $(call install_missing,PACKAGES): apt-get install those of PACKAGES that are not installed.
+define install_missing
+	@missing=""; for p in $(1); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
 	done; \
 	if [ -n "$$missing" ]; then \
@@ -17,6 +18,10 @@ deps:
 	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
 	fi
+endef
+
+deps:
+	$(call install_missing,$(DEBIAN_PACKAGES))
 
 configure: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
@@ -54,27 +59,27 @@ test-sanitize: deps
 	cd $(SAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS) -R '^(unit|verification|cli)'
 
-# libFuzzer (clang) on the scenario parser and the checkpoint reader, FUZZ_SECONDS each, from the
-# seed corpora in fuzz/corpus (copied, so the findings of a run stay in $(FUZZ_BUILD)).
+# libFuzzer (clang) on the scenario parser and the checkpoint reader from the seed corpora in
+# fuzz/corpus (copied, so the findings of a run stay in $(FUZZ_BUILD)). CI runs a fixed sequence
+# (FUZZ_SEED, FUZZ_RUNS_* inputs, at most FUZZ_SECONDS each), so that it tests what was run here;
+# `make fuzz FUZZ_SEED=0 FUZZ_SECONDS=600` explores afresh.
 FUZZ_BUILD ?= build-fuzz
-FUZZ_SECONDS ?= 60
+FUZZ_SECONDS ?= 120
+FUZZ_SEED ?= 1
+FUZZ_RUNS_scenario ?= 150000
+FUZZ_RUNS_checkpoint ?= 30000
 FUZZ_PACKAGES := clang libclang-rt-14-dev libomp-14-dev
 fuzz: deps
-	@missing=""; for p in $(FUZZ_PACKAGES); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
-	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
-	fi
+	$(call install_missing,$(FUZZ_PACKAGES))
 	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-g \
 	  -DDEMBREAK_FUZZ=ON -DDEMBREAK_SANITIZE=address,undefined -DDEMBREAK_WERROR=OFF \
 	  -DDEMBREAK_BUILD_TESTS=OFF -DDEMBREAK_BUILD_BENCHMARKS=OFF
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_scenario fuzz_checkpoint
 	for t in scenario checkpoint; do \
 	  rm -rf $(FUZZ_BUILD)/corpus-$$t && mkdir -p $(FUZZ_BUILD)/corpus-$$t && cp fuzz/corpus/$$t/* $(FUZZ_BUILD)/corpus-$$t/ && \
-	  (cd $(FUZZ_BUILD) && ./fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 -timeout=20 \
-	     -print_final_stats=1 corpus-$$t) || exit 1; \
+	  runs=$(FUZZ_RUNS_scenario); [ $$t = checkpoint ] && runs=$(FUZZ_RUNS_checkpoint); \
+	  (cd $(FUZZ_BUILD) && ./fuzz/fuzz_$$t -seed=$(FUZZ_SEED) -runs=$$runs -max_total_time=$(FUZZ_SECONDS) \
+	     -rss_limit_mb=2048 -timeout=20 -print_final_stats=1 corpus-$$t) || exit 1; \
 	done
 
 install: build-demo

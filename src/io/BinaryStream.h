@@ -51,9 +51,16 @@ class BinaryReader {
   template <class T>
   T get() {
     static_assert(std::is_trivially_copyable_v<T>);
-    T v;
-    std::memcpy(&v, take(sizeof(T)), sizeof(T));
-    return v;
+    if constexpr (std::is_same_v<T, bool>) {
+      // A byte other than 0 or 1 is no bool (reading it as one is undefined behaviour).
+      const auto byte = get<std::uint8_t>();
+      if (byte > 1) throw BinaryFormatError("a boolean neither 0 nor 1");
+      return byte == 1;
+    } else {
+      T v;
+      std::memcpy(&v, take(sizeof(T)), sizeof(T));
+      return v;
+    }
   }
   template <class T>
   void get(T& v) {
