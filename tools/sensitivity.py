@@ -311,7 +311,7 @@ def specimen_metrics(run: pathlib.Path) -> dict | None:
     cycles = {t["name"]: t["cycles"] for t in timing}
     return {
         "seed": case.get("seed"),
-        "revision": case.get("revision"),
+        "revision": s.get("build", {}).get("git_revision") or case.get("revision"),
         "wall_clock_s": case.get("wall_clock_s"),
         "particles": sp["particles"],
         "porosity": sp["porosity"],
@@ -353,7 +353,8 @@ def onset_metrics(run: pathlib.Path) -> dict | None:
         return None
     phi = {st["name"]: st["mean_porosity"] for st in s["stages"] if st.get("type") == "measure"}
     at = {e["fraction"]: e["mean_stress_Pa"] for e in onset["onset"]}
-    return {"seed": case.get("seed"), "revision": case.get("revision"), "grains": onset["grains"],
+    return {"seed": case.get("seed"), "revision": s.get("build", {}).get("git_revision") or case.get("revision"),
+            "grains": onset["grains"],
             "p1": at.get(0.01), "p10": at.get(0.1), "crushed_fraction": s["crushing"]["crushed"] / onset["grains"],
             "permanent": (phi["porosity-load-10MPa"] - phi["porosity-unload-10MPa"])
             if "porosity-unload-10MPa" in phi and "porosity-load-10MPa" in phi else None}
