@@ -581,6 +581,14 @@ if run_ok pack.straight "$WORK/pack_only.toml" --threads 1; then
     bash -c '[[ $0 -eq 0 ]] && cmp -s "$1/summary.json" "$2/summary.json" && cmp -s "$1/packed.ckpt" "$2/packed.ckpt"' \
     "$RC" "$WORK/pack.straight" "$WORK/pack.term"
 fi
+# A binary file given as a size distribution: refused, quoting its first line without raw bytes.
+head -c 3000 "$DEMBREAK" >"$WORK/binary_psd.csv"
+printf 'seed = 1\n[domain]\nhi = ["1 cm", "1 cm", "1 cm"]\n[material]\ncontact_modulus = "7 GPa"\n[[stages]]\ntype = "pack"\nname = "p"\ntarget_porosity = 0.5\nsize_distribution = { file = "%s" }\n' \
+  "$WORK/binary_psd.csv" >"$WORK/binary_psd.toml"
+"$DEMBREAK" validate "$WORK/binary_psd.toml" >/dev/null 2>"$WORK/binary_psd.stderr"; RC=$?
+check "a binary size-distribution file is refused with exit 2, its first line quoted as printable text (exit $RC)" \
+  bash -c '[[ $0 -eq 2 ]] && grep -q "header .?ELF" "$1" && ! LC_ALL=C grep -q "[^[:print:][:space:]…]" <(LC_ALL=C tr -d "\200-\377" <"$1")' \
+  "$RC" "$WORK/binary_psd.stderr"
 # Filesystem problems a user causes: exit 2 with the path, never an internal error.
 touch "$WORK/a_file"
 mkdir -p "$WORK/a_folder"
