@@ -16,18 +16,6 @@
 #include "engine/Simulation.h"
 #include "io/Checkpoint.h"
 
-namespace {
-
-std::uint64_t fnv1a(const char* data, std::size_t size) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (std::size_t k = 0; k < size; ++k) {
-    h ^= static_cast<unsigned char>(data[k]);
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::filesystem::path file =
@@ -35,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const char magic[16] = {'D', 'E', 'M', 'B', 'R', 'E', 'A', 'K', '-', 'C', 'K', 'P', 'T', '\n', 0, 0};
   std::string bytes(magic, sizeof magic);
   const std::uint32_t version = dembreak::checkpoint_format_version, bom = 0x01020304u;
-  const std::uint64_t length = size, sum = fnv1a(reinterpret_cast<const char*>(data), size);
+  const std::uint64_t length = size, sum = dembreak::checkpoint_checksum({reinterpret_cast<const char*>(data), size});
   bytes.append(reinterpret_cast<const char*>(&version), 4);
   bytes.append(reinterpret_cast<const char*>(&bom), 4);
   bytes.append(reinterpret_cast<const char*>(&length), 8);

@@ -171,6 +171,29 @@ def current(study: "Study", row, seed: int, args) -> bool:
     return False
 
 
+def run_revision(summary: dict, case: dict) -> str | None:
+    """The revision the binary was built from (summary.json), else the tree's at launch."""
+    return summary.get("build", {}).get("git_revision") or case.get("revision")
+
+
+def current_rows(study: "Study", args, metrics):
+    """(row, seed, metrics) of every row and seed whose run is finished and current (see `current`)."""
+    for row in study.rows:
+        for seed in study.row_seeds(row):
+            m = metrics(study.row_dir(row, seed))
+            if m is not None and current(study, row, seed, args):
+                yield row, seed, m
+
+
+def emit(lines: list[str], args) -> int:
+    text = "\n".join(lines) + "\n"
+    if args.markdown:
+        pathlib.Path(args.markdown).write_text(text)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
 def execute(job) -> tuple[str, int, float, str]:
     run, cmd, meta = job
     if finished(run, cmd):
@@ -276,8 +299,7 @@ def seed_metrics(run: pathlib.Path) -> dict | None:
     found = bool(b.get("band_found"))
     return {
         "seed": case.get("seed"),
-        # The revision the binary was built from (summary.json), else the tree's at launch.
-        "revision": s.get("build", {}).get("git_revision") or case.get("revision"),
+        "revision": run_revision(s, case),
         "wall_clock_s": case.get("wall_clock_s"),
         "particles_P": particles_p,
         "crushed_before_fraction": crushed_before / particles_p if particles_p else None,
@@ -311,7 +333,7 @@ def specimen_metrics(run: pathlib.Path) -> dict | None:
     cycles = {t["name"]: t["cycles"] for t in timing}
     return {
         "seed": case.get("seed"),
-        "revision": s.get("build", {}).get("git_revision") or case.get("revision"),
+        "revision": run_revision(s, case),
         "wall_clock_s": case.get("wall_clock_s"),
         "particles": sp["particles"],
         "porosity": sp["porosity"],
@@ -326,20 +348,11 @@ def specimen_metrics(run: pathlib.Path) -> dict | None:
 def specimen_table(study: Study, args) -> int:
     lines = ["| variant | seed | particles | porosity (walls' volume) | interior porosity | coordination number "
              "| floaters removed | cycles | wall-clock (s) | rev. |", "|---|---|---|---|---|---|---|---|---|---|"]
-    for row in study.rows:
-        for seed in study.row_seeds(row):
-            m = specimen_metrics(study.row_dir(row, seed))
-            if m is None or not current(study, row, seed, args):
-                continue
-            lines.append(f"| {row.get('label', row['name'])} | {m['seed']} | {m['particles']} | {m['porosity']:.4f} "
-                         f"| {fmt(m['interior_porosity'], 4)} | {m['coordination']:.2f} | {m['floaters_removed']} "
-                         f"| {m['cycles']} | {fmt(m['wall_clock_s'], 0)} | {m['revision']} |")
-    text = "\n".join(lines) + "\n"
-    if args.markdown:
-        pathlib.Path(args.markdown).write_text(text)
-    else:
-        sys.stdout.write(text)
-    return 0
+    for row, _, m in current_rows(study, args, specimen_metrics):
+        lines.append(f"| {row.get('label', row['name'])} | {m['seed']} | {m['particles']} | {m['porosity']:.4f} "
+                     f"| {fmt(m['interior_porosity'], 4)} | {m['coordination']:.2f} | {m['floaters_removed']} "
+                     f"| {m['cycles']} | {fmt(m['wall_clock_s'], 0)} | {m['revision']} |")
+    return emit(lines, args)
 
 
 def onset_metrics(run: pathlib.Path) -> dict | None:
@@ -353,8 +366,7 @@ def onset_metrics(run: pathlib.Path) -> dict | None:
         return None
     phi = {st["name"]: st["mean_porosity"] for st in s["stages"] if st.get("type") == "measure"}
     at = {e["fraction"]: e["mean_stress_Pa"] for e in onset["onset"]}
-    return {"seed": case.get("seed"), "revision": s.get("build", {}).get("git_revision") or case.get("revision"),
-            "grains": onset["grains"],
+    return {"seed": case.get("seed"), "revision": run_revision(s, case), "grains": onset["grains"],
             "p1": at.get(0.01), "p10": at.get(0.1), "crushed_fraction": s["crushing"]["crushed"] / onset["grains"],
             "permanent": (phi["porosity-load-10MPa"] - phi["porosity-unload-10MPa"])
             if "porosity-unload-10MPa" in phi and "porosity-load-10MPa" in phi else None}
@@ -363,21 +375,12 @@ def onset_metrics(run: pathlib.Path) -> dict | None:
 def onset_table(study: Study, args) -> int:
     lines = ["| crushing | seed | mean stress at 1 % crushed (MPa) | at 10 % (MPa) | crushed at the peak load "
              "| compaction kept after unloading to 10 MPa | rev. |", "|---|---|---|---|---|---|---|"]
-    for row in study.rows:
-        for seed in study.row_seeds(row):
-            m = onset_metrics(study.row_dir(row, seed))
-            if m is None or not current(study, row, seed, args):
-                continue
-            p1 = f"{m['p1'] / 1e6:.1f}" if m["p1"] is not None else "not reached"
-            p10 = f"{m['p10'] / 1e6:.1f}" if m["p10"] is not None else "not reached"
-            lines.append(f"| {row.get('label', row['name'])} | {m['seed']} | {p1} | {p10} "
-                         f"| {100 * m['crushed_fraction']:.0f} % | {fmt(m['permanent'], 4)} | {m['revision']} |")
-    text = "\n".join(lines) + "\n"
-    if args.markdown:
-        pathlib.Path(args.markdown).write_text(text)
-    else:
-        sys.stdout.write(text)
-    return 0
+    for row, _, m in current_rows(study, args, onset_metrics):
+        p1 = f"{m['p1'] / 1e6:.1f}" if m["p1"] is not None else "not reached"
+        p10 = f"{m['p10'] / 1e6:.1f}" if m["p10"] is not None else "not reached"
+        lines.append(f"| {row.get('label', row['name'])} | {m['seed']} | {p1} | {p10} "
+                     f"| {100 * m['crushed_fraction']:.0f} % | {fmt(m['permanent'], 4)} | {m['revision']} |")
+    return emit(lines, args)
 
 
 def table(study: Study, args) -> int:
@@ -386,16 +389,12 @@ def table(study: Study, args) -> int:
     if study.spec.get("metrics", "breakout") == "onset":
         return onset_table(study, args)
     out_rows = []
-    for row in study.rows:
-        for seed in study.row_seeds(row):
-            m = seed_metrics(study.row_dir(row, seed))
-            if m is None or not current(study, row, seed, args):
-                continue
-            cdir = study.control_dir(row, seed)
-            cm = seed_metrics(cdir) if cdir is not None else None
-            # The control's band at its own threshold: its L/r, "none", or no control run ("–").
-            m["control_L_over_r"] = (cm["L_over_r"] if cm["band_found"] else "none") if cm else None
-            out_rows.append({"row": row["name"], "label": row.get("label", row["name"]), **m})
+    for row, seed, m in current_rows(study, args, seed_metrics):
+        cdir = study.control_dir(row, seed)
+        cm = seed_metrics(cdir) if cdir is not None else None
+        # The control's band at its own threshold: its L/r, "none", or no control run ("–").
+        m["control_L_over_r"] = (cm["L_over_r"] if cm["band_found"] else "none") if cm else None
+        out_rows.append({"row": row["name"], "label": row.get("label", row["name"]), **m})
     if args.csv:
         with open(args.csv, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(out_rows[0].keys()) if out_rows else ["row"])
@@ -417,12 +416,7 @@ def table(study: Study, args) -> int:
             f"| {fmt(r['band_minus_before'], 4)} | {fmt(r['band_minus_initial'], 4)} | {r['bonds_after_P']} "
             f"| {r['crushed_after_P']} ({fmt(r['crushed_in_band'])}) | {fmt(r['control_L_over_r'], 2)} "
             f"| {axis(r['orientation_deg'])} | {r['revision']} |")
-    text = "\n".join(lines) + "\n"
-    if args.markdown:
-        pathlib.Path(args.markdown).write_text(text)
-    else:
-        sys.stdout.write(text)
-    return 0
+    return emit(lines, args)
 
 
 def main() -> int:

@@ -19,16 +19,16 @@ constexpr std::array<char, 16> magic{'D', 'E', 'M', 'B', 'R', 'E', 'A', 'K', '-'
 constexpr std::uint32_t byte_order_mark = 0x01020304u;
 constexpr std::size_t header_size = magic.size() + 4 + 4 + 8;
 
-std::uint64_t fnv1a(std::string_view data) {
+}  // namespace
+
+std::uint64_t checkpoint_checksum(std::string_view payload) {
   std::uint64_t h = 0xcbf29ce484222325ull;
-  for (const char c : data) {
+  for (const char c : payload) {
     h ^= static_cast<unsigned char>(c);
     h *= 0x100000001b3ull;
   }
   return h;
 }
-
-}  // namespace
 
 void write_checkpoint(const std::filesystem::path& path, const Simulation& sim, const RunPosition& run) {
   BinaryWriter payload;
@@ -50,7 +50,7 @@ void write_checkpoint(const std::filesystem::path& path, const Simulation& sim, 
   file.put(byte_order_mark);
   file.put<std::uint64_t>(payload.buffer.size());
   file.buffer += payload.buffer;
-  file.put(fnv1a(payload.buffer));
+  file.put(checkpoint_checksum(payload.buffer));
   write_file_atomically(path, file.buffer);
 }
 
@@ -82,7 +82,7 @@ void read_checkpoint(const std::filesystem::path& path, Simulation& sim, RunPosi
   const std::string_view payload = std::string_view(data).substr(header_size, size);
   std::uint64_t stored = 0;
   std::memcpy(&stored, data.data() + header_size + size, sizeof stored);
-  if (fnv1a(payload) != stored) throw refuse("checksum mismatch: the file is corrupted");
+  if (checkpoint_checksum(payload) != stored) throw refuse("checksum mismatch: the file is corrupted");
   try {
     BinaryReader r(payload);
     RunPosition pos;

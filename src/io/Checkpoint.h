@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/Simulation.h"
@@ -37,6 +38,9 @@ struct RunPosition {
   /// Stage-specific real-valued state (format 5), e.g. the drill axis fixed when drilling began.
   std::vector<double> stage_values;
 };
+
+/// FNV-1a over a checkpoint's payload: the checksum stored after it.
+std::uint64_t checkpoint_checksum(std::string_view payload);
 
 void write_checkpoint(const std::filesystem::path& path, const Simulation& sim, const RunPosition& run);
 /// Replaces sim's state and run with the file's. Throws InputError naming the file and fault.
