@@ -57,6 +57,7 @@ add_library(dembreak_lib
   src/io/JsonFile.cpp
   src/io/PackingFile.cpp
   src/io/Checkpoint.cpp
+  src/io/StageState.cpp
   src/app/Scenario.cpp
   src/app/Stages.cpp
   src/app/HistoryWriter.cpp

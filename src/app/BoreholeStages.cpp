@@ -13,6 +13,7 @@
 #include "app/HistoryWriter.h"
 #include "app/MaterialProperties.h"
 #include "app/Progress.h"
+#include "app/StageProgress.h"
 #include "app/Stages.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
@@ -44,24 +45,25 @@ class DrillStage final : public Stage {
     Simulation& sim = ctx.sim;
     // The axis is fixed when drilling begins (the servo walls move on while it is drilled), and
     // kept in checkpoints so that a resumed stage drills and measures about the same axis.
-    if (ctx.stage_values.size() != 2) {
+    DrillProgress drilling = ctx.stage_state.load<DrillProgress>();
+    if (!drilling.axis_fixed) {
       const VerticalAxis c = axis ? *axis : lateral_extent(sim).centre();
-      ctx.stage_values = {c.x, c.y};
+      drilling.axis_x = c.x;
+      drilling.axis_y = c.y;
+      drilling.axis_fixed = true;
     }
-    const VerticalAxis centre{ctx.stage_values[0], ctx.stage_values[1]};
-    // stage_aux: [0] reductions applied, [1] stage cycle when the current cycling began, [2] balls
-    // deleted by the last reduction.
+    const VerticalAxis centre{drilling.axis_x, drilling.axis_y};
     if (ratio_radius > 0.0)
       ctx.unbalanced_ratio = [this, centre](const Simulation& s) { return s.unbalanced_force_ratio(near_axis(s, centre)); };
-    auto& done = ctx.stage_aux[0];
-    auto& origin = ctx.stage_aux[1];
+    auto& done = drilling.reductions_applied;
+    auto& origin = drilling.cycling_began_at;
     if (!ctx.resumed && done == 0) {
       double d_max = 0.0;
       for (std::size_t i = 0; i < sim.particles.size(); ++i) d_max = std::max(d_max, 2.0 * sim.particles.radius[i]);
       check_rock_left(sim, centre, d_max);
     }
     bool resuming = ctx.resumed;
-    auto& deleted = ctx.stage_aux[2];
+    auto& deleted = drilling.balls_deleted;
     ctx.progress.begin_stage(ctx.stage_name, 0);
     // A stage resumed in its final cycling (done == steps) continues that cycling.
     while (done < steps || resuming) {
@@ -80,6 +82,7 @@ class DrillStage final : public Stage {
         origin = ctx.stage_cycles;
       }
       resuming = false;
+      ctx.stage_state.store(drilling);
       const bool last = done == steps;
       const std::uint64_t cap = last ? final_cycles : cycles_per_step;
       run_cycles(ctx, origin + cap - std::min(origin + cap, ctx.stage_cycles),

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "app/Progress.h"
+#include "app/StageProgress.h"
 #include "app/Stages.h"
 #include "core/Error.h"
 #include "specimen/SpecimenMetrics.h"
@@ -156,11 +157,10 @@ class RemoveFloatersStage final : public Stage {
   std::string type() const override { return "remove_floaters"; }
   nlohmann::json run(StageContext& ctx) override {
     Simulation& sim = ctx.sim;
-    // stage_aux: [0] passes begun, [1] balls removed so far, [2] stage cycle at which the
-    // current pass's re-equilibration began.
-    auto& pass = ctx.stage_aux[0];
-    auto& removed = ctx.stage_aux[1];
-    auto& origin = ctx.stage_aux[2];
+    FloaterProgress removal = ctx.stage_state.load<FloaterProgress>();
+    auto& pass = removal.passes_begun;
+    auto& removed = removal.balls_removed;
+    auto& origin = removal.pass_began_at;
     bool resuming = ctx.resumed && pass > 0;
     ctx.progress.begin_stage(ctx.stage_name, 0);
     std::size_t left_after_passes = 0;
@@ -179,10 +179,13 @@ class RemoveFloatersStage final : public Stage {
         removed += n;
         ++pass;
         if (n == 0) break;
+        // Kept before the time step, which refuses a model left without balls (failed.ckpt).
+        ctx.stage_state.store(removal);
         sim.update_time_step();
         origin = ctx.stage_cycles;
       }
       resuming = false;
+      ctx.stage_state.store(removal);
       if (pass_cycles > 0)
         run_cycles(ctx, origin + pass_cycles - ctx.stage_cycles, 0.0);
       else

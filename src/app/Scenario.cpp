@@ -457,18 +457,19 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
   nlohmann::json timing = nlohmann::json::array();
   for (std::size_t k = resume_at.next_stage; k < sc.stages.size(); ++k) {
     Stage& stage = *sc.stages[k];
-    const bool resumed = !options.resume.empty() && k == resume_at.next_stage && (resume_at.stage_cycles > 0 || resume_at.stage_aux[0] > 0);
+    // Continued when it has cycled or kept progress; begun afresh otherwise.
+    const bool resumed = !options.resume.empty() && k == resume_at.next_stage &&
+                         (resume_at.stage_cycles > 0 || !resume_at.stage_state.empty());
     if (!resumed) {
       sim.stage_names.push_back(stage.name);
       sim.stage_index = static_cast<std::uint32_t>(sim.stage_names.size() - 1);
     }
     StageContext ctx{sim, rng, history, progress, stage.name, k, sc.stages.size(), sc.history_interval,
-                     options.out_dir, 0, {}, {}, 0.0, {}, resumed, sc.checkpoint_interval, sc.keep_checkpoints, {}};
+                     options.out_dir, 0, {}, 0.0, {}, resumed, sc.checkpoint_interval, sc.keep_checkpoints, {}};
     if (resumed) {
       ctx.stage_cycles = resume_at.stage_cycles;
-      ctx.stage_aux = resume_at.stage_aux;
+      ctx.stage_state = resume_at.stage_state;
       ctx.max_inertial_number = resume_at.max_inertial_number;
-      ctx.stage_values = resume_at.stage_values;
     }
     // Steps of this stage so far, counting those before a resume.
     const std::uint64_t step0 = sim.step - (resumed ? resume_at.stage_cycles : 0);
@@ -491,9 +492,8 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       } else {
         pos.next_stage = k;
         pos.stage_cycles = ctx.stage_cycles;
-        pos.stage_aux = ctx.stage_aux;
+        pos.stage_state = ctx.stage_state;
         pos.max_inertial_number = ctx.max_inertial_number;
-        pos.stage_values = ctx.stage_values;
       }
       pos.reports_json = reports.dump();
       pos.history_csv = history.text();

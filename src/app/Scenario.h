@@ -4,7 +4,6 @@
 // filled in, is the resolved scenario written next to the results.
 #include <toml++/toml.h>
 
-#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -16,6 +15,7 @@
 #include "core/Random.h"
 #include "engine/Simulation.h"
 #include "io/Config.h"
+#include "io/StageState.h"
 
 namespace dembreak {
 
@@ -34,11 +34,9 @@ struct StageContext {
   std::filesystem::path out_dir;
   /// Cycles run by this stage so far, including those before a resume.
   std::uint64_t stage_cycles = 0;
-  /// Stage-specific progress kept in checkpoints (e.g. the floater pass), so a resumed stage
-  /// continues where it stopped.
-  std::array<std::uint64_t, 3> stage_aux{};
-  /// Stage-specific real-valued state kept in checkpoints (e.g. the drill axis).
-  std::vector<double> stage_values{};
+  /// The stage's own progress record (app/StageProgress.h) kept in checkpoints, so a resumed
+  /// stage continues where it stopped; empty until the stage has begun.
+  StageState stage_state{};
   /// Largest inertial number seen in this stage's cycling (docs/model.md §3.5), sampled every 100
   /// cycles, across resumes (kept in checkpoints).
   double max_inertial_number = 0.0;

@@ -9,6 +9,7 @@
 #include "app/HistoryWriter.h"
 #include "app/Interrupt.h"
 #include "app/Progress.h"
+#include "app/StageProgress.h"
 #include "bond/BondInstaller.h"
 #include "core/Distribution.h"
 #include "core/Error.h"
@@ -96,15 +97,17 @@ class PackStage final : public Stage {
   }
   nlohmann::json run(StageContext& ctx) override {
     // A signal during the insertion: the model is untouched and the generator is put back, so the
-    // checkpoint resumes by repeating the insertion as begun (stage_aux[0] marks it begun, so that
-    // the resume keeps this stage's name once).
+    // checkpoint resumes by repeating the insertion as begun (marked begun, so that the resume
+    // keeps this stage's name once).
+    PackProgress packing = ctx.stage_state.load<PackProgress>();
     const Random before = ctx.rng;
     std::size_t placed = 0;
     try {
       placed = pack_random(ctx.sim, settings, ctx.rng, [] { return interrupt_requested() != 0; });
     } catch (const PackingStopped&) {
       ctx.rng = before;
-      ctx.stage_aux[0] = 1;
+      packing.insertion_begun = true;
+      ctx.stage_state.store(packing);
       const std::filesystem::path file = ctx.out_dir / "interrupted.ckpt";
       ctx.save_checkpoint(file, nullptr);
       throw RunInterrupted{interrupt_requested(), file};

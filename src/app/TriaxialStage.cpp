@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "app/Progress.h"
+#include "app/StageProgress.h"
 #include "app/Stages.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
@@ -82,8 +83,8 @@ class TriaxialStage final : public Stage {
   nlohmann::json run(StageContext& ctx) override {
     // Every confinement starts from a copy of the current model, so the runs are independent and
     // the model after the stage is the one before it. The copies do not write history rows; an
-    // interrupt saves the model as it was at the start of the stage (stage_aux[0] = 1 marks the
-    // stage as begun), and a resume reruns every confinement from it: the same results.
+    // interrupt saves the model as it was at the start of the stage (marked begun), and a resume
+    // reruns every confinement from it: the same results.
     nlohmann::json block{{"axis", std::string(1, "xyz"[settings.axis])},
                          {"strain_rate_per_s", settings.axial_strain_rate},
                          {"max_axial_strain", settings.max_axial_strain},
@@ -189,11 +190,13 @@ class TriaxialStage final : public Stage {
     std::vector<Confinement> out(n);
     std::mutex save_mutex;
     bool saved = false;
-    // stage_aux[0] = 1 marks the stage as begun; a resume reruns every confinement.
+    TriaxialProgress confinements = ctx.stage_state.load<TriaxialProgress>();
+    // Marked begun, so that the resume keeps this stage's name once; it reruns every confinement.
     const std::function<void(const std::filesystem::path&)> save_start = [&](const std::filesystem::path& path) {
       const std::lock_guard<std::mutex> lock(save_mutex);
       if (saved) return;
-      ctx.stage_aux[0] = 1;
+      confinements.begun = true;
+      ctx.stage_state.store(confinements);
       ctx.save_checkpoint(path, nullptr);
       saved = true;
     };

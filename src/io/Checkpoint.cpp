@@ -6,6 +6,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <vector>
 
 #include "core/Error.h"
 #include "io/AtomicFile.h"
@@ -34,14 +35,13 @@ void write_checkpoint(const std::filesystem::path& path, const Simulation& sim, 
   BinaryWriter payload;
   payload.put(run.next_stage);
   payload.put(run.stage_cycles);
-  payload.put(run.stage_aux);
+  payload.put_string(run.stage_state.bytes());
   payload.put_string(run.stage_signature);
   payload.put_string(run.rng_state);
   payload.put_string(run.reports_json);
   payload.put_string(run.history_csv);
   payload.put(run.max_inertial_number);
   payload.put_string(run.resolved_scenario);
-  payload.put_vector(run.stage_values);
   sim.save_state(payload);
 
   BinaryWriter file;
@@ -88,7 +88,12 @@ void read_checkpoint(const std::filesystem::path& path, Simulation& sim, RunPosi
     RunPosition pos;
     r.get(pos.next_stage);
     r.get(pos.stage_cycles);
-    r.get(pos.stage_aux);
+    std::array<std::uint64_t, 3> stage_aux{};
+    std::vector<double> stage_values;
+    if (version >= 6)
+      pos.stage_state = StageState(r.get_string(), path.string());
+    else
+      r.get(stage_aux);
     pos.stage_signature = r.get_string();
     pos.rng_state = r.get_string();
     pos.reports_json = r.get_string();
@@ -96,8 +101,12 @@ void read_checkpoint(const std::filesystem::path& path, Simulation& sim, RunPosi
     if (version >= 5) {
       r.get(pos.max_inertial_number);
       pos.resolved_scenario = r.get_string();
-      r.get_vector(pos.stage_values);
+      if (version == 5) r.get_vector(stage_values);
     }
+    // The runner of formats 2–5 continued a stage that had cycled or whose first counter was set,
+    // and began the others afresh, dropping what they had kept.
+    if (version < 6 && (pos.stage_cycles > 0 || stage_aux[0] > 0))
+      pos.stage_state = StageState::from_legacy(stage_aux, stage_values, path.string());
     Simulation restored;
     restored.load_state(r, version);
     if (r.remaining() != 0) throw BinaryFormatError(fmt::format("{} unread bytes at the end", r.remaining()));

@@ -4,19 +4,21 @@
 //   magic "DEMBREAK-CKPT\n\0\0" (16 B) | format version u32 | byte-order mark u32 |
 //   payload size u64 | payload | FNV-1a-64 of the payload u64
 // A truncated, corrupted or foreign file, or one of an unknown version, is refused with InputError.
-#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
-#include <vector>
 
 #include "engine/Simulation.h"
+#include "io/StageState.h"
 
 namespace dembreak {
 
-// 2: contact history as arrays; 3: grain crushing state, bond failure switch.
-inline constexpr std::uint32_t checkpoint_format_version = 5;
+// 2: contact history as arrays; 3: grain crushing state, bond failure switch; 4: the crushed grains'
+// contact radius; 5: the running stage's largest inertial number, the writer's resolved scenario
+// and real-valued stage state; 6: the running stage's progress as that stage's own record
+// (StageState) instead of three counters and a list of reals, which older files convert.
+inline constexpr std::uint32_t checkpoint_format_version = 6;
 /// Oldest version read_checkpoint still reads (its missing fields take their defaults).
 inline constexpr std::uint32_t oldest_readable_checkpoint_version = 2;
 
@@ -24,7 +26,9 @@ inline constexpr std::uint32_t oldest_readable_checkpoint_version = 2;
 struct RunPosition {
   std::uint64_t next_stage = 0;    ///< index of the stage to run or to continue
   std::uint64_t stage_cycles = 0;  ///< cycles that stage has already run
-  std::array<std::uint64_t, 3> stage_aux{};  ///< stage-specific progress (e.g. the floater pass)
+  /// The stage's progress record (format 6; converted from the counters of older files), which
+  /// only that stage decodes; empty when the stage has not begun.
+  StageState stage_state;
   std::string stage_signature;     ///< "type:name;…" of the writing scenario's stages
   std::string rng_state;           ///< the seeded generator's state
   std::string reports_json;        ///< summary reports of the finished stages
@@ -35,8 +39,6 @@ struct RunPosition {
   /// The writing run's resolved scenario without its [output] table (format 5; empty from older
   /// files): a resume under other settings is refused instead of mixing two scenarios.
   std::string resolved_scenario;
-  /// Stage-specific real-valued state (format 5), e.g. the drill axis fixed when drilling began.
-  std::vector<double> stage_values;
 };
 
 /// FNV-1a over a checkpoint's payload: the checksum stored after it.

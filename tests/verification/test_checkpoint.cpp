@@ -1,15 +1,19 @@
 // Checkpoints: a run of N + M cycles equals N cycles, save, load, M cycles, byte for byte (also
-// with grain crushing and recovery under way); a format-2 file (before crushing) still loads; a
-// truncated, corrupted, foreign or unknown-version file is refused.
+// with grain crushing and recovery under way); a format-2 file (before crushing) still loads, and
+// a format-5 file's stage counters reach the stage as its progress record; a truncated,
+// corrupted, foreign or unknown-version file is refused.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <vector>
 
+#include "app/StageProgress.h"
 #include "bond/BondInstaller.h"
 #include "core/Error.h"
 #include "core/Random.h"
@@ -88,7 +92,12 @@ TEST_F(CheckpointTest, ResumeContinuesBitIdentically) {
   pos.rng_state = "rng";
   pos.max_inertial_number = 1.25e-3;
   pos.resolved_scenario = "seed = 5\n";
-  pos.stage_values = {0.09, -0.5};
+  pos.stage_state.store(DrillProgress{.reductions_applied = 3,
+                                      .cycling_began_at = 600,
+                                      .balls_deleted = 0,
+                                      .axis_x = 0.09,
+                                      .axis_y = -0.5,
+                                      .axis_fixed = true});
   write_checkpoint(dir / "mid.ckpt", first, pos);
   Simulation resumed;
   RunPosition back;
@@ -96,10 +105,16 @@ TEST_F(CheckpointTest, ResumeContinuesBitIdentically) {
   EXPECT_EQ(back.next_stage, 3u);
   EXPECT_EQ(back.stage_cycles, n);
   EXPECT_EQ(back.rng_state, "rng");
-  // Format 5: the stage's running maximum, the writer's scenario and the stage's real values.
+  // Format 5: the stage's running maximum and the writer's scenario; format 6: the stage's record.
   EXPECT_EQ(back.max_inertial_number, 1.25e-3);
   EXPECT_EQ(back.resolved_scenario, "seed = 5\n");
-  EXPECT_EQ(back.stage_values, pos.stage_values);
+  EXPECT_EQ(back.stage_state.bytes(), pos.stage_state.bytes());
+  const DrillProgress drill = back.stage_state.load<DrillProgress>();
+  EXPECT_EQ(drill.reductions_applied, 3u);
+  EXPECT_EQ(drill.cycling_began_at, 600u);
+  EXPECT_EQ(drill.axis_x, 0.09);
+  EXPECT_EQ(drill.axis_y, -0.5);
+  EXPECT_TRUE(drill.axis_fixed);
   EXPECT_SAME_STATE(resumed, first);
   resumed.cycle(m);
   EXPECT_EQ(resumed.step, straight.step);
@@ -193,6 +208,63 @@ TEST_F(CheckpointTest, FormatTwoFileLoadsWithoutCrushingState) {
   again.cycle(20);
   sim.cycle(20);
   EXPECT_SAME_STATE(again, sim);
+}
+
+/// A checkpoint file as format 5 wrote it: the runner's position with three stage counters and the
+/// stage's reals, then the model (whose layout formats 5 and 6 share).
+std::string format_five_file(const Simulation& sim, std::uint64_t stage_cycles, const std::array<std::uint64_t, 3>& aux,
+                             const std::vector<double>& values) {
+  BinaryWriter payload;
+  payload.put<std::uint64_t>(4);  // next stage
+  payload.put(stage_cycles);
+  payload.put(aux);
+  for (const char* text : {"pack:a;remove_floaters:b;servo:c;drill:d;", "rng", "[]", "step\n"})
+    payload.put_string(text);
+  payload.put(2.5e-4);  // largest inertial number
+  payload.put_string("seed = 5\n");
+  payload.put_vector(values);
+  sim.save_state(payload);
+  BinaryWriter file;
+  file.buffer = std::string("DEMBREAK-CKPT\n\0\0", 16);
+  file.put<std::uint32_t>(5);
+  file.put<std::uint32_t>(0x01020304u);
+  file.put<std::uint64_t>(payload.buffer.size());
+  file.buffer += payload.buffer;
+  file.put(checkpoint_checksum(payload.buffer));
+  return file.buffer;
+}
+
+TEST_F(CheckpointTest, FormatFiveStageCountersReachTheStageAsItsRecord) {
+  Simulation sim = loaded_model();
+  sim.cycle(10);
+  auto read = [&](std::uint64_t stage_cycles, const std::array<std::uint64_t, 3>& aux,
+                  const std::vector<double>& values) {
+    write_bytes(dir / "v5.ckpt", format_five_file(sim, stage_cycles, aux, values));
+    Simulation loaded;
+    RunPosition pos;
+    read_checkpoint(dir / "v5.ckpt", loaded, pos);
+    EXPECT_SAME_STATE(loaded, sim);
+    EXPECT_EQ(pos.stage_cycles, stage_cycles);
+    EXPECT_EQ(pos.max_inertial_number, 2.5e-4);
+    return pos.stage_state;
+  };
+  // Mid-drill: the counters and the axis fixed when drilling began.
+  const DrillProgress drill = read(1700, {4, 1500, 0}, {0.031, 0.029}).load<DrillProgress>();
+  EXPECT_EQ(drill.reductions_applied, 4u);
+  EXPECT_EQ(drill.cycling_began_at, 1500u);
+  EXPECT_EQ(drill.balls_deleted, 0u);
+  EXPECT_TRUE(drill.axis_fixed);
+  EXPECT_EQ(drill.axis_x, 0.031);
+  EXPECT_EQ(drill.axis_y, 0.029);
+  const FloaterProgress floaters = read(2200, {2, 13, 1100}, {}).load<FloaterProgress>();
+  EXPECT_EQ(floaters.passes_begun, 2u);
+  EXPECT_EQ(floaters.balls_removed, 13u);
+  EXPECT_EQ(floaters.pass_began_at, 1100u);
+  // A pack stopped by a signal: no cycles, begun by its first counter.
+  EXPECT_TRUE(read(0, {1, 0, 0}, {}).load<PackProgress>().insertion_begun);
+  // Not begun and not cycled: format 5 began the stage afresh, dropping what it had kept.
+  EXPECT_TRUE(read(0, {0, 7, 0}, {0.1, 0.2}).empty());
+  EXPECT_TRUE(read(500, {0, 0, 0}, {}).empty());
 }
 
 TEST_F(CheckpointTest, DamagedFilesAreRefusedWithTheirFault) {
