@@ -292,9 +292,18 @@ add_test(NAME triaxial.quick.checks
                  ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial 0 5)
 set_tests_properties(triaxial.quick.checks PROPERTIES FIXTURES_REQUIRED quick_triaxial TIMEOUT 60 LABELS triaxial)
 
+# The second contact law (docs/model.md §1.4) on the same test: its E50 at 5 MPa against the
+# linear law's, and its stiffening with the confinement.
+add_test(NAME triaxial.quick.hertz
+         COMMAND bash -c "OMP_WAIT_POLICY=passive \"$0\" run --overwrite \"$1\" --out \"$2\" --threads 1 --quiet && python3 \"$3\" \"$2\" \"$4\""
+                 $<TARGET_FILE:dembreak> ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-triaxial-hertz.toml
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial-hertz
+                 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_hertz_triaxial.py ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial)
+set_tests_properties(triaxial.quick.hertz PROPERTIES FIXTURES_REQUIRED quick_triaxial TIMEOUT 300 LABELS triaxial)
+
 # The same scenario on 2 threads, its confinements side by side: byte-identical outputs.
 add_test(NAME triaxial.quick.threads
-         COMMAND bash -c "OMP_WAIT_POLICY=passive \"$0\" run \"$1\" --out \"$2\" --threads 2 --quiet && python3 \"$3\" \"$4\" \"$2\""
+         COMMAND bash -c "OMP_WAIT_POLICY=passive \"$0\" run --overwrite \"$1\" --out \"$2\" --threads 2 --quiet && python3 \"$3\" \"$4\" \"$2\""
                  $<TARGET_FILE:dembreak> ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-triaxial.toml
                  ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial-2-threads
                  ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_same_triaxial.py ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial)

@@ -29,9 +29,9 @@ void build_peer_packing(Simulation& sim, const BenchOptions& o) {
   sim.domain.hi = pf.length;
   sim.domain.periodic = {true, true, true};
   sim.domain.initial_length = pf.length;
-  sim.contact_law.convention = StiffnessConvention::constant;
-  sim.contact_law.kn = 8.5e5;
-  sim.contact_law.ks = 0.3 * 8.5e5;
+  sim.contact_law.linear.convention = StiffnessConvention::constant;
+  sim.contact_law.linear.kn = 8.5e5;
+  sim.contact_law.linear.ks = 0.3 * 8.5e5;
   sim.integration.local_damping = 0.2;
   sim.integration.fixed_timestep = 2e-7;
   sim.neighbor.skin = 2e-4;

@@ -142,8 +142,8 @@ class DrillStage final : public Stage {
     auto& p = sim.particles;
     std::vector<std::uint8_t> in(p.size(), 0);
     for (std::size_t i = 0; i < p.size(); ++i) in[i] = inside(sim, i, c) ? 1 : 0;
-    // Linear springs: the ball factors of the inside balls scale by `ratio`; the stored shear
-    // force of each affected contact scales with its stiffness, K_s(new)/K_s(old).
+    // The ball factors of the inside balls scale by `ratio`; the stored shear force of each
+    // affected contact scales with the law's shear stiffness, K_s(new)/K_s(old), at its overlap.
     std::vector<double> sf_old = p.stiffness_factor;
     for (std::size_t i = 0; i < p.size(); ++i)
       if (in[i]) p.stiffness_factor[i] *= ratio;
@@ -151,9 +151,13 @@ class DrillStage final : public Stage {
     for (std::size_t k = 0; k < cs.size(); ++k) {
       const std::uint32_t i = cs.a[k], j = cs.b[k];
       if (!in[i] && !in[j]) continue;
-      const double before = sim.contact_law.pair(p.radius[i], p.radius[j], sf_old[i], sf_old[j]).ks;
-      const double after =
-          sim.contact_law.pair(p.radius[i], p.radius[j], p.stiffness_factor[i], p.stiffness_factor[j]).ks;
+      Vec3 d = p.position[j] - p.position[i];
+      sim.domain.minimum_image(d);
+      const double overlap = p.radius[i] + p.radius[j] - norm(d);
+      const double before = pair_response(sim.contact_law, p.radius[i], p.radius[j], sf_old[i], sf_old[j], overlap).ks;
+      const double after = pair_response(sim.contact_law, p.radius[i], p.radius[j], p.stiffness_factor[i],
+                                         p.stiffness_factor[j], overlap)
+                               .ks;
       cs.shear_force[k] *= before > 0.0 ? after / before : 0.0;
       if (cs.bond[k] >= 0) {
         ParallelBond& b = sim.bonds.bonds[static_cast<std::size_t>(cs.bond[k])];

@@ -30,19 +30,29 @@ namespace {
 void parse_material(Config cfg, Simulation& sim, MaterialDefaults& defaults) {
   auto& law = sim.contact_law;
   defaults.density = cfg.quantity("density", Dimension::density, 2650.0, Range::positive());
-  const std::string conv = cfg.choice("stiffness_convention", "pfc4", {"pfc4", "pfc5", "constant"});
-  law.convention = conv == "pfc4"   ? StiffnessConvention::pfc4
-                   : conv == "pfc5" ? StiffnessConvention::pfc5
-                                    : StiffnessConvention::constant;
-  if (law.convention == StiffnessConvention::constant) {
-    law.kn = cfg.quantity("kn", Dimension::stiffness, std::nullopt, Range::positive());
-    law.ks = cfg.quantity("ks", Dimension::stiffness, law.kn / 5.0, Range::non_negative());
-    law.kn_over_ks = law.ks > 0.0 ? law.kn / law.ks : 0.0;
+  const std::string model = cfg.choice("contact_law", "linear", {"linear", "hertz_mindlin"});
+  if (model == "hertz_mindlin") {
+    // docs/model.md §1.4: the grains' G and ν; ν = 0.5 would make K_n infinite.
+    law.model = ContactModel::hertz_mindlin;
+    law.hertz.shear_modulus = cfg.quantity("shear_modulus", Dimension::stress, std::nullopt, Range::positive());
+    law.hertz.poisson_ratio = cfg.number("poisson_ratio", std::nullopt, Range{0.0, 0.5, false, true});
+    law.hertz.timestep_overlap = cfg.number("timestep_overlap", 0.05, Range{0.0, 0.5, true, false});
   } else {
-    law.modulus = cfg.quantity("contact_modulus", Dimension::stress, std::nullopt, Range::positive());
-    law.kn_over_ks = cfg.number("kn_over_ks", 5.0, Range::positive());
-    const std::string wl = cfg.choice("wall_length", "R", {"R", "2R"});
-    law.wall_length = wl == "R" ? WallLength::R : WallLength::twoR;
+    auto& linear = law.linear;
+    const std::string conv = cfg.choice("stiffness_convention", "pfc4", {"pfc4", "pfc5", "constant"});
+    linear.convention = conv == "pfc4"   ? StiffnessConvention::pfc4
+                        : conv == "pfc5" ? StiffnessConvention::pfc5
+                                         : StiffnessConvention::constant;
+    if (linear.convention == StiffnessConvention::constant) {
+      linear.kn = cfg.quantity("kn", Dimension::stiffness, std::nullopt, Range::positive());
+      linear.ks = cfg.quantity("ks", Dimension::stiffness, linear.kn / 5.0, Range::non_negative());
+      linear.kn_over_ks = linear.ks > 0.0 ? linear.kn / linear.ks : 0.0;
+    } else {
+      linear.modulus = cfg.quantity("contact_modulus", Dimension::stress, std::nullopt, Range::positive());
+      linear.kn_over_ks = cfg.number("kn_over_ks", 5.0, Range::positive());
+      const std::string wl = cfg.choice("wall_length", "R", {"R", "2R"});
+      linear.wall_length = wl == "R" ? WallLength::R : WallLength::twoR;
+    }
   }
   defaults.friction = cfg.number("friction", 0.0, Range::non_negative());
   const double wall_friction = cfg.number("wall_friction", 0.0, Range::non_negative());

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <numbers>
 
-#include "contact/LinearContact.h"
+#include "contact/ShearRotation.h"
 #include "core/Vec3.h"
 
 namespace dembreak {

@@ -37,7 +37,7 @@ class ContactStore {
   std::vector<std::uint32_t> a, b;
   // History that must survive neighbour rebuilds, one array per field so that the force loop
   // streams them (and vectorises). No normal is stored: the shear force is rotated into the new
-  // contact plane by projection (rotate_shear_into_plane, LinearContact.h).
+  // contact plane by projection (rotate_shear_into_plane, ShearRotation.h).
   std::vector<Vec3> shear_force;     ///< F_s, force on B (docs/model.md §0.3), ⊥ the last normal
   std::vector<std::uint8_t> state;   ///< ContactState bits; open ⇒ shear_force = 0
   std::vector<std::int32_t> bond;  ///< index into BondStore::bonds of an intact bond, or −1

@@ -50,4 +50,7 @@ inline double norm(const Vec3& a) { return std::sqrt(norm2(a)); }
 /// Component-wise product, used for diagonal strain rates acting on a vector.
 constexpr Vec3 hadamard(const Vec3& a, const Vec3& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
 
+/// c ? a : b per component (an aggregate ?: would go through memory and stop vectorisation).
+inline Vec3 select(bool c, const Vec3& a, const Vec3& b) { return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z}; }
+
 }  // namespace dembreak

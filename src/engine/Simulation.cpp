@@ -183,9 +183,9 @@ void Simulation::remove_particles(std::span<const std::uint8_t> remove) {
 namespace {
 
 // The ball–ball force loop runs in two passes over chunks of consecutive contacts. The first
-// evaluates the linear law of every contact of the chunk, independently of the others, with
-// straight-line code that the compiler vectorises (`omp simd`); the second, scalar, adds the
-// bonds and sums the results onto the balls in contact order, as a scalar loop would.
+// evaluates the contact law of every contact of the chunk, independently of the others, with
+// straight-line code that the compiler vectorises; the second, scalar, adds the bonds and sums
+// the results onto the balls in contact order, as a scalar loop would.
 constexpr std::uint32_t chunk_contacts = 256;
 
 struct ForceLoopInput {
@@ -199,7 +199,6 @@ struct ForceLoopInput {
   const std::uint32_t* cb;
   Vec3* shear;
   Vec3* out_f;
-  LinearContact law;
   Vec3 grad;         ///< affine velocity gradient of a strained periodic cell
   Vec3 period;       ///< cell length on periodic axes, 0 on the others
   Vec3 half_period;  ///< half the cell length on periodic axes, +∞ on the others
@@ -246,22 +245,18 @@ void crushing_candidates(ChunkScratch& s, std::uint32_t c0, std::uint32_t c1, co
   }
 }
 
-/// c ? a : b per component (an aggregate ?: would go through memory and stop vectorisation).
-inline Vec3 select(bool c, const Vec3& a, const Vec3& b) {
-  return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
-}
-
 /// Minimum image of one component (Domain::wrap, as selects): `half` = +∞ leaves it alone.
 inline double wrap_select(double d, double len, double half) {
   return d > half ? d - len : (d < -half ? d + len : d);
 }
 
-/// Linear contact law (docs/model.md §1.1) of contacts [c0, c1): updates their history, writes F
+/// The contact law (contact/ContactLaw.h) of contacts [c0, c1): updates their history, writes F
 /// (force on B) to out_f and the moments on A and B to the scratch. Open contacts get zero
 /// force and history. Every lane does the same arithmetic, so results do not depend on where a
-/// contact falls in a vector.
-template <bool Periodic, bool Bonded, StiffnessConvention Conv>
-void linear_contacts(const ForceLoopInput& in, std::uint32_t c0, std::uint32_t c1, ChunkScratch& s) {
+/// contact falls in a vector. Kept out of line: inlined into the block loop, the 50k-ball bench
+/// ran 12 % slower (17.9 against 20.4 M particle-steps/s on 2 threads).
+template <bool Periodic, bool Bonded, class Law>
+[[gnu::noinline]] void ball_contacts(const ForceLoopInput& in, const Law& law, std::uint32_t c0, std::uint32_t c1, ChunkScratch& s) {
   const Vec3* x = in.x;
   const Vec3* v = in.v;
   const Vec3* w = in.w;
@@ -272,7 +267,6 @@ void linear_contacts(const ForceLoopInput& in, std::uint32_t c0, std::uint32_t c
   const std::uint32_t* cb = in.cb;
   Vec3* shear = in.shear;
   Vec3* out_f = in.out_f;
-  const LinearContact law = in.law;
   const Vec3 grad = in.grad, period = in.period, half = in.half_period;
   const double h = in.h;
   const std::int64_t nk = c1 - c0;
@@ -302,26 +296,18 @@ void linear_contacts(const ForceLoopInput& in, std::uint32_t c0, std::uint32_t c
     const double vn = dot(vrel, n);
     const Vec3 vs = vrel - vn * n;
     const double spin = 0.5 * dot(wi + wj, n) * h;
-    // F_n = K_n U_n; F_s rotated into the new plane, incremented by −K_s ΔU_s, capped at μF_n.
-    const ContactStiffness kc = law.pair_as<Conv>(ri, rj, sf[i], sf[j]);
-    const double fn = kc.kn * overlap;
-    const bool touching = overlap > 0.0;
-    // A contact that was open has F_s = 0 (kept so below), so the stored F_s needs no state test.
-    Vec3 fs = rotate_shear_into_plane(shear[c], n, spin) - (kc.ks * h) * vs;
-    const double fs2 = norm2(fs), limit = std::min(mu[i], mu[j]) * fn;
-    fs *= coulomb_scale(fs2, limit);
-    const bool slides = fs2 > limit * limit;
-    // Open: F_n = 0 and the shear force is reset (docs/model.md §1.1).
-    fs = select(touching, fs, Vec3{});
+    const ContactForce cf = ball_ball_contact(
+        law, BallBallKinematics{ri, rj, sf[i], sf[j], overlap, n, vs, spin, std::min(mu[i], mu[j])}, shear[c], h);
+    const Vec3 fs = cf.fs;
     // Component stores: an aggregate store goes through memory and stops vectorisation.
     shear[c].x = fs.x;
     shear[c].y = fs.y;
     shear[c].z = fs.z;
-    s.fn[k] = touching ? fn : 0.0;
-    s.state[k] = touching ? (slides ? std::int64_t{bits(ContactState::touching) | bits(ContactState::sliding)}
-                                    : std::int64_t{bits(ContactState::touching)})
-                          : std::int64_t{0};
-    const Vec3 f = select(touching, fn * n + fs, Vec3{});
+    s.fn[k] = cf.fn;
+    s.state[k] = cf.touching ? (cf.slides ? std::int64_t{bits(ContactState::touching) | bits(ContactState::sliding)}
+                                          : std::int64_t{bits(ContactState::touching)})
+                             : std::int64_t{0};
+    const Vec3 f = select(cf.touching, cf.fn * n + fs, Vec3{});
     out_f[c].x = f.x;
     out_f[c].y = f.y;
     out_f[c].z = f.z;
@@ -348,18 +334,6 @@ void linear_contacts(const ForceLoopInput& in, std::uint32_t c0, std::uint32_t c
   }
 }
 
-using LinearContactsFn = void (*)(const ForceLoopInput&, std::uint32_t, std::uint32_t, ChunkScratch&);
-
-template <bool Periodic, bool Bonded>
-LinearContactsFn linear_contacts_for(StiffnessConvention conv) {
-  switch (conv) {
-    case StiffnessConvention::pfc4: return &linear_contacts<Periodic, Bonded, StiffnessConvention::pfc4>;
-    case StiffnessConvention::pfc5: return &linear_contacts<Periodic, Bonded, StiffnessConvention::pfc5>;
-    case StiffnessConvention::constant: break;
-  }
-  return &linear_contacts<Periodic, Bonded, StiffnessConvention::constant>;
-}
-
 }  // namespace
 
 const double* Simulation::contact_radii(std::vector<double>& scratch) const {
@@ -370,8 +344,8 @@ const double* Simulation::contact_radii(std::vector<double>& scratch) const {
   return scratch.data();
 }
 
-template <bool Periodic, bool Bonded>
-void Simulation::compute_ball_forces_impl(const double* contact_radius) {
+template <bool Periodic, bool Bonded, class Law>
+void Simulation::compute_ball_forces_impl(const Law& law, const double* contact_radius) {
   const std::size_t np = particles.size();
   ForceLoopInput in{};
   in.x = particles.position.data();
@@ -384,7 +358,6 @@ void Simulation::compute_ball_forces_impl(const double* contact_radius) {
   in.cb = contacts.b.data();
   in.shear = contacts.shear_force.data();
   in.out_f = contacts.force_on_b.data();
-  in.law = contact_law;
   in.grad = domain.velocity_gradient();
   in.h = dt;
   for (int k = 0; k < 3; ++k) {
@@ -392,7 +365,6 @@ void Simulation::compute_ball_forces_impl(const double* contact_radius) {
     in.period[k] = p ? domain.hi[k] - domain.lo[k] : 0.0;
     in.half_period[k] = p ? 0.5 * (domain.hi[k] - domain.lo[k]) : std::numeric_limits<double>::infinity();
   }
-  const LinearContactsFn linear = linear_contacts_for<Periodic, Bonded>(contact_law.convention);
   const Vec3* x = in.x;
   const Vec3* w = in.w;
   Vec3* force = particles.force.data();
@@ -442,9 +414,9 @@ void Simulation::compute_ball_forces_impl(const double* contact_radius) {
           if (c == chunk_end) {
             chunk_begin = c;
             chunk_end = std::min(block_end, c + chunk_contacts);
-            linear(in, chunk_begin, chunk_end, scratch);
+            ball_contacts<Periodic, Bonded>(in, law, chunk_begin, chunk_end, scratch);
             if constexpr (Bonded) {
-              // Parallel bonds (docs/model.md §2.3) from the kinematics of the linear pass.
+              // Parallel bonds (docs/model.md §2.3) from the kinematics of the contact pass.
               for (std::uint32_t b = chunk_begin; b < chunk_end; ++b) {
                 const std::int32_t bi = bond_of[b];
                 if (bi < 0) continue;
@@ -520,29 +492,35 @@ void Simulation::compute_ball_forces_impl(const double* contact_radius) {
 }
 
 void Simulation::compute_ball_forces(const double* contact_radius) {
-  // One instantiation per case, so that unbonded and non-periodic models pay for neither.
+  // One instantiation per law and case, so that unbonded and non-periodic models pay for neither.
   const bool periodic = domain.any_periodic(), bonded = !bonds.bonds.empty();
-  if (periodic) {
-    if (bonded)
-      compute_ball_forces_impl<true, true>(contact_radius);
-    else
-      compute_ball_forces_impl<true, false>(contact_radius);
-  } else {
-    if (bonded)
-      compute_ball_forces_impl<false, true>(contact_radius);
-    else
-      compute_ball_forces_impl<false, false>(contact_radius);
-  }
+  visit_law(contact_law, [&](const auto& law) {
+    if (periodic) {
+      if (bonded)
+        compute_ball_forces_impl<true, true>(law, contact_radius);
+      else
+        compute_ball_forces_impl<true, false>(law, contact_radius);
+    } else {
+      if (bonded)
+        compute_ball_forces_impl<false, true>(law, contact_radius);
+      else
+        compute_ball_forces_impl<false, false>(law, contact_radius);
+    }
+  });
 }
 
 void Simulation::compute_wall_forces(const double* contact_radius) {
+  visit_law(contact_law, [&](const auto& law) { compute_wall_forces_impl(law, contact_radius); });
+}
+
+template <class Law>
+void Simulation::compute_wall_forces_impl(const Law& law, const double* contact_radius) {
   const Vec3* x = particles.position.data();
   const Vec3* v = particles.velocity.data();
   const Vec3* w = particles.angular_velocity.data();
   const double* r = contact_radius;
   const double* mu = particles.friction.data();
   const double* sf = particles.stiffness_factor.data();
-  const LinearContact law = contact_law;
   const double h = dt;
   std::size_t total = 0;
   for (const auto& wall : walls) total += wall.contacts.size();
@@ -573,19 +551,17 @@ void Simulation::compute_wall_forces(const double* contact_radius) {
       const double arm = r[i] - 0.5 * overlap;
       const Vec3 vrel = v[i] + cross(w[i], -arm * n) - v_wall * n;
       const Vec3 vs = vrel - dot(vrel, n) * n;
-      const ContactStiffness k = law.wall(r[i], sf[i]);
-      const double fn = k.kn * overlap;
       const Vec3 spin_dt = (0.5 * dot(w[i], n) * h) * n;
       const bool was_touching = (wc.history.state & bits(ContactState::touching)) != 0;
       const Vec3 n_old = was_touching ? wc.normal : n;
-      const bool slides = update_shear_force(wc.history.shear_force, n_old, n, was_touching, spin_dt, vs * h, k.ks,
-                                             std::min(mu[i], mu_w) * fn);
+      const ContactForce cf = ball_wall_contact(law, r[i], sf[i], overlap, n_old, n, was_touching, spin_dt, vs * h,
+                                                std::min(mu[i], mu_w), wc.history.shear_force);
       wc.normal = n;
-      wc.history.state = bits(ContactState::touching) | (slides ? bits(ContactState::sliding) : 0);
-      wc.force_on_ball = fn * n + wc.history.shear_force;
+      wc.history.state = bits(ContactState::touching) | (cf.slides ? bits(ContactState::sliding) : 0);
+      wc.force_on_ball = cf.fn * n + wc.history.shear_force;
       wc.torque_on_ball = -arm * cross(n, wc.history.shear_force);
-      wc.kn = k.kn;
-      wc.fn = fn;
+      wc.kn = cf.kn;
+      wc.fn = cf.fn;
     }
   }
   for (auto& wall : walls) {
@@ -749,16 +725,30 @@ std::uint64_t Simulation::cycle(std::uint64_t n, const std::function<bool()>& ev
 }
 
 double Simulation::critical_time_step() const {
+  return visit_law(contact_law, [&](const auto& law) { return critical_time_step_impl(law); });
+}
+
+template <class Law>
+double Simulation::critical_time_step_impl(const Law& law) const {
   const std::size_t n = particles.size();
   if (n == 0) return std::numeric_limits<double>::infinity();
   std::vector<double> kt(n, 0.0), kr(n, 0.0);
   std::vector<double> scratch;
   const double* r = contact_radii(scratch);
   const auto& sf = particles.stiffness_factor;
+  // The laws' tangent stiffnesses at the current overlaps (a Hertz spring stiffens as it closes).
   for (std::size_t c = 0; c < contacts.size(); ++c) {
-    if (!(contacts.state[c] & bits(ContactState::touching))) continue;
+    // A linear spring is rated once it touched; a stiffening one at every positive overlap, also
+    // one that appeared since the last cycle (a radius increment).
+    double overlap = 0.0;
+    if constexpr (Law::stiffens_with_overlap) {
+      overlap = pair_overlap(c, r);
+      if (!(overlap > 0.0)) continue;
+    } else if (!(contacts.state[c] & bits(ContactState::touching))) {
+      continue;
+    }
     const std::uint32_t i = contacts.a[c], j = contacts.b[c];
-    const ContactStiffness k = contact_law.pair(r[i], r[j], sf[i], sf[j]);
+    const NormalResponse k = law.pair(r[i], r[j], sf[i], sf[j], overlap);
     const double kmax = std::max(k.kn, k.ks);
     kt[i] += kmax;
     kt[j] += kmax;
@@ -780,8 +770,9 @@ double Simulation::critical_time_step() const {
   }
   for (const auto& wall : walls)
     for (const auto& c : wall.contacts) {
-      if (c.kn <= 0.0) continue;
-      const ContactStiffness k = contact_law.wall(r[c.slot], sf[c.slot]);
+      const double overlap = r[c.slot] - wall.distance(particles.position[c.slot]);
+      if (Law::stiffens_with_overlap ? !(overlap > 0.0) : c.kn <= 0.0) continue;
+      const NormalResponse k = law.wall(r[c.slot], sf[c.slot], overlap);
       kt[c.slot] += std::max(k.kn, k.ks);
       kr[c.slot] += k.ks * r[c.slot] * r[c.slot];
     }
@@ -789,13 +780,19 @@ double Simulation::critical_time_step() const {
   for (std::size_t p = 0; p < n; ++p) {
     // A ball without contacts is rated as if it touched one equal ball, so that a loose
     // packing does not start with an unbounded step.
-    const ContactStiffness k1 = contact_law.pair(r[p], r[p], 1.0, 1.0);
+    const ContactStiffness k1 = law.isolated(r[p]);
     const double ktp = std::max(kt[p], std::max(k1.kn, k1.ks));
     const double krp = std::max(kr[p], k1.ks * r[p] * r[p]);
     if (ktp > 0.0) dt_min = std::min(dt_min, std::sqrt(particles.mass[p] / ktp));
     if (krp > 0.0) dt_min = std::min(dt_min, std::sqrt(particles.inertia[p] / krp));
   }
   return dt_min;
+}
+
+double Simulation::pair_overlap(std::size_t c, const double* contact_radius) const {
+  Vec3 d = particles.position[contacts.b[c]] - particles.position[contacts.a[c]];
+  domain.minimum_image(d);
+  return contact_radius[contacts.a[c]] + contact_radius[contacts.b[c]] - norm(d);
 }
 
 void Simulation::update_time_step() {
@@ -824,25 +821,27 @@ double Simulation::strain_energy() const {
   std::vector<double> scratch;
   const double* r = contact_radii(scratch);
   const auto& sf = particles.stiffness_factor;
-  double e = chunked_sum(contacts.size(), [&](std::size_t c) {
-    const std::uint32_t i = contacts.a[c], j = contacts.b[c];
-    Vec3 d = particles.position[j] - particles.position[i];
-    domain.minimum_image(d);
-    const double overlap = r[i] + r[j] - norm(d);
-    if (overlap <= 0.0 && !(contacts.state[c] & bits(ContactState::touching))) return 0.0;
-    const ContactStiffness k = contact_law.pair(r[i], r[j], sf[i], sf[j]);
-    double s = overlap > 0.0 ? 0.5 * k.kn * overlap * overlap : 0.0;
-    if (k.ks > 0.0) s += 0.5 * norm2(contacts.shear_force[c]) / k.ks;
-    return s;
+  // The springs of the contact law: ∫F_n dU_n of each overlap and |F_s|²/2K_s of the stored shear.
+  double e = visit_law(contact_law, [&](const auto& law) {
+    double sum = chunked_sum(contacts.size(), [&](std::size_t c) {
+      const std::uint32_t i = contacts.a[c], j = contacts.b[c];
+      const double overlap = pair_overlap(c, r);
+      if (overlap <= 0.0 && !(contacts.state[c] & bits(ContactState::touching))) return 0.0;
+      const NormalResponse k = law.pair(r[i], r[j], sf[i], sf[j], overlap);
+      double s = overlap > 0.0 ? law.normal_energy(k, overlap) : 0.0;
+      if (k.ks > 0.0) s += 0.5 * norm2(contacts.shear_force[c]) / k.ks;
+      return s;
+    });
+    for (const auto& wall : walls)
+      for (const auto& c : wall.contacts) {
+        const double overlap = r[c.slot] - wall.distance(particles.position[c.slot]);
+        if (overlap <= 0.0 && c.kn <= 0.0) continue;
+        const NormalResponse k = law.wall(r[c.slot], sf[c.slot], overlap);
+        if (overlap > 0.0) sum += law.normal_energy(k, overlap);
+        if (k.ks > 0.0) sum += 0.5 * norm2(c.history.shear_force) / k.ks;
+      }
+    return sum;
   });
-  for (const auto& wall : walls)
-    for (const auto& c : wall.contacts) {
-      const double overlap = r[c.slot] - wall.distance(particles.position[c.slot]);
-      if (overlap <= 0.0 && c.kn <= 0.0) continue;
-      const ContactStiffness k = contact_law.wall(r[c.slot], sf[c.slot]);
-      if (overlap > 0.0) e += 0.5 * k.kn * overlap * overlap;
-      if (k.ks > 0.0) e += 0.5 * norm2(c.history.shear_force) / k.ks;
-    }
   e += chunked_sum(contacts.size(), [&](std::size_t c) {
     if (contacts.bond[c] < 0) return 0.0;
     const ParallelBond& b = bonds.bonds[static_cast<std::size_t>(contacts.bond[c])];

@@ -9,12 +9,13 @@
 #include <vector>
 
 #include "bond/BondStore.h"
+#include "contact/ContactLaw.h"
 #include "contact/ContactStore.h"
-#include "contact/LinearContact.h"
 #include "core/Domain.h"
 #include "core/ParticleStore.h"
 #include "crushing/CrushingModel.h"
 #include "integrate/Leapfrog.h"
+#include "io/CheckpointFormat.h"
 #include "wall/Wall.h"
 
 namespace dembreak {
@@ -42,7 +43,7 @@ class Simulation {
   BondStore bonds;
   std::vector<Wall> walls;
   Domain domain;
-  LinearContact contact_law;
+  ContactLaw contact_law;
   IntegrationSettings integration;
   NeighborSettings neighbor;
   CrushingModel crushing;  ///< grain crushing (docs/model.md §6); off unless settings.enabled
@@ -103,8 +104,9 @@ class Simulation {
   void attach_bonds() { rebuild(false); }
 
   /// Writes every field the next cycle depends on (checkpoints); load_state restores it, so
-  /// that the restored model continues bit-identically.
-  void save_state(BinaryWriter& out) const;
+  /// that the restored model continues bit-identically. `format_version` below the current one
+  /// leaves out the fields added since (for tests of the readers of older files).
+  void save_state(BinaryWriter& out, std::uint32_t format_version = checkpoint_format_version) const;
   /// `format_version` is the checkpoint's: fields added in later versions take their defaults.
   void load_state(BinaryReader& in, std::uint32_t format_version);
   /// Smallest ball radius at the last neighbour build.
@@ -136,9 +138,15 @@ class Simulation {
   void rebuild(bool resort);
   /// `contact_radius`: contact_radii of this cycle.
   void compute_ball_forces(const double* contact_radius);
-  template <bool Periodic, bool Bonded>
-  void compute_ball_forces_impl(const double* contact_radius);
+  template <bool Periodic, bool Bonded, class Law>
+  void compute_ball_forces_impl(const Law& law, const double* contact_radius);
   void compute_wall_forces(const double* contact_radius);
+  template <class Law>
+  void compute_wall_forces_impl(const Law& law, const double* contact_radius);
+  template <class Law>
+  double critical_time_step_impl(const Law& law) const;
+  /// U_n of ball–ball contact c at the current positions (minimum image).
+  double pair_overlap(std::size_t c, const double* contact_radius) const;
   /// Sets the velocity of every servo wall from its stress of this cycle (docs/model.md §4.4).
   void apply_servo();
   void gather_forces();

@@ -50,6 +50,15 @@ template <class V, Is<LinearContact> L>
 void members(V& v, L& l) {
   v(l.convention), v(l.modulus), v(l.kn_over_ks), v(l.kn), v(l.ks), v(l.wall_length);
 }
+template <class V, Is<HertzMindlinContact> H>
+void members(V& v, H& h) {
+  v(h.shear_modulus), v(h.poisson_ratio), v(h.timestep_overlap);
+}
+template <class V, Is<ContactLaw> L>
+void members(V& v, L& l) {
+  v(l.linear);
+  v.since(7, l.model), v.since(7, l.hertz);
+}
 template <class V, Is<IntegrationSettings> I>
 void members(V& v, I& i) {
   v(i.local_damping), v(i.gravity), v(i.density_scale), v(i.safety_factor), v(i.fixed_timestep), v(i.timestep_interval);
@@ -117,11 +126,12 @@ concept Listed = requires(Put& p, const T& x) { members(p, x); };
 /// (raw for plain leaves, element by element otherwise); listed records member by member.
 struct Put {
   BinaryWriter& out;
+  std::uint32_t format_version;
   void id_counter(const ParticleStore& p) { out.put(p.next_id()); }
-  /// A field added in format `version`: always written.
+  /// A field added in format `version`: written unless an older format is written.
   template <class T>
-  void since(std::uint32_t, const T& x) {
-    (*this)(x);
+  void since(std::uint32_t version, const T& x) {
+    if (version <= format_version) (*this)(x);
   }
   template <class T>
   void operator()(const T& x) {
@@ -202,8 +212,8 @@ void simulation_members(V& v, S& s) {
   v.since(3, s.crushing);
 }
 
-void Simulation::save_state(BinaryWriter& out) const {
-  Put put{out};
+void Simulation::save_state(BinaryWriter& out, std::uint32_t format_version) const {
+  Put put{out, format_version};
   simulation_members(put, *this);
 }
 
@@ -251,6 +261,12 @@ void Simulation::load_state(BinaryReader& in, std::uint32_t format_version) {
     for (const auto& wc : w.contacts)
       if (wc.slot >= n) throw BinaryFormatError("wall contact refers to a missing particle");
   }
+  if (contact_law.model != ContactModel::linear && contact_law.model != ContactModel::hertz_mindlin)
+    throw BinaryFormatError("unknown contact law");
+  const auto convention = contact_law.linear.convention;
+  if (convention != StiffnessConvention::pfc4 && convention != StiffnessConvention::pfc5 &&
+      convention != StiffnessConvention::constant)
+    throw BinaryFormatError("unknown stiffness convention");
   if (stage_index >= stage_names.size()) throw BinaryFormatError("stage index out of range");
   for (const auto& e : bonds.breaks)
     if (e.stage >= stage_names.size()) throw BinaryFormatError("bond failure of a missing stage");

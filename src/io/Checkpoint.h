@@ -10,17 +10,11 @@
 #include <string_view>
 
 #include "engine/Simulation.h"
+#include "io/CheckpointFormat.h"
 #include "io/StageState.h"
 
 namespace dembreak {
 
-// 2: contact history as arrays; 3: grain crushing state, bond failure switch; 4: the crushed grains'
-// contact radius; 5: the running stage's largest inertial number, the writer's resolved scenario
-// and real-valued stage state; 6: the running stage's progress as that stage's own record
-// (StageState) instead of three counters and a list of reals, which older files convert.
-inline constexpr std::uint32_t checkpoint_format_version = 6;
-/// Oldest version read_checkpoint still reads (its missing fields take their defaults).
-inline constexpr std::uint32_t oldest_readable_checkpoint_version = 2;
 
 /// Where the scenario runner stands when the checkpoint is written.
 struct RunPosition {

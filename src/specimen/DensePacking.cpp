@@ -18,9 +18,9 @@ void build_dense_packing(Simulation& sim, std::uint64_t particles, std::uint64_t
   sim.domain.lo = {0, 0, 0};
   sim.domain.hi = {side, side, side};
   sim.add_box_walls();
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = 7e9;
-  sim.contact_law.kn_over_ks = 5.0;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = 7e9;
+  sim.contact_law.linear.kn_over_ks = 5.0;
   sim.integration.local_damping = 0.7;
   PackSettings p;
   p.lo = sim.domain.lo;

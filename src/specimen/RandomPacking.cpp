@@ -153,8 +153,13 @@ void expand_radii(Simulation& sim, double factor, std::uint64_t cycles, std::uin
   const double ratio = std::pow(factor, 1.0 / static_cast<double>(increments));
   for (std::uint64_t k = 0; k < increments; ++k) {
     scale_radii(sim, ratio);
-    // Growth is tracked by the neighbour test (radius change since the last build) and the time
-    // step only lengthens as balls grow (m ∝ R³, K ∝ R), so neither is forced here.
+    // Growth is tracked by the neighbour test (radius change since the last build). A linear time
+    // step only lengthens as balls grow (m ∝ R³, K ∝ R); a Hertz spring stiffens with the overlaps
+    // the increment creates (K_n ∝ √U_n), so the step is estimated again on the new overlaps.
+    if (stiffens_with_overlap(sim.contact_law)) {
+      sim.refresh_neighbors();
+      sim.update_time_step();
+    }
     const std::uint64_t begin = k * cycles / increments, end = (k + 1) * cycles / increments;
     sim.cycle(end - begin);
   }

@@ -185,6 +185,8 @@ expect_input_error psd_not_monotone "$(loc psd_not_monotone stages\\.0\\.size_di
 expect_input_error walls_overlap    "$(loc walls_overlap domain\\.hi):.*overlap"               "$BAD/walls_overlap.toml"
 expect_input_error move_wall_unknown "$(loc move_wall_unknown stages\\.1\\.wall):.*'top'"       "$BAD/move_wall_unknown.toml"
 expect_input_error missing_key      "$(loc missing_key stages\\.0\\.radius_min): missing required key" "$BAD/missing_key.toml"
+expect_input_error hertz_poisson_half "$(loc hertz_poisson_half material\\.poisson_ratio): .*out of range" "$BAD/hertz_poisson_half.toml"
+expect_input_error hertz_linear_key "$(loc hertz_linear_key material\\.contact_modulus): unknown key" "$BAD/hertz_linear_key.toml"
 expect_input_error missing_key_table "$(loc missing_key_table material\\.contact_modulus): missing required key" "$BAD/missing_key_table.toml"
 # Found only once the run starts (they need the packing's time step), so no file position.
 expect_input_error timestep_too_large "integration\.timestep.*above the stable limit"          "$BAD/timestep_too_large.toml"

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "contact/LinearContact.h"
+#include "contact/ContactLaw.h"
 
 namespace {
 

@@ -45,9 +45,9 @@ struct PairSpec {
 /// the gap tolerance max(0, 2·gap) is bonded, so `bs.gap_tolerance` is overridden. Returns the
 /// installer's report (the caller asserts one bond).
 inline BondInstallReport build_bonded_pair(Simulation& sim, const PairSpec& ps, BondSettings bs) {
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = ps.contact_modulus;
-  sim.contact_law.kn_over_ks = 5.0;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = ps.contact_modulus;
+  sim.contact_law.linear.kn_over_ks = 5.0;
   sim.integration.local_damping = 0.0;
   sim.integration.fixed_timestep = ps.timestep;
   sim.domain.lo = Vec3{-0.1, -0.1, -0.1};

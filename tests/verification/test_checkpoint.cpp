@@ -1,6 +1,7 @@
 // Checkpoints: a run of N + M cycles equals N cycles, save, load, M cycles, byte for byte (also
 // with grain crushing and recovery under way); a format-2 file (before crushing) still loads, and
-// a format-5 file's stage counters reach the stage as its progress record; a truncated,
+// a format-5 file's stage counters reach the stage as its progress record; a Hertz–Mindlin model
+// keeps its law (format 7); a truncated,
 // corrupted, foreign or unknown-version file is refused.
 #include <gtest/gtest.h>
 
@@ -122,6 +123,33 @@ TEST_F(CheckpointTest, ResumeContinuesBitIdentically) {
   EXPECT_SAME_STATE(resumed, straight);
 }
 
+TEST_F(CheckpointTest, ResumeWithHertzMindlinContinuesBitIdentically) {
+  // Format 7: the contact law travels with the model (a resumed run must not fall back to linear).
+  auto hertz_model = [] {
+    Simulation sim = loaded_model();
+    sim.contact_law.model = ContactModel::hertz_mindlin;
+    sim.contact_law.hertz.shear_modulus = 30e9;
+    sim.contact_law.hertz.poisson_ratio = 0.2;
+    sim.contact_law.hertz.timestep_overlap = 0.03;
+    sim.update_time_step();
+    return sim;
+  };
+  Simulation straight = hertz_model();
+  straight.cycle(1200);
+  Simulation first = hertz_model();
+  first.cycle(500);
+  write_checkpoint(dir / "hertz.ckpt", first, RunPosition{});
+  Simulation resumed;
+  RunPosition back;
+  read_checkpoint(dir / "hertz.ckpt", resumed, back);
+  EXPECT_EQ(resumed.contact_law.model, ContactModel::hertz_mindlin);
+  EXPECT_EQ(resumed.contact_law.hertz.shear_modulus, 30e9);
+  EXPECT_EQ(resumed.contact_law.hertz.poisson_ratio, 0.2);
+  EXPECT_EQ(resumed.contact_law.hertz.timestep_overlap, 0.03);
+  resumed.cycle(700);
+  EXPECT_SAME_STATE(resumed, straight);
+}
+
 TEST_F(CheckpointTest, ResumeWithCrushingContinuesBitIdentically) {
   // The packing (at ~130 MPa) loaded further by the servo: crushing events and recoveries on both
   // sides of the save.
@@ -211,7 +239,7 @@ TEST_F(CheckpointTest, FormatTwoFileLoadsWithoutCrushingState) {
 }
 
 /// A checkpoint file as format 5 wrote it: the runner's position with three stage counters and the
-/// stage's reals, then the model (whose layout formats 5 and 6 share).
+/// stage's reals, then the model as format 5 wrote it.
 std::string format_five_file(const Simulation& sim, std::uint64_t stage_cycles, const std::array<std::uint64_t, 3>& aux,
                              const std::vector<double>& values) {
   BinaryWriter payload;
@@ -223,7 +251,7 @@ std::string format_five_file(const Simulation& sim, std::uint64_t stage_cycles, 
   payload.put(2.5e-4);  // largest inertial number
   payload.put_string("seed = 5\n");
   payload.put_vector(values);
-  sim.save_state(payload);
+  sim.save_state(payload, 5);
   BinaryWriter file;
   file.buffer = std::string("DEMBREAK-CKPT\n\0\0", 16);
   file.put<std::uint32_t>(5);
@@ -306,6 +334,9 @@ TEST_F(CheckpointTest, DamagedFilesAreRefusedWithTheirFault) {
   tampered([](Simulation& m) { m.contacts.incidence_offset.back() += 1; }, "contact layout");
   tampered([](Simulation& m) { std::swap(m.contacts.a[0], m.contacts.a[m.contacts.size() - 1]); }, "contact layout");
   tampered([](Simulation& m) { m.stage_index = 7; }, "stage index");
+  tampered([](Simulation& m) { m.contact_law.model = static_cast<ContactModel>(5); }, "unknown contact law");
+  tampered([](Simulation& m) { m.contact_law.linear.convention = static_cast<StiffnessConvention>(9); },
+           "unknown stiffness convention");
   // The good file still loads.
   Simulation target;
   RunPosition pos;

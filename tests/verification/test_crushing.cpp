@@ -63,7 +63,7 @@ CrushingSettings constant_strength(double strength) {
 /// Two platens closing at speed v on a fixed grain of radius r: both carry the same force.
 Simulation grain_between_platens(double r, double strength, double dt, double v) {
   Simulation sim;
-  sim.contact_law = pfc4_law();
+  sim.contact_law.linear = pfc4_law();
   sim.integration.local_damping = 0.0;
   sim.integration.fixed_timestep = dt;
   sim.domain.lo = Vec3{-5 * mm, -5 * mm, -5 * mm};
@@ -163,7 +163,7 @@ PairForces press_pair(bool both_crush) {
   const dembreak::verification::SingleThread one_thread;
   const double r = 0.85 * mm, overlap = 20e-6;
   Simulation sim;
-  sim.contact_law = pfc4_law();
+  sim.contact_law.linear = pfc4_law();
   sim.integration.local_damping = 0.0;
   sim.domain.lo = Vec3{-5 * mm, -5 * mm, -5 * mm};
   sim.domain.hi = Vec3{5 * mm, 5 * mm, 5 * mm};
@@ -203,7 +203,7 @@ TEST(verificationCrushing, StoredShearForceIsKeptAndLaterIncrementsUseTheSofterS
   const dembreak::verification::SingleThread one_thread;
   const double r = 0.85 * mm, overlap = 20e-6, v = 1e-3, dt = 1e-8;
   Simulation sim;
-  sim.contact_law = pfc4_law();
+  sim.contact_law.linear = pfc4_law();
   sim.integration.local_damping = 0.0;
   sim.integration.fixed_timestep = dt;
   sim.domain.lo = Vec3{-5 * mm, -5 * mm, -5 * mm};
@@ -310,7 +310,7 @@ TEST(verificationCrushing, RecoveryFollowsLocalColumnPorosityAndRatchets) {
   const dembreak::verification::SingleThread one_thread;
   // One layer of fixed balls (R = 0.5 mm on a 1.2 mm square lattice) between platens 2 mm apart.
   Simulation sim;
-  sim.contact_law = pfc4_law();
+  sim.contact_law.linear = pfc4_law();
   sim.domain.lo = Vec3{0, 0, 0};
   sim.domain.hi = Vec3{12 * mm, 12 * mm, 2 * mm};
   sim.walls.emplace_back("zmin", Vec3{0, 0, 0}, Vec3{0, 0, 1});
@@ -469,7 +469,7 @@ TEST(verificationCrushing, CrushingLogIsIndependentOfTheThreadCount) {
 void expect_columns_match_measurement(bool periodic, ColumnSum method) {
   const dembreak::verification::SingleThread one_thread;
   Simulation sim;
-  sim.contact_law = pfc4_law();
+  sim.contact_law.linear = pfc4_law();
   sim.domain.lo = Vec3{0, 0, 0};
   sim.domain.hi = Vec3{10 * mm, 8 * mm, 3 * mm};
   sim.domain.periodic[0] = sim.domain.periodic[1] = periodic;

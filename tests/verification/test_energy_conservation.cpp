@@ -36,11 +36,11 @@ double potential_energy(const Simulation& sim, const std::vector<Vec3>& x) {
       Vec3 d = x[j] - x[i];
       sim.domain.minimum_image(d);
       const double u = r[i] + r[j] - norm(d);
-      if (u > 0.0) e += 0.5 * sim.contact_law.pair(r[i], r[j], 1.0, 1.0).kn * u * u;
+      if (u > 0.0) e += 0.5 * sim.contact_law.linear.pair(r[i], r[j], 1.0, 1.0).kn * u * u;
     }
     for (const auto& w : sim.walls) {
       const double u = r[i] - w.distance(x[i]);
-      if (u > 0.0) e += 0.5 * sim.contact_law.wall(r[i], 1.0).kn * u * u;
+      if (u > 0.0) e += 0.5 * sim.contact_law.linear.wall(r[i], 1.0).kn * u * u;
     }
   }
   return e;
@@ -70,8 +70,8 @@ EnergyRun run_energy(bool periodic, std::uint64_t seed, double dt_fraction) {
   const dembreak::verification::SingleThread one_thread;
   const double len = 13e-3;
   Simulation sim;
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = 1e8;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = 1e8;
   sim.domain.lo = Vec3{0, 0, 0};
   sim.domain.hi = Vec3{len, len, len};
   if (periodic) {

@@ -25,10 +25,10 @@ void run_damped_oscillator(double alpha, StiffnessConvention convention) {
   const dembreak::verification::SingleThread one_thread;
   const double r = 1e-3, rho = 2650.0, g = 9.81;
   Simulation sim;
-  sim.contact_law.convention = convention;
-  sim.contact_law.modulus = 1e8;
-  sim.contact_law.kn = 1e3;
-  sim.contact_law.ks = 2e2;
+  sim.contact_law.linear.convention = convention;
+  sim.contact_law.linear.modulus = 1e8;
+  sim.contact_law.linear.kn = 1e3;
+  sim.contact_law.linear.ks = 2e2;
   sim.integration.local_damping = alpha;
   sim.integration.gravity = Vec3{0, 0, -g};
   sim.domain.lo = Vec3{-1, -1, -1};
@@ -36,7 +36,7 @@ void run_damped_oscillator(double alpha, StiffnessConvention convention) {
   sim.walls.emplace_back("floor", Vec3{0, 0, 0}, Vec3{0, 0, 1});
 
   const double m = ball_mass(r, rho);
-  const double kn = sim.contact_law.wall(r, 1.0).kn;
+  const double kn = sim.contact_law.linear.wall(r, 1.0).kn;
   const double u_static = m * g / kn;
   const double z_eq = r - u_static;
   const double period = 2.0 * std::numbers::pi * std::sqrt(m / kn);

@@ -128,8 +128,8 @@ struct Lattice {
 
 void build_lattice(Lattice& L, std::array<int, 3> n, double r, Vec3 overlap) {
   Simulation& sim = L.sim;
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = 1e8;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = 1e8;
   sim.integration.local_damping = 0.7;
   for (int k = 0; k < 3; ++k) L.hi[k] = 2 * n[k] * r - (n[k] + 1) * overlap[k];
   sim.domain.lo = L.lo - Vec3{r, r, r};
@@ -174,7 +174,7 @@ TEST(verificationMeasurement, SphereRegionExactPartialVolumes) {
   // 3.2 mm, cut by the region: the lens of two equal spheres, π (4R + d)(2R − d)²/12.
   const dembreak::verification::SingleThread one_thread;
   Simulation sim;
-  sim.contact_law.modulus = 1e8;
+  sim.contact_law.linear.modulus = 1e8;
   sim.domain.lo = Vec3{-0.01, -0.01, -0.01};
   sim.domain.hi = Vec3{0.01, 0.01, 0.01};
   for (const auto& [x, r] : {std::pair{Vec3{0, 0, 0}, 1 * mm}, std::pair{Vec3{0, 3.2 * mm, 0}, 2 * mm}}) {

@@ -51,8 +51,8 @@ void run_case(const Case& c) {
   const dembreak::verification::SingleThread one_thread;
   const double len = 14e-3;  // periodic: ≥ 3 (2 R_max + skin) = 8.4 mm
   Simulation sim;
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = 1e8;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = 1e8;
   sim.integration.local_damping = 0.0;
   sim.domain.lo = Vec3{0, 0, 0};
   sim.domain.hi = Vec3{len, len, len};
@@ -158,8 +158,8 @@ void run_growth(bool through_expand_radii) {
   const dembreak::verification::SingleThread one_thread;
   const double r = 1e-3, gap = 0.51e-3;  // auto skin 0.5 R = 0.5 mm: not a candidate pair
   Simulation sim;
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = 1e8;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = 1e8;
   sim.domain.lo = Vec3{-1, -1, -1};
   sim.domain.hi = Vec3{1, 1, 1};
   ParticleInit p;
@@ -179,7 +179,7 @@ void run_growth(bool through_expand_radii) {
     sim.cycle_once();
   }
   const double r1 = factor * r, u = 2.0 * r1 - (2.0 * r + gap);
-  const double fn_expected = 2.0 * sim.contact_law.modulus * r1 * u;
+  const double fn_expected = 2.0 * sim.contact_law.linear.modulus * r1 * u;
   const double fn = sim.contacts.size() == 1 ? norm(sim.contacts.force_on_b[0]) : 0.0;
   std::printf("  after growth: %zu candidate pairs, F_n %.6e N (expected %.6e N)\n", sim.contacts.size(), fn,
               fn_expected);

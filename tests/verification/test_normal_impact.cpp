@@ -36,7 +36,7 @@ struct ImpactResult {
 ImpactResult run_impact(const ImpactCase& c) {
   const dembreak::verification::SingleThread one_thread;
   Simulation sim;
-  sim.contact_law = c.law;
+  sim.contact_law.linear = c.law;
   sim.integration.local_damping = 0.0;
   sim.integration.gravity = Vec3{};
   const double ma = ball_mass(c.ra, c.rho_a), mb = ball_mass(c.rb, c.rho_b);

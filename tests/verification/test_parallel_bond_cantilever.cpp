@@ -155,8 +155,8 @@ void check_chain(const Chain& c, const std::vector<double>& loads, const char* l
 TEST(verificationParallelBondCantilever, UniformGravityLoad) {
   const SingleThread one_thread;
   Chain c;
-  c.sim.contact_law.convention = StiffnessConvention::pfc4;
-  c.sim.contact_law.modulus = 7e9;
+  c.sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  c.sim.contact_law.linear.modulus = 7e9;
   build_chain(c);
   const double g = 100.0;
   c.sim.integration.gravity = Vec3{0.0, -g, 0.0};
@@ -177,9 +177,9 @@ TEST(verificationParallelBondCantilever, UniformGravityLoad) {
 TEST(verificationParallelBondCantilever, TipLoadThroughWall) {
   const SingleThread one_thread;
   Chain c;
-  c.sim.contact_law.convention = StiffnessConvention::constant;
-  c.sim.contact_law.kn = 1e4;  // ~ the tip stiffness 3EI/ℓ³ ≈ 8e3 N/m, so P is well resolved
-  c.sim.contact_law.ks = 2e3;
+  c.sim.contact_law.linear.convention = StiffnessConvention::constant;
+  c.sim.contact_law.linear.kn = 1e4;  // ~ the tip stiffness 3EI/ℓ³ ≈ 8e3 N/m, so P is well resolved
+  c.sim.contact_law.linear.ks = 2e3;
   build_chain(c);
   const double u0 = 2e-6;
   Wall wall("press", Vec3{(kN - 1) * kL, kR - u0, 0.0}, Vec3{0.0, -1.0, 0.0});

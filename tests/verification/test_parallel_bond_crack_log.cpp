@@ -37,8 +37,8 @@ CrackRun run_crack(std::uint64_t seed) {
   const SingleThread one_thread;
   const double len = 8e-3;
   Simulation sim;
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = 7e9;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = 7e9;
   sim.integration.local_damping = 0.7;
   sim.domain.lo = Vec3{0, 0, 0};
   sim.domain.hi = Vec3{len, len, len};

@@ -22,8 +22,8 @@ using namespace dembreak::verification;
 TEST(verificationParallelBondRemoval, DeletingABondedBallRemovesItsBonds) {
   const SingleThread one_thread;
   Simulation sim;
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = 7e9;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = 7e9;
   sim.integration.local_damping = 0.0;
   sim.integration.fixed_timestep = 1e-8;
   sim.domain.lo = Vec3{-0.1, -0.1, -0.1};

@@ -47,8 +47,8 @@ struct Pair {
 /// prescribed (fixed) velocities and spins.
 void run(Pair& p, double gap, const Vec3& va, const Vec3& vb, const Vec3& wa, const Vec3& wb) {
   Simulation& sim = p.sim;
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = 7e9;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = 7e9;
   sim.integration.local_damping = 0.0;
   sim.integration.fixed_timestep = 1e-8;
   sim.domain.lo = Vec3{-0.1, -0.1, -0.1};

@@ -313,8 +313,8 @@ TEST(verificationParallelBondStrength, PureTensionAcrossPeriodicBoundary) {
   const SingleThread one_thread;
   const double lambda = 0.8, sigma_c = 5e6, len = 10e-3, gap = 1e-9;
   Simulation sim;
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = 7e9;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = 7e9;
   sim.integration.local_damping = 0.0;
   sim.integration.fixed_timestep = 1e-8;
   sim.domain.lo = Vec3{0, 0, 0};

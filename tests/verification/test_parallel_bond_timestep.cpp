@@ -30,8 +30,8 @@ constexpr double kR = 1e-3, kGap = 1e-5, kL = 2.0 * kR + kGap, kRho = 2650.0;
 constexpr double kCement = 20e9, kKappa = 5.0;
 
 void build_chain(Simulation& sim) {
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = 7e9;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = 7e9;
   sim.integration.local_damping = 0.0;
   sim.domain.lo = Vec3{-0.1, -0.1, -0.1};
   sim.domain.hi = Vec3{0.1, 0.1, 0.1};

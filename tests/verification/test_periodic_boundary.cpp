@@ -25,8 +25,8 @@ PairForces pair_forces(const Vec3& xa, const Vec3& xb, double r) {
   const dembreak::verification::SingleThread one_thread;
   const double len = 10e-3;  // ≥ 3 (2R + skin) = 7.5 mm, the cell-list minimum
   Simulation sim;
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = 1e8;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = 1e8;
   sim.integration.local_damping = 0.0;
   sim.domain.periodic = {true, true, true};
   sim.domain.lo = Vec3{0, 0, 0};

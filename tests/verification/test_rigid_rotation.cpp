@@ -30,9 +30,9 @@ void run_rigid_rotation(Axis axis) {
   const dembreak::verification::SingleThread one_thread;
   const double r = 1e-3, rho = 2650.0, u = 2e-5;
   Simulation sim;
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = 1e8;
-  sim.contact_law.kn_over_ks = 5.0;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = 1e8;
+  sim.contact_law.linear.kn_over_ks = 5.0;
   sim.integration.local_damping = 0.0;
   sim.integration.fixed_timestep = 1e-6;
   sim.domain.lo = Vec3{-1, -1, -1};

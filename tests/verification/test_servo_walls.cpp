@@ -124,7 +124,7 @@ TEST(verificationServo, TrueTriaxialBoxReachesThreeDifferentTargets) {
 TEST(verificationCylinderWall, ContactNormalAndForceOfOneBall) {
   verification::SingleThread one;
   Simulation sim;
-  sim.contact_law.modulus = 7e9;
+  sim.contact_law.linear.modulus = 7e9;
   sim.domain.hi = {0.02, 0.02, 0.02};
   sim.walls.push_back(Wall::cylinder("cyl", {0.01, 0.01, 0.0}, {0, 0, 1}, 0.008));
   ParticleInit p;
@@ -138,7 +138,7 @@ TEST(verificationCylinderWall, ContactNormalAndForceOfOneBall) {
   sim.cycle_once();
   const Wall& w = sim.walls[0];
   ASSERT_EQ(w.touching, 1u);
-  const double kn = sim.contact_law.wall(radius, 1.0).kn;
+  const double kn = sim.contact_law.linear.wall(radius, 1.0).kn;
   EXPECT_NEAR(w.normal_force, kn * overlap, 1e-9 * kn * overlap);
   // The force on the ball points toward the axis: n = −e_ρ (docs/model.md §4.2).
   const Vec3 f = w.contacts[0].force_on_ball;
@@ -149,7 +149,7 @@ TEST(verificationCylinderWall, ContactNormalAndForceOfOneBall) {
 
 TEST(verificationCylinderWall, RadialServoReachesItsTargetWithFixedPlatens) {
   Simulation sim;
-  sim.contact_law.modulus = 7e9;
+  sim.contact_law.linear.modulus = 7e9;
   sim.domain.hi = {0.01, 0.01, 0.004};
   sim.walls.push_back(Wall::cylinder("cylinder", {0.005, 0.005, 0.0}, {0, 0, 1}, 0.005));
   sim.walls.emplace_back("bottom", Vec3{0, 0, 0}, Vec3{0, 0, 1});
@@ -197,7 +197,7 @@ TEST(verificationCylinderWall, RadialServoReachesItsTargetWithFixedPlatens) {
 TEST(verificationUnbalancedRatio, SubsetRatioCountsOnlyItsBallsAndTheirContacts) {
   const double r = 1e-3, overlap = 1e-6;
   Simulation sim;
-  sim.contact_law.modulus = 1e9;
+  sim.contact_law.linear.modulus = 1e9;
   sim.domain.lo = Vec3{-1e-2, -1e-2, -1e-2};
   sim.domain.hi = Vec3{1e-2, 1e-2, 1e-2};
   auto ball = [&](double x, double y) {

@@ -37,9 +37,9 @@ void run_sliding(double mu, double v0, StiffnessConvention convention) {
   const dembreak::verification::SingleThread one_thread;
   const double r = 1e-3, rho = 2650.0, g = 9.81;
   Simulation sim;
-  sim.contact_law.convention = convention;
-  sim.contact_law.modulus = 1e8;
-  sim.contact_law.kn_over_ks = 5.0;
+  sim.contact_law.linear.convention = convention;
+  sim.contact_law.linear.modulus = 1e8;
+  sim.contact_law.linear.kn_over_ks = 5.0;
   sim.integration.local_damping = 0.0;
   sim.integration.gravity = Vec3{0, 0, -g};
   sim.domain.lo = Vec3{-1, -1, -1};
@@ -48,7 +48,7 @@ void run_sliding(double mu, double v0, StiffnessConvention convention) {
   sim.walls.back().friction = mu;
 
   const double m = ball_mass(r, rho);
-  const double kn = sim.contact_law.wall(r, 1.0).kn;
+  const double kn = sim.contact_law.linear.wall(r, 1.0).kn;
   const double u_static = m * g / kn;
   ParticleInit p;
   p.position = Vec3{0, 0, r - u_static};

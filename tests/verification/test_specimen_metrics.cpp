@@ -18,7 +18,7 @@ namespace {
 /// tangent to the outer balls.
 Simulation simple_cubic(int n, double radius) {
   Simulation sim;
-  sim.contact_law.modulus = 7e9;
+  sim.contact_law.linear.modulus = 7e9;
   const double side = 2.0 * radius * n;
   sim.domain.hi = {side, side, side};
   sim.add_box_walls();
@@ -52,7 +52,7 @@ TEST(verificationSpecimenMetrics, InteriorPorosityCutsTheSpheresAtTheInsetBox) {
   // A cut off-centre, against the exact spherical cap: one ball whose centre lies 0.5 mm above
   // the inset box's lower face.
   Simulation one;
-  one.contact_law.modulus = 7e9;
+  one.contact_law.linear.modulus = 7e9;
   one.domain.hi = {0.01, 0.01, 0.01};
   one.add_box_walls();
   ParticleInit b;
@@ -83,12 +83,12 @@ TEST(verificationSpecimenMetrics, WallStressIsTheSumOfContactForcesOverTheCurren
   EXPECT_EQ(sim.walls[xmax].touching, 25u);
   EXPECT_DOUBLE_EQ(sim.wall_stress(xmax), fn / (ly * lz));
   // Each of the 25 balls in the wall's layer carries K_n × 1 µm.
-  EXPECT_NEAR(fn, 25.0 * sim.contact_law.wall(1e-3, 1.0).kn * 1e-6, 1e-9 * fn);
+  EXPECT_NEAR(fn, 25.0 * sim.contact_law.linear.wall(1e-3, 1.0).kn * 1e-6, 1e-9 * fn);
 }
 
 TEST(verificationSpecimenMetrics, FloaterRemovalLeavesNoBallWithFewerThanThreeContacts) {
   Simulation sim;
-  sim.contact_law.modulus = 7e9;
+  sim.contact_law.linear.modulus = 7e9;
   sim.domain.hi = {0.012, 0.012, 0.012};
   sim.add_box_walls();
   PackSettings ps;

@@ -23,10 +23,10 @@ double spring_energy_at_positions(const Simulation& sim) {
   for (std::size_t i = 0; i < x.size(); ++i)
     for (std::size_t j = i + 1; j < x.size(); ++j) {
       const double u = r[i] + r[j] - norm(x[j] - x[i]);
-      if (u > 0.0) e += 0.5 * sim.contact_law.pair(r[i], r[j], 1.0, 1.0).kn * u * u;
+      if (u > 0.0) e += 0.5 * sim.contact_law.linear.pair(r[i], r[j], 1.0, 1.0).kn * u * u;
     }
   for (std::size_t c = 0; c < sim.contacts.size(); ++c) {
-    const ContactStiffness k = sim.contact_law.pair(r[sim.contacts.a[c]], r[sim.contacts.b[c]], 1.0, 1.0);
+    const ContactStiffness k = sim.contact_law.linear.pair(r[sim.contacts.a[c]], r[sim.contacts.b[c]], 1.0, 1.0);
     e += 0.5 * norm2(sim.contacts.shear_force[c]) / k.ks;
   }
   return e;
@@ -37,8 +37,8 @@ TEST(verificationStrainEnergy, MatchesSpringsAtCurrentPositions) {
   // current overlap (an earlier version mixed the x(t) contact set with x(t+Δt) overlaps).
   const dembreak::verification::SingleThread one_thread;
   Simulation sim;
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = 1e8;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = 1e8;
   sim.integration.local_damping = 0.0;
   sim.integration.fixed_timestep = 3e-7;  // ~55 steps per contact duration π sqrt(m*/K_n)
   sim.domain.lo = Vec3{-1, -1, -1};

@@ -24,8 +24,8 @@ void run_pair(bool periodic) {
   {
     const dembreak::verification::SingleThread one_thread;
     const double len = 13e-3;
-    sim.contact_law.convention = StiffnessConvention::pfc4;
-    sim.contact_law.modulus = 1e8;
+    sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+    sim.contact_law.linear.modulus = 1e8;
     sim.integration.local_damping = 0.3;
     sim.domain.lo = Vec3{0, 0, 0};
     sim.domain.hi = Vec3{len, len, len};

@@ -26,8 +26,8 @@ constexpr double mm = 1e-3;
 /// box walls by δ_k along axis k, after one force evaluation: anisotropically compressed.
 Simulation compressed_lattice(Vec3 delta) {
   Simulation sim;
-  sim.contact_law.convention = StiffnessConvention::pfc4;
-  sim.contact_law.modulus = 1e8;
+  sim.contact_law.linear.convention = StiffnessConvention::pfc4;
+  sim.contact_law.linear.modulus = 1e8;
   const int n[3] = {4, 3, 2};
   const double r = 1 * mm;
   Vec3 hi{};
