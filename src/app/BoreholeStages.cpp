@@ -37,6 +37,7 @@ class DrillStage final : public Stage {
   double ratio_radius = 0.0;
 
   std::string type() const override { return "drill"; }
+  std::optional<double> drilled_radius() const override { return radius; }
   void check_before_run(const Simulation& prototype, double largest_radius) const override {
     // The walls may still move (genesis, servo): the check at drilling time stays.
     check_rock_left(prototype, axis ? *axis : lateral_extent(prototype).centre(), 2.0 * largest_radius);

@@ -317,12 +317,14 @@ class BreakoutStage final : public Stage {
 
 }  // namespace
 
-std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg, const Simulation&) {
+std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg, const Simulation&,
+                                           std::optional<double> drilled_radius) {
   if (type != "breakout") return nullptr;
   auto s = std::make_unique<BreakoutStage>();
   s->pre_drill = cfg.string("pre_drill", "pre_drill.ckpt");
   if (s->pre_drill.empty()) cfg.fail("pre_drill", "must name the checkpoint of the pre-drilling state");
-  s->radius = cfg.quantity("radius", Dimension::length, std::nullopt, Range::positive());
+  // The hole the drill stage before it made, unless given (a different radius analyses another one).
+  s->radius = cfg.quantity("radius", Dimension::length, drilled_radius, Range::positive());
   if (cfg.has("axis")) {
     const Vec3 v = cfg.vec3("axis", Dimension::length, std::nullopt);
     s->axis = VerticalAxis{v.x, v.y};

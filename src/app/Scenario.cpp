@@ -216,8 +216,10 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
   }
   auto stage_tables = root.array_of_tables("stages");
   if (stage_tables.empty()) root.fail("stages", "a scenario needs at least one [[stages]] table");
+  std::optional<double> drilled_radius;
   for (std::size_t k = 0; k < stage_tables.size(); ++k) {
-    sc.stages.push_back(make_stage(stage_tables[k], sim, material, k));
+    sc.stages.push_back(make_stage(stage_tables[k], sim, material, k, drilled_radius));
+    if (const auto r = sc.stages.back()->drilled_radius()) drilled_radius = r;
     for (std::size_t j = 0; j < k; ++j)
       if (sc.stages[j]->name == sc.stages[k]->name)
         throw InputError(fmt::format("{}: stages.{}.name: '{}' is already the name of stages.{}; stage names must be "

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -61,6 +62,8 @@ class Stage {
   virtual nlohmann::json run(StageContext& ctx) = 0;
   /// The largest full-size radius this stage adds (a pack stage); 0 for the others.
   virtual double largest_radius() const { return 0.0; }
+  /// The radius of the hole this stage drills (a drill stage); a later breakout stage defaults to it.
+  virtual std::optional<double> drilled_radius() const { return std::nullopt; }
   /// Geometric checks that need no cycling, made when the scenario is parsed (so `run` and
   /// `validate` refuse the same mistakes before anything runs): `prototype` holds the walls and,
   /// from a specimen, its balls; `largest_radius` is the largest ball the run will hold.

@@ -269,14 +269,14 @@ class StrainCellStage final : public Stage {
 }  // namespace
 
 std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const MaterialDefaults& material,
-                                  std::size_t index) {
+                                  std::size_t index, std::optional<double> drilled_radius) {
   const std::string type = cfg.choice("type", std::nullopt,
                                       {"pack", "expand", "bond", "cycle", "move_wall", "strain_cell", "servo",
                                        "remove_floaters", "friction", "save", "drill", "measure", "bond_strength", "figure", "breakout", "vtk",
                                        "crushing", "crushing_onset", "triaxial"});
   std::unique_ptr<Stage> stage = make_genesis_stage(type, cfg, sim);
   if (!stage) stage = make_borehole_stage(type, cfg, sim);
-  if (!stage) stage = make_breakout_stage(type, cfg, sim);
+  if (!stage) stage = make_breakout_stage(type, cfg, sim, drilled_radius);
   if (!stage) stage = make_vtk_stage(type, cfg, sim);
   if (!stage) stage = make_crushing_stage(type, cfg);
   if (!stage) stage = make_triaxial_stage(type, cfg, sim);

@@ -1,5 +1,6 @@
 #pragma once
 #include <memory>
+#include <optional>
 
 #include "app/Scenario.h"
 
@@ -10,9 +11,10 @@ struct MaterialDefaults {
   double friction = 0.0;
 };
 
-/// Builds a stage from its table; `sim` carries the global settings (domain, material, walls).
+/// Builds a stage from its table; `sim` carries the global settings (domain, material, walls);
+/// `drilled_radius` is the hole of the last drill stage before it (a breakout stage's default).
 std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const MaterialDefaults& material,
-                                  std::size_t index);
+                                  std::size_t index, std::optional<double> drilled_radius = std::nullopt);
 
 /// R_unb is checked every this many cycles of a stage (docs/model.md §5.5).
 inline constexpr std::uint64_t ratio_check_interval = 100;
@@ -32,7 +34,9 @@ std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, 
 /// drill, measure; nullptr for other types.
 std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg, const Simulation& sim);
 /// breakout (BreakoutStage.cpp), vtk (VtkStage.cpp); nullptr for other types.
-std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg, const Simulation& sim);
+/// `drilled_radius`: the breakout's default hole radius (the last drill stage's).
+std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg, const Simulation& sim,
+                                           std::optional<double> drilled_radius);
 std::unique_ptr<Stage> make_vtk_stage(const std::string& type, Config& cfg, const Simulation& sim);
 
 /// triaxial (TriaxialStage.cpp); nullptr for other types.

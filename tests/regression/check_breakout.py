@@ -33,6 +33,8 @@ for r in reports:
     b, files = r["breakout"], r["files"]
     name = r["name"]
     check(all(k in b for k in keys), f"{name}: every key of the breakout block is present")
+    # The scenario gives the radius to the drill stage only; the breakout stages default to it.
+    check(b.get("analysis", {}).get("hole_radius_m") == 0.004, f"{name}: the hole radius of the drill stage, 4 mm")
     if b["band_found"]:
         check(b["length_m"] > 0.004 and abs(b["length_over_radius"] - b["length_m"] / 0.004) < 1e-12,
               f"{name}: L beyond the 4 mm wall and L/a = L / 4 mm")
