@@ -4,8 +4,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <cmath>
 #include <cstdio>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "bond/BondInstaller.h"
 #include "core/Random.h"
@@ -44,6 +48,26 @@ void build_peer_packing(Simulation& sim, const BenchOptions& o) {
     sim.particles.add(p);
   }
   sim.domain.compression_rate = {0.0, 0.0, 5e-8 / 2e-7};
+}
+
+}  // namespace
+
+namespace {
+
+/// The process's resident memory now (/proc/self/statm; 0 where it cannot be read): the model,
+/// its neighbour lists and the program, what a run of this size needs.
+std::uint64_t resident_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::uint64_t size = 0, resident = 0;
+  if (!(statm >> size >> resident)) return 0;
+  return resident * static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE));
+}
+
+/// The largest resident memory so far (the packing's construction included).
+std::uint64_t peak_resident_bytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024;  // kB on Linux
 }
 
 }  // namespace
@@ -125,6 +149,7 @@ nlohmann::json run_benchmark(const BenchOptions& o) {
   sim.cycle(o.steps);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::size_t contacts1 = sim.touching_contacts();
+  const std::uint64_t resident = resident_bytes();
   const double contacts = 0.5 * static_cast<double>(contacts0 + contacts1);
   const double n = static_cast<double>(sim.particles.size());
   const double steps = static_cast<double>(o.steps);
@@ -155,6 +180,9 @@ nlohmann::json run_benchmark(const BenchOptions& o) {
       {"particle_steps_per_s", n * steps / seconds},
       {"contact_steps_per_s", contacts * steps / seconds},
       {"ns_per_contact_step_per_thread", seconds * threads * 1e9 / (contacts * steps)},
+      {"resident_bytes", resident},
+      {"resident_bytes_per_particle", static_cast<double>(resident) / n},
+      {"peak_resident_bytes", peak_resident_bytes()},
   };
 }
 

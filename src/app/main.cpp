@@ -225,6 +225,9 @@ int main(int argc, char** argv) {
             r["steps"].get<std::uint64_t>(), r["threads"].get<int>(), r["seconds"].get<double>(),
             r["particle_steps_per_s"].get<double>(), r["contact_steps_per_s"].get<double>(),
             r["ns_per_contact_step_per_thread"].get<double>(), r["neighbor_rebuilds"].get<std::uint64_t>());
+        std::cout << fmt::format("memory: {:.0f} MB resident ({:.0f} bytes per particle), peak {:.0f} MB\n",
+                                 r["resident_bytes"].get<double>() / 1e6, r["resident_bytes_per_particle"].get<double>(),
+                                 r["peak_resident_bytes"].get<double>() / 1e6);
         std::cout << "profile (s):";
         for (const auto& [phase, sec] : r["profile_seconds"].items())
           std::cout << fmt::format(" {} {:.3f}", phase, sec.get<double>());
