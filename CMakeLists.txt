@@ -40,23 +40,24 @@ add_library(dembreak_lib
   src/core/ParticleStore.cpp
   src/contact/ContactStore.cpp
   src/bond/BondStore.cpp
-  src/bond/BondInstaller.cpp
   src/neighbor/NeighborGrid.cpp
   src/wall/Wall.cpp
   src/integrate/Leapfrog.cpp
   src/engine/Simulation.cpp
   src/engine/SimulationState.cpp
+  src/engine/CrushingSteps.cpp
   src/crushing/CrushingModel.cpp
   src/specimen/RandomPacking.cpp
   src/specimen/DensePacking.cpp
   src/specimen/SpecimenMetrics.cpp
   src/specimen/SizeDistribution.cpp
+  src/specimen/BondInstaller.cpp
   src/io/Units.cpp
   src/io/Config.cpp
   src/io/AtomicFile.cpp
   src/io/JsonFile.cpp
   src/io/PackingFile.cpp
-  src/io/Checkpoint.cpp
+  src/checkpoint/Checkpoint.cpp
   src/io/StageState.cpp
   src/app/Scenario.cpp
   src/app/Stages.cpp
@@ -75,7 +76,7 @@ add_library(dembreak_lib
   src/app/TriaxialStage.cpp
   src/app/Calibration.cpp
   src/app/MaterialProperties.cpp
-  src/measure/Region.cpp
+  src/region/Region.cpp
   src/measure/Measurement.cpp
   src/measure/InertialNumber.cpp
   src/breakout/BreakoutAnalysis.cpp

@@ -15,9 +15,9 @@
 #include <string>
 
 #include "app/StageProgress.h"
+#include "checkpoint/Checkpoint.h"
 #include "core/Error.h"
 #include "engine/Simulation.h"
-#include "io/Checkpoint.h"
 
 namespace {
 

@@ -21,6 +21,15 @@ if(VERIFICATION_TESTS)
   target_compile_definitions(verification_tests PRIVATE DEMBREAK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/verification/data")
 endif()
 
+# The layering of ARCHITECTURE.md ("Layering") in the includes of src/: the table is read from the
+# document itself; the self-test runs the check on small trees that break it, which must fail.
+add_test(NAME architecture.include_layering
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check_layering.py --root ${PROJECT_SOURCE_DIR})
+add_test(NAME architecture.include_layering_self_test
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check_layering.py --self-test)
+set_tests_properties(architecture.include_layering architecture.include_layering_self_test PROPERTIES
+                     TIMEOUT 60 LABELS unit)
+
 # Command-line regression tests: determinism and bad input, through the real binary.
 add_test(NAME cli.regression
          COMMAND ${CMAKE_COMMAND} -E env DEMBREAK=$<TARGET_FILE:dembreak> "DEMBREAK_SANITIZE=${DEMBREAK_SANITIZE}"

@@ -11,10 +11,10 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include "bond/BondInstaller.h"
 #include "core/Random.h"
 #include "engine/Simulation.h"
 #include "io/PackingFile.h"
+#include "specimen/BondInstaller.h"
 #include "specimen/DensePacking.h"
 
 #ifdef _OPENMP

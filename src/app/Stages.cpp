@@ -10,10 +10,10 @@
 #include "app/Interrupt.h"
 #include "app/Progress.h"
 #include "app/StageProgress.h"
-#include "bond/BondInstaller.h"
 #include "core/Distribution.h"
 #include "core/Error.h"
 #include "measure/InertialNumber.h"
+#include "specimen/BondInstaller.h"
 #include "specimen/RandomPacking.h"
 
 namespace dembreak {

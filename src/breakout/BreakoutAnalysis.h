@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "core/Vec3.h"
-#include "measure/Region.h"
+#include "region/Region.h"
 
 namespace dembreak::breakout {
 

@@ -8,9 +8,7 @@
 #include "core/Distribution.h"
 #include "core/Parallel.h"
 #include "core/Random.h"
-#include "engine/Simulation.h"
-#include "measure/Measurement.h"
-#include "measure/Region.h"
+#include "region/Region.h"
 
 namespace dembreak {
 
@@ -68,11 +66,11 @@ namespace {
 
 /// One column at a time, each visiting the particles of the 2-D cells around it: serves the
 /// periodic case, where the nearest image of a particle depends on the column.
-std::vector<double> column_porosity_by_cells(const Simulation& sim, std::span<const std::uint32_t> slots,
-                                             double column_radius, double spacing) {
+std::vector<double> column_porosity_by_cells(const ParticleStore& p, const Domain& domain, double column_height,
+                                             std::span<const std::uint32_t> slots, double column_radius,
+                                             double spacing) {
   std::vector<double> porosity(slots.size(), 0.0);
   if (slots.empty()) return porosity;
-  const ParticleStore& p = sim.particles;
   const std::size_t n = p.size();
   const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
   // A particle reaches into a column when its centre lies within R_loc + R of the column axis:
@@ -92,8 +90,8 @@ std::vector<double> column_porosity_by_cells(const Simulation& sim, std::span<co
   Axis axes[2];
   for (int k = 0; k < 2; ++k) {
     Axis& a = axes[k];
-    a.periodic = sim.domain.periodic[k];
-    double lo = sim.domain.lo[k], hi = sim.domain.hi[k];
+    a.periodic = domain.periodic[k];
+    double lo = domain.lo[k], hi = domain.hi[k];
     if (!a.periodic) {
       // Walls need not sit on the domain faces: bin over the particles' own extent.
       lo = hi = p.position[0][k];
@@ -137,7 +135,7 @@ std::vector<double> column_porosity_by_cells(const Simulation& sim, std::span<co
     return m;
   };
   // Column volume = area × current platen separation (docs/model.md §7.3).
-  const double volume = std::numbers::pi * column_radius * column_radius * specimen_height(sim);
+  const double volume = std::numbers::pi * column_radius * column_radius * column_height;
   // Lattice points of a particle lie within its radius of its centre (its centre's cell point,
   // for one too small to cover a point, within δ): with this margin a particle wholly inside or
   // outside the column is decided without visiting its points, to the same value bit for bit.
@@ -158,7 +156,7 @@ std::vector<double> column_porosity_by_cells(const Simulation& sim, std::span<co
           const std::uint32_t q = members[e];
           // The periodic image nearest the column, as measure_region takes it.
           Vec3 d = p.position[q] - centre;
-          sim.domain.minimum_image(d);
+          domain.minimum_image(d);
           const double rq = p.radius[q], margin = std::max(rq, spacing), s = std::hypot(d.x, d.y);
           if (s >= column_radius + margin + safety) continue;
           if (s + margin < column_radius - safety) {
@@ -180,9 +178,9 @@ std::vector<double> column_porosity_by_cells(const Simulation& sim, std::span<co
 /// column_partial_volume, summed in another order. One pass over the particles' lattice points
 /// (~3e2 each) instead of a lattice walk per column over its ~2e2 neighbours, which made the
 /// recovery update of ~5e4 crushed grains cost seconds.
-std::vector<double> column_porosity_by_lattice(const Simulation& sim, std::span<const std::uint32_t> slots,
-                                               double column_radius, double spacing) {
-  const ParticleStore& p = sim.particles;
+std::vector<double> column_porosity_by_lattice(const ParticleStore& p, double column_height,
+                                               std::span<const std::uint32_t> slots, double column_radius,
+                                               double spacing) {
   const std::size_t n = p.size();
   // Lattice points (i + ½)δ, as column_partial_volume indexes them.
   auto first = [&](double lo) { return static_cast<long>(std::ceil(lo / spacing - 0.5)); };
@@ -231,7 +229,7 @@ std::vector<double> column_porosity_by_lattice(const Simulation& sim, std::span<
     return row_sum[static_cast<std::size_t>(j - j_lo) * (nx + 1) + static_cast<std::size_t>(k)];
   };
   // Column volume = area × current platen separation (docs/model.md §7.3).
-  const double volume = std::numbers::pi * column_radius * column_radius * specimen_height(sim);
+  const double volume = std::numbers::pi * column_radius * column_radius * column_height;
   std::vector<double> porosity(slots.size(), 0.0);
   const std::size_t count = slots.size();
 #pragma omp parallel for schedule(static) if (count > 64)
@@ -257,17 +255,18 @@ std::vector<double> column_porosity_by_lattice(const Simulation& sim, std::span<
 
 }  // namespace
 
-std::vector<double> local_column_porosity(const Simulation& sim, std::span<const std::uint32_t> slots,
-                                          double column_radius, double spacing, ColumnSum method) {
+std::vector<double> local_column_porosity(const ParticleStore& particles, const Domain& domain, double column_height,
+                                          std::span<const std::uint32_t> slots, double column_radius, double spacing,
+                                          ColumnSum method) {
   if (slots.empty()) return std::vector<double>(0);
   // The deposit costs ~3e2 lattice points per particle, a column walk ~1 ms: the walk is cheaper
   // for a few columns, e.g. the grains that crush in one cycle, whose φ_c this records. The
   // choice depends on the counts only, so a run stays deterministic.
-  const bool few_columns = slots.size() * 1000 < sim.particles.size();
+  const bool few_columns = slots.size() * 1000 < particles.size();
   const bool walk = method == ColumnSum::per_column || (method == ColumnSum::automatic && few_columns);
-  if (walk || sim.domain.periodic[0] || sim.domain.periodic[1])
-    return column_porosity_by_cells(sim, slots, column_radius, spacing);
-  return column_porosity_by_lattice(sim, slots, column_radius, spacing);
+  if (walk || domain.periodic[0] || domain.periodic[1])
+    return column_porosity_by_cells(particles, domain, column_height, slots, column_radius, spacing);
+  return column_porosity_by_lattice(particles, column_height, slots, column_radius, spacing);
 }
 
 void CrushingModel::assign_strengths(ParticleStore& particles) {
@@ -277,9 +276,9 @@ void CrushingModel::assign_strengths(ParticleStore& particles) {
   strengths_assigned_below = particles.next_id();
 }
 
-void CrushingModel::set_factors(Simulation& sim, std::span<const std::uint32_t> slots,
+void CrushingModel::set_factors(const CrushingTarget& model, std::span<const std::uint32_t> slots,
                                 std::span<const double> factors) {
-  ParticleStore& p = sim.particles;
+  ParticleStore& p = model.particles;
   std::vector<double> bond_ratio;
   if (settings.scales_bonds) bond_ratio.assign(p.size(), 1.0);
   for (std::size_t k = 0; k < slots.size(); ++k) {
@@ -293,11 +292,11 @@ void CrushingModel::set_factors(Simulation& sim, std::span<const std::uint32_t> 
   }
   if (!settings.scales_bonds) return;
   // crush_scales_bonds (docs/model.md §6.3 option): k̄_n, k̄_s of each bond follow its grains' f_p.
-  ContactStore& cs = sim.contacts;
+  ContactStore& cs = model.contacts;
   for (std::size_t c = 0; c < cs.size(); ++c) {
     if (cs.bond[c] < 0) continue;
     const double ratio = bond_ratio[cs.a[c]] * bond_ratio[cs.b[c]];
-    if (ratio != 1.0) sim.bonds.bonds[static_cast<std::size_t>(cs.bond[c])].stiffness_scale *= ratio;
+    if (ratio != 1.0) model.bonds.bonds[static_cast<std::size_t>(cs.bond[c])].stiffness_scale *= ratio;
   }
 }
 
@@ -322,17 +321,17 @@ const double* CrushingModel::begin_cycle(ParticleStore& p, std::size_t blocks) {
   return threshold;
 }
 
-void CrushingModel::check(Simulation& sim) {
-  ParticleStore& p = sim.particles;
+void CrushingModel::check(const CrushingTarget& model) {
+  ParticleStore& p = model.particles;
   const double* r = p.radius.data();
   const Vec3* x = p.position.data();
   const double* threshold = threshold_.data();
   const std::size_t blocks = force_blocks_;
-  hits_.resize(blocks + sim.walls.size());
-  for (std::size_t w = 0; w < sim.walls.size(); ++w) {
+  hits_.resize(blocks + model.walls.size());
+  for (std::size_t w = 0; w < model.walls.size(); ++w) {
     auto& out = hits_[blocks + w];
     out.clear();
-    for (const WallContact& wc : sim.walls[w].contacts)
+    for (const WallContact& wc : model.walls[w].contacts)
       if (wc.fn > 0.0 && wc.fn >= threshold[wc.slot]) out.push_back({wc.slot, wc.fn});
   }
   // A grain crushes when one contact's compressive normal force reaches σ_crush,p D_p²; F_max is
@@ -354,41 +353,43 @@ void CrushingModel::check(Simulation& sim) {
     }
   // φ_c,p is the local porosity at the moment of crushing (docs/model.md §6.4).
   const std::vector<double> phi =
-      local_column_porosity(sim, slots, settings.local_porosity_radius, settings.lattice_spacing);
+      local_column_porosity(p, model.domain, platen_separation(model.walls, model.domain), slots,
+                            settings.local_porosity_radius, settings.lattice_spacing);
   for (std::size_t k = 0; k < slots.size(); ++k) {
     const std::uint32_t q = slots[k];
     const double diameter = 2.0 * r[q];
     p.flags[q] |= static_cast<std::uint8_t>(ParticleFlag::crushed);
     p.crush_porosity[q] = phi[k];
-    events.push_back({sim.step, sim.time, sim.stage_index, p.id[q], x[q], r[q], f_max[k] / (diameter * diameter),
+    events.push_back({model.step, model.time, model.stage_index, p.id[q], x[q], r[q], f_max[k] / (diameter * diameter),
                       p.crush_strength[q]});
   }
   // f_p = f_c (docs/model.md §6.3). The stored shear forces are kept; the Coulomb limit re-applies
   // in the next force evaluation.
-  set_factors(sim, slots, std::vector<double>(slots.size(), settings.crushed_stiffness_factor));
+  set_factors(model, slots, std::vector<double>(slots.size(), settings.crushed_stiffness_factor));
   for (const std::uint32_t q : slots) p.contact_radius_factor[q] = settings.crushed_radius_factor;
   if (settings.breaks_bonds) {
     // crush_breaks_bonds: the grain's intact bonds are released (state `removed`: not cracks).
     std::vector<std::uint8_t> crushed_now(p.size(), 0);
     for (const std::uint32_t q : slots) crushed_now[q] = 1;
-    ContactStore& contacts = sim.contacts;
+    ContactStore& contacts = model.contacts;
     for (std::size_t c = 0; c < contacts.size(); ++c) {
       if (contacts.bond[c] < 0 || !(crushed_now[contacts.a[c]] || crushed_now[contacts.b[c]])) continue;
-      sim.bonds.bonds[static_cast<std::size_t>(contacts.bond[c])].state = BondState::removed;
+      model.bonds.bonds[static_cast<std::size_t>(contacts.bond[c])].state = BondState::removed;
       contacts.bond[c] = -1;
     }
   }
 }
 
-bool CrushingModel::update_recovery(Simulation& sim) {
+bool CrushingModel::update_recovery(const CrushingTarget& model) {
   if (settings.recovery == CrushRecovery::none) return false;
-  const ParticleStore& p = sim.particles;
+  const ParticleStore& p = model.particles;
   std::vector<std::uint32_t> slots;
   for (std::uint32_t i = 0; i < p.size(); ++i)
     if (has_flag(p.flags[i], ParticleFlag::crushed) && p.crush_factor[i] < 1.0) slots.push_back(i);
   if (slots.empty()) return false;
   const std::vector<double> phi =
-      local_column_porosity(sim, slots, settings.local_porosity_radius, settings.lattice_spacing);
+      local_column_porosity(p, model.domain, platen_separation(model.walls, model.domain), slots,
+                            settings.local_porosity_radius, settings.lattice_spacing);
   std::vector<std::uint32_t> rising;
   std::vector<double> factors;
   for (std::size_t k = 0; k < slots.size(); ++k) {
@@ -400,7 +401,7 @@ bool CrushingModel::update_recovery(Simulation& sim) {
       factors.push_back(f);
     }
   }
-  set_factors(sim, rising, factors);
+  set_factors(model, rising, factors);
   return !rising.empty();
 }
 

@@ -5,16 +5,23 @@
 //
 // The state a grain carries lives in ParticleStore (crush_strength, crush_porosity,
 // crush_factor, the `crushed` flag), so that it follows re-sorting and deletion with the ball.
+// The model holds the crushing model and runs it inside its cycle, so crushing lies below the
+// engine (ARCHITECTURE.md, "Layering"): its steps see the model's parts (CrushingTarget), not the
+// Simulation.
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "bond/BondStore.h"
+#include "contact/ContactStore.h"
+#include "core/Domain.h"
+#include "core/ParticleStore.h"
 #include "core/Vec3.h"
+#include "wall/Wall.h"
 
 namespace dembreak {
 
 class Simulation;
-class ParticleStore;
 
 enum class CrushStrengthDistribution : std::uint8_t { weibull, constant, normal };
 /// Which normal force enters F_max (docs/model.md §6.1).
@@ -78,15 +85,29 @@ double crushing_strength(const CrushingSettings& s, std::uint64_t id, double rad
 double recovered_crush_factor(const CrushingSettings& s, double crush_porosity, double local_porosity);
 
 /// Porosity of the vertical column of radius `column_radius` about (x_p, y_p) of each slot,
-/// spanning the platen-to-platen height, with the exact column partition of docs/model.md §7.3
-/// (lattice spacing `spacing`). Same value as measure_region(DiscColumn) up to summation order.
+/// spanning `column_height` (the platen separation), with the exact column partition of
+/// docs/model.md §7.3 (lattice spacing `spacing`); the minimum image follows `domain`.
 /// How: one column at a time over its neighbours, or every particle deposited once on the
 /// lattice and each column summed from it (non-periodic x-y only); `automatic` takes the
-/// deposit for many columns.
+/// deposit for many columns. On a Simulation: local_column_porosity of measure/Measurement.h.
 enum class ColumnSum : std::uint8_t { automatic, per_column, lattice };
-std::vector<double> local_column_porosity(const Simulation& sim, std::span<const std::uint32_t> slots,
-                                          double column_radius, double spacing,
+std::vector<double> local_column_porosity(const ParticleStore& particles, const Domain& domain, double column_height,
+                                          std::span<const std::uint32_t> slots, double column_radius, double spacing,
                                           ColumnSum method = ColumnSum::automatic);
+
+/// The parts of the model the crushing steps read and write: the balls, the ball–ball contacts
+/// and their bonds (crush_scales_bonds, crush_breaks_bonds), the walls (their contacts enter
+/// F_max; the platens give the columns' height), the cell, and the clock the events record.
+struct CrushingTarget {
+  ParticleStore& particles;
+  ContactStore& contacts;
+  BondStore& bonds;
+  std::span<const Wall> walls;
+  const Domain& domain;
+  std::uint64_t step;
+  double time;
+  std::uint32_t stage_index;  ///< index into Simulation::stage_names
+};
 
 class CrushingModel {
  public:
@@ -110,9 +131,14 @@ class CrushingModel {
   std::vector<Candidate>& block_hits(std::size_t block) { return hits_[block]; }
   /// After the forces of the cycle: adds the ball–wall contacts (WallContact::fn), then crushes
   /// and logs every grain that reached its strength, F_max being its largest such force.
-  void check(Simulation& sim);
+  void check(const CrushingTarget& model);
   /// Recovery of §6.4 for every crushed grain not yet back to f = 1, from its current local
   /// porosity. Returns whether any factor rose (the time step must then be re-checked).
+  bool update_recovery(const CrushingTarget& model);
+  /// The same on the whole model, as Simulation::cycle_once calls them (with *this). Defined in
+  /// src/engine/CrushingSteps.cpp, which hands the model's parts to the two above; the one named
+  /// exception of ARCHITECTURE.md's layering, until Simulation.cpp passes a CrushingTarget itself.
+  void check(Simulation& sim);
   bool update_recovery(Simulation& sim);
 
  private:
@@ -120,7 +146,7 @@ class CrushingModel {
   std::vector<double> threshold_;            ///< σ_crush D² per slot, +∞ if it cannot crush
   std::size_t force_blocks_ = 0;             ///< force blocks of this cycle (the first lists of hits_)
   /// Sets f_p of slot p to `factor` (stiffness_factor and bonds follow, §6.3).
-  void set_factors(Simulation& sim, std::span<const std::uint32_t> slots, std::span<const double> factors);
+  void set_factors(const CrushingTarget& model, std::span<const std::uint32_t> slots, std::span<const double> factors);
 };
 
 }  // namespace dembreak

@@ -1,6 +1,6 @@
 #pragma once
-// The checkpoint format's version (io/Checkpoint.h), apart so that the model's serialisation
-// (engine/SimulationState.cpp) can name it without the checkpoint reader.
+// The checkpoint format's version (checkpoint/Checkpoint.h), here in the byte-format layer so that
+// the model's serialisation (engine/SimulationState.cpp) can name it without the checkpoint reader and writer.
 #include <cstdint>
 
 namespace dembreak {

@@ -64,15 +64,11 @@ CylindricalStressTensor to_cylindrical(const StressTensor& s, double theta) {
   return t;
 }
 
-double specimen_height(const Simulation& sim) {
-  double bottom = -std::numeric_limits<double>::infinity(), top = std::numeric_limits<double>::infinity();
-  for (const auto& w : sim.walls) {
-    if (!w.is_plane()) continue;
-    if (w.normal.z > 1.0 - 1e-12) bottom = std::max(bottom, w.point.z);
-    if (w.normal.z < -1.0 + 1e-12) top = std::min(top, w.point.z);
-  }
-  if (std::isinf(bottom) || std::isinf(top)) return sim.domain.hi.z - sim.domain.lo.z;
-  return top - bottom;
+double specimen_height(const Simulation& sim) { return platen_separation(sim.walls, sim.domain); }
+
+std::vector<double> local_column_porosity(const Simulation& sim, std::span<const std::uint32_t> slots,
+                                          double column_radius, double spacing, ColumnSum method) {
+  return local_column_porosity(sim.particles, sim.domain, specimen_height(sim), slots, column_radius, spacing, method);
 }
 
 LateralExtent lateral_extent(const Simulation& sim) {

@@ -5,9 +5,13 @@
 // the particles' volume inside the region (§7.3). Compression positive throughout.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
+#include <span>
+#include <vector>
 
-#include "measure/Region.h"
+#include "crushing/CrushingModel.h"
+#include "region/Region.h"
 
 namespace dembreak {
 
@@ -68,6 +72,14 @@ struct LateralExtent {
   VerticalAxis centre() const { return {0.5 * (box[0] + box[2]), 0.5 * (box[1] + box[3])}; }
 };
 LateralExtent lateral_extent(const Simulation& sim);
+
+/// The crushing model's local porosity (docs/model.md §6.4) of the model: the vertical column of
+/// radius `column_radius` about (x_p, y_p) of each slot, spanning specimen_height, by the column
+/// partition of §7.3 (lattice spacing `spacing`); local_column_porosity of src/crushing/ on the
+/// model's particles and cell. Same value as measure_region(DiscColumn) up to summation order.
+std::vector<double> local_column_porosity(const Simulation& sim, std::span<const std::uint32_t> slots,
+                                          double column_radius, double spacing,
+                                          ColumnSum method = ColumnSum::automatic);
 
 /// Measures one region on the forces of the last cycle (ContactStore::force_on_b, which holds
 /// the linear and the bond force, and the walls' force_on_ball). Bond moments are not included

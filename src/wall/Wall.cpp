@@ -1,6 +1,8 @@
 #include "wall/Wall.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/Error.h"
 
@@ -44,6 +46,17 @@ void Wall::advance(double dt) {
   else
     radius += inside ? -step : step;
   displacement_since_rebuild += std::abs(step);
+}
+
+double platen_separation(std::span<const Wall> walls, const Domain& domain) {
+  double bottom = -std::numeric_limits<double>::infinity(), top = std::numeric_limits<double>::infinity();
+  for (const auto& w : walls) {
+    if (!w.is_plane()) continue;
+    if (w.normal.z > 1.0 - 1e-12) bottom = std::max(bottom, w.point.z);
+    if (w.normal.z < -1.0 + 1e-12) top = std::min(top, w.point.z);
+  }
+  if (std::isinf(bottom) || std::isinf(top)) return domain.hi.z - domain.lo.z;
+  return top - bottom;
 }
 
 }  // namespace dembreak

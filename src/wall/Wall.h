@@ -5,10 +5,12 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "contact/ContactStore.h"
+#include "core/Domain.h"
 #include "core/Vec3.h"
 #include "wall/Servo.h"
 
@@ -86,5 +88,10 @@ class Wall {
     return d - dot(d, normal) * normal;
   }
 };
+
+/// Height of the vertical columns of docs/model.md §7.3: the current separation of the walls with
+/// normals ±z (the platens, §4.3), or the domain's z-extent when there are none. Here, from the
+/// walls and the cell alone, so that crushing (below the model) and measurement (on it) share it.
+double platen_separation(std::span<const Wall> walls, const Domain& domain);
 
 }  // namespace dembreak

@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <numbers>
 
-#include "bond/BondInstaller.h"
 #include "core/Random.h"
 #include "engine/Simulation.h"
+#include "specimen/BondInstaller.h"
 #include "verification_helpers.h"
 
 namespace dembreak::verification {

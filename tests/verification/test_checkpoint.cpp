@@ -15,12 +15,12 @@
 #include <vector>
 
 #include "app/StageProgress.h"
-#include "bond/BondInstaller.h"
+#include "checkpoint/Checkpoint.h"
 #include "core/Error.h"
 #include "core/Random.h"
 #include "engine/Simulation.h"
 #include "io/BinaryStream.h"
-#include "io/Checkpoint.h"
+#include "specimen/BondInstaller.h"
 #include "specimen/DensePacking.h"
 
 namespace dembreak {

@@ -20,7 +20,7 @@
 #include "crushing/CrushingModel.h"
 #include "engine/Simulation.h"
 #include "measure/Measurement.h"
-#include "measure/Region.h"
+#include "region/Region.h"
 #include "specimen/DensePacking.h"
 #include "bond_helpers.h"
 #include "verification_helpers.h"

@@ -13,7 +13,7 @@
 #include "analytic/Kirsch.h"
 #include "engine/Simulation.h"
 #include "measure/Measurement.h"
-#include "measure/Region.h"
+#include "region/Region.h"
 #include "verification_helpers.h"
 
 namespace {

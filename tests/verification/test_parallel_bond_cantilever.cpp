@@ -31,9 +31,9 @@
 #include <cstdio>
 #include <vector>
 
-#include "bond/BondInstaller.h"
 #include "bond_helpers.h"
 #include "engine/Simulation.h"
+#include "specimen/BondInstaller.h"
 #include "verification_helpers.h"
 
 namespace {

@@ -14,10 +14,10 @@
 #include <utility>
 #include <vector>
 
-#include "bond/BondInstaller.h"
 #include "bond_helpers.h"
 #include "core/Random.h"
 #include "engine/Simulation.h"
+#include "specimen/BondInstaller.h"
 #include "specimen/RandomPacking.h"
 #include "verification_helpers.h"
 

@@ -24,9 +24,9 @@
 #include <numbers>
 #include <vector>
 
-#include "bond/BondInstaller.h"
 #include "bond_helpers.h"
 #include "engine/Simulation.h"
+#include "specimen/BondInstaller.h"
 #include "verification_helpers.h"
 
 namespace {

@@ -19,9 +19,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "bond/BondInstaller.h"
 #include "bond_helpers.h"
 #include "engine/Simulation.h"
+#include "specimen/BondInstaller.h"
 #include "verification_helpers.h"
 
 namespace {

@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "bond/BondInstaller.h"
 #include "core/Random.h"
 #include "engine/Simulation.h"
+#include "specimen/BondInstaller.h"
 #include "specimen/DensePacking.h"
 #include "triaxial/TriaxialTest.h"
 

@@ -1,4 +1,4 @@
-#include "io/Checkpoint.h"
+#include "checkpoint/Checkpoint.h"
 
 #include <fmt/format.h>
 

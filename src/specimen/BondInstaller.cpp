@@ -1,4 +1,4 @@
-#include "bond/BondInstaller.h"
+#include "specimen/BondInstaller.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "measure/Region.h"
+#include "region/Region.h"
 
 #include <algorithm>
 #include <array>

@@ -1,6 +1,7 @@
 #pragma once
 // Bond installation (docs/model.md §5.1 step 6): bond a seeded random fraction of the current
-// ball–ball contacts, or every pair within a gap tolerance.
+// ball–ball contacts, or every pair within a gap tolerance. A genesis step on the model, so it
+// lives with the specimen, above the engine; the bond law and storage stay in src/bond/.
 #include <cstddef>
 
 #include "core/Distribution.h"

@@ -4,6 +4,8 @@
 //   magic "DEMBREAK-CKPT\n\0\0" (16 B) | format version u32 | byte-order mark u32 |
 //   payload size u64 | payload | FNV-1a-64 of the payload u64
 // A truncated, corrupted or foreign file, or one of an unknown version, is refused with InputError.
+// A folder of its own above the engine, since it holds a whole Simulation; the byte format it is
+// made of (io/BinaryStream.h, io/CheckpointFormat.h) lies below the engine, which serialises itself.
 #include <cstdint>
 #include <filesystem>
 #include <string>
