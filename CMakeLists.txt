@@ -45,7 +45,6 @@ add_library(dembreak_lib
   src/integrate/Leapfrog.cpp
   src/engine/Simulation.cpp
   src/engine/SimulationState.cpp
-  src/engine/CrushingSteps.cpp
   src/crushing/CrushingModel.cpp
   src/specimen/RandomPacking.cpp
   src/specimen/DensePacking.cpp

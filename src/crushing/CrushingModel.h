@@ -21,8 +21,6 @@
 
 namespace dembreak {
 
-class Simulation;
-
 enum class CrushStrengthDistribution : std::uint8_t { weibull, constant, normal };
 /// Which normal force enters F_max (docs/model.md §6.1).
 enum class CrushForce : std::uint8_t {
@@ -135,11 +133,6 @@ class CrushingModel {
   /// Recovery of §6.4 for every crushed grain not yet back to f = 1, from its current local
   /// porosity. Returns whether any factor rose (the time step must then be re-checked).
   bool update_recovery(const CrushingTarget& model);
-  /// The same on the whole model, as Simulation::cycle_once calls them (with *this). Defined in
-  /// src/engine/CrushingSteps.cpp, which hands the model's parts to the two above; the one named
-  /// exception of ARCHITECTURE.md's layering, until Simulation.cpp passes a CrushingTarget itself.
-  void check(Simulation& sim);
-  bool update_recovery(Simulation& sim);
 
  private:
   std::vector<std::vector<Candidate>> hits_;  ///< per force block, then per wall

@@ -694,7 +694,7 @@ void Simulation::cycle_once() {
   if (crushing.settings.enabled) {
     // On this cycle's contact forces (tested in the force loop, and the wall contacts); a crushed
     // grain's softer springs act from the next cycle.
-    crushing.check(*this);
+    crushing.check(crushing_target());
     lap(t, counters.crushing_s);
   }
   gather_forces();
@@ -707,7 +707,7 @@ void Simulation::cycle_once() {
   const std::uint64_t every = crushing.settings.check_interval;
   if (crushing.settings.enabled && every > 0 && step % every == 0) {
     // A recovered grain is stiffer: check Δt against it at once, not at the next scheduled estimate.
-    if (crushing.update_recovery(*this)) update_time_step();
+    if (crushing.update_recovery(crushing_target())) update_time_step();
     lap(t, counters.crushing_s);
   }
   if (integration.timestep_interval > 0 && step % static_cast<std::uint64_t>(integration.timestep_interval) == 0) {

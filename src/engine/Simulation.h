@@ -150,6 +150,10 @@ class Simulation {
   /// Sets the velocity of every servo wall from its stress of this cycle (docs/model.md §4.4).
   void apply_servo();
   void gather_forces();
+  /// The parts of the model that the crushing steps work on (src/crushing/ sees no Simulation).
+  CrushingTarget crushing_target() {
+    return {particles, contacts, bonds, walls, domain, step, time, stage_index};
+  }
   void advance_boundaries();
 };
 
