@@ -404,10 +404,16 @@ nlohmann::json specimen_summary(const Simulation& sim, const nlohmann::json& sta
 }
 
 /// What a resume must share with the run that wrote its checkpoint: the resolved scenario but its
-/// [output] table (intervals and file settings may change between the two).
-std::string resume_identity(const toml::table& resolved) {
+/// [output] table (intervals and file settings may change between the two). For a checkpoint of
+/// an older format, the defaults that format's dembreak did not yet write are left out: before
+/// format 7, `material.contact_law` (the linear law was the only one).
+std::string resume_identity(const toml::table& resolved, std::uint32_t written_format = checkpoint_format_version) {
   toml::table t = resolved;
   t.erase("output");
+  if (written_format < 7)
+    if (auto* material = t["material"].as_table())
+      if (material->get_as<std::string>("contact_law") && **material->get_as<std::string>("contact_law") == "linear")
+        material->erase("contact_law");
   std::ostringstream text;
   text << t;
   return text.str();
@@ -459,7 +465,8 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       throw InputError(fmt::format("--resume {}: the checkpoint's next stage is {} of {}: a finished run has nothing "
                                    "to resume",
                                    options.resume.string(), resume_at.next_stage, sc.stages.size()));
-    check_same_scenario(options.resume, resume_at.resolved_scenario, identity);
+    check_same_scenario(options.resume, resume_at.resolved_scenario,
+                        resume_identity(sc.table, resume_at.format_version));
     std::istringstream(resume_at.rng_state) >> rng.engine();
     stages = nlohmann::json::parse(resume_at.reports_json);
     history.restore(resume_at.history_csv);

@@ -86,6 +86,7 @@ void read_checkpoint(const std::filesystem::path& path, Simulation& sim, RunPosi
   try {
     BinaryReader r(payload);
     RunPosition pos;
+    pos.format_version = version;
     r.get(pos.next_stage);
     r.get(pos.stage_cycles);
     std::array<std::uint64_t, 3> stage_aux{};

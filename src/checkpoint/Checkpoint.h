@@ -20,6 +20,8 @@ namespace dembreak {
 
 /// Where the scenario runner stands when the checkpoint is written.
 struct RunPosition {
+  /// The format the file was written in (set by read_checkpoint; not stored in the payload).
+  std::uint32_t format_version = checkpoint_format_version;
   std::uint64_t next_stage = 0;    ///< index of the stage to run or to continue
   std::uint64_t stage_cycles = 0;  ///< cycles that stage has already run
   /// The stage's progress record (format 6; converted from the counters of older files), which
