@@ -770,8 +770,14 @@ double Simulation::critical_time_step_impl(const Law& law) const {
   }
   for (const auto& wall : walls)
     for (const auto& c : wall.contacts) {
-      const double overlap = r[c.slot] - wall.distance(particles.position[c.slot]);
-      if (Law::stiffens_with_overlap ? !(overlap > 0.0) : c.kn <= 0.0) continue;
+      // As for the pairs: the wall's distance only where the law's stiffness depends on it.
+      double overlap = 0.0;
+      if constexpr (Law::stiffens_with_overlap) {
+        overlap = r[c.slot] - wall.distance(particles.position[c.slot]);
+        if (!(overlap > 0.0)) continue;
+      } else if (c.kn <= 0.0) {
+        continue;
+      }
       const NormalResponse k = law.wall(r[c.slot], sf[c.slot], overlap);
       kt[c.slot] += std::max(k.kn, k.ks);
       kr[c.slot] += k.ks * r[c.slot] * r[c.slot];
