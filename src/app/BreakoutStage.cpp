@@ -338,8 +338,9 @@ std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg,
   p.threshold = cfg.number("threshold", 0.005, Range::positive());
   // §9 step 2: Δφ_th ≥ control_factor × the control run's largest Δφ in the window.
   if (cfg.has("control")) {
-    s->control = cfg.string("control", std::nullopt);
-    if (s->control->empty()) cfg.fail("control", "must name a control run's summary.json or its folder");
+    if (cfg.string("control", std::nullopt).empty())
+      cfg.fail("control", "must name a control run's summary.json or its folder");
+    s->control = cfg.input_path("control", std::nullopt);
     s->control_factor = cfg.number("control_factor", 2.0, Range::closed(1.0, 100.0));
   } else if (cfg.has("control_factor")) {
     cfg.fail("control_factor", "applies only with control");

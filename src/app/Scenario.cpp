@@ -152,7 +152,7 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
   if (root.has("specimen")) {
     // The model comes from a checkpoint: its particles, contacts, bonds, walls, material and
     // settings; [integration] and [neighbor] may still override settings.
-    sc.specimen = root.string("specimen", std::nullopt);
+    sc.specimen = root.input_path("specimen", std::nullopt);
     for (const char* key : {"domain", "material", "walls"})
       if (root.has(key))
         root.fail(key, fmt::format("comes from the specimen '{}'; remove [{}] or drop `specimen`", sc.specimen, key));
@@ -410,6 +410,9 @@ nlohmann::json specimen_summary(const Simulation& sim, const nlohmann::json& sta
 std::string resume_identity(const toml::table& resolved, std::uint32_t written_format = checkpoint_format_version) {
   toml::table t = resolved;
   t.erase("output");
+  // A resumed run's state is the checkpoint's; the specimen it began from is not read again, and
+  // its path is spelt as resolved (absolute since relative paths follow the scenario file).
+  t.erase("specimen");
   if (written_format < 7)
     if (auto* material = t["material"].as_table())
       if (material->get_as<std::string>("contact_law") && **material->get_as<std::string>("contact_law") == "linear")

@@ -324,7 +324,7 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
       if (t.has("file")) {
         if (t.has("diameters") || t.has("passing"))
           t.fail("file", "give either a file or the diameters and passing arrays, not both");
-        const std::string file = t.string("file", std::nullopt);
+        const std::string file = t.input_path("file", std::nullopt);
         t.finish();
         try {
           p.size_distribution = SizeDistribution::from_csv(file, basis, interpolation);

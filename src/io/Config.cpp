@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <charconv>
 #include <filesystem>
 #include <cmath>
@@ -28,7 +29,8 @@ std::string Config::key_path(std::string_view key) const {
 
 std::string Config::where(std::string_view key) const {
   const toml::node* n = table_->get(key);
-  const auto& src = (n ? n->source() : table_->source());
+  const auto moved = rewritten_.find(key);
+  const auto& src = moved != rewritten_.end() ? moved->second : (n ? n->source() : table_->source());
   std::string file = file_ ? *file_ : std::string("<scenario>");
   if (src.begin.line == 0) return file + " (command line or default)";
   return fmt::format("{}:{}:{}", file, src.begin.line, src.begin.column);
@@ -36,6 +38,64 @@ std::string Config::where(std::string_view key) const {
 
 void Config::fail(std::string_view key, const std::string& message) const {
   throw InputError(fmt::format("{}: {}: {}", where(key), key_path(key), message));
+}
+
+namespace {
+
+/// Optimal-string-alignment distance: insertions, deletions, substitutions and swaps of two
+/// neighbouring characters each cost 1 (the four common typing slips).
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+/// The candidate closest to `word` if it is a plausible typo of it: one slip in a name of up to
+/// five characters, two in a longer one (at most `most_slips`); never for one-letter names (x, y,
+/// z are all one slip apart).
+std::optional<std::string> closest(std::string_view word, const std::vector<std::string>& candidates,
+                                   std::size_t most_slips = 2) {
+  if (word.size() < 2) return std::nullopt;
+  const std::size_t allowed = std::min<std::size_t>(word.size() <= 5 ? 1 : 2, most_slips);
+  std::optional<std::string> best;
+  std::size_t best_distance = allowed + 1;
+  for (const std::string& c : candidates) {
+    if (c == word || c.size() < 2) continue;
+    const std::size_t dist = edit_distance(word, c);
+    if (dist < best_distance) {
+      best_distance = dist;
+      best = c;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+std::optional<std::string> Config::unread_near_miss(std::string_view key) const {
+  std::vector<std::string> unread;
+  for (const auto& [k, v] : *table_)
+    if (!read_.count(k.str())) unread.emplace_back(k.str());
+  // One slip only: an unread key may still be a valid one read later (radius_max is two slips
+  // from radius_min).
+  return closest(key, unread, 1);
+}
+
+void Config::missing(std::string_view key, std::string_view shape) const {
+  if (const auto typo = unread_near_miss(key))
+    fail(*typo, fmt::format("unknown key; did you mean '{}'? ({} is required and missing: {})", key, key_path(key),
+                            shape));
+  if (absent_)
+    throw InputError(fmt::format("{}: {}: unknown key; did you mean '{}'? ({} is required and missing: {})",
+                                 absent_->where, absent_->key, absent_->wanted, key_path(key), shape));
+  fail(key, fmt::format("missing required key ({})", shape));
 }
 
 const toml::node* Config::get(std::string_view key) {
@@ -74,7 +134,7 @@ double Config::quantity(std::string_view key, Dimension dim, std::optional<doubl
   const toml::node* n = get(key);
   double v;
   if (!n) {
-    if (!fallback) fail(key, fmt::format("missing required key ({})", dimension_name(dim)));
+    if (!fallback) missing(key, dimension_name(dim));
     v = *fallback;
     table_->insert(key, v);
   } else {
@@ -89,7 +149,7 @@ std::int64_t Config::integer(std::string_view key, std::optional<std::int64_t> f
   const toml::node* n = get(key);
   std::int64_t v;
   if (!n) {
-    if (!fallback) fail(key, "missing required key (integer)");
+    if (!fallback) missing(key, "integer");
     v = *fallback;
     table_->insert(key, v);
   } else if (n->is_integer()) {
@@ -117,12 +177,30 @@ bool Config::boolean(std::string_view key, bool fallback) {
 std::string Config::string(std::string_view key, std::optional<std::string> fallback) {
   const toml::node* n = get(key);
   if (!n) {
-    if (!fallback) fail(key, "missing required key (string)");
+    if (!fallback) missing(key, "string");
     table_->insert(key, *fallback);
     return *fallback;
   }
   if (!n->is_string()) fail(key, "expected a string");
   return *n->value<std::string>();
+}
+
+std::string Config::input_path(std::string_view key, std::optional<std::string> fallback) {
+  const std::string given = string(key, std::move(fallback));
+  if (given.empty()) fail(key, "must not be empty");
+  std::filesystem::path path(given);
+  if (path.is_relative()) {
+    const toml::node* n = table_->get(key);
+    const bool from_file = n && n->source().begin.line > 0 && file_;
+    if (from_file) path = std::filesystem::path(*file_).parent_path() / path;
+  }
+  std::error_code ec;
+  const std::filesystem::path resolved = std::filesystem::absolute(path, ec).lexically_normal();
+  if (ec) fail(key, fmt::format("'{}': cannot resolve the path: {}", given, ec.message()));
+  const std::string out = resolved.string();
+  if (const toml::node* n = table_->get(key)) rewritten_.insert_or_assign(std::string(key), n->source());
+  table_->insert_or_assign(key, out);
+  return out;
 }
 
 std::string Config::output_name(std::string_view key, std::optional<std::string> fallback) {
@@ -165,7 +243,7 @@ std::vector<std::string> Config::string_list(std::string_view key, std::vector<s
 
 std::vector<double> Config::quantity_list(std::string_view key, Dimension dim, Range range) {
   const toml::node* n = get(key);
-  if (!n) fail(key, fmt::format("missing required key (array of values, {})", dimension_name(dim)));
+  if (!n) missing(key, fmt::format("array of values, {}", dimension_name(dim)));
   const toml::array* a = n->as_array();
   if (!a || a->empty()) fail(key, fmt::format("expected a non-empty array of values ({})", dimension_name(dim)));
   std::vector<double> out;
@@ -181,7 +259,7 @@ std::vector<Vec3> Config::point_list(std::string_view key, Dimension dim, int co
   const toml::node* n = get(key);
   const std::string shape = fmt::format("array of [{}] points ({})", components == 2 ? "x, y" : "x, y, z",
                                         dimension_name(dim));
-  if (!n) fail(key, "missing required key (" + shape + ")");
+  if (!n) missing(key, shape);
   const toml::array* a = n->as_array();
   if (!a || a->empty()) fail(key, "expected a non-empty " + shape);
   std::vector<Vec3> out;
@@ -208,14 +286,19 @@ std::string Config::choice(std::string_view key, std::optional<std::string> fall
   for (auto a : allowed)
     if (a == v) return v;
   std::string list;
-  for (auto a : allowed) list += (list.empty() ? "\"" : ", \"") + std::string(a) + "\"";
-  fail(key, fmt::format("\"{}\" is not one of {}", v, list));
+  std::vector<std::string> names;
+  for (auto a : allowed) {
+    list += (list.empty() ? "\"" : ", \"") + std::string(a) + "\"";
+    names.emplace_back(a);
+  }
+  const auto meant = closest(v, names);
+  fail(key, fmt::format("\"{}\" is not one of {}{}", v, list, meant ? fmt::format("; did you mean \"{}\"?", *meant) : ""));
 }
 
 Vec3 Config::vec3(std::string_view key, Dimension dim, std::optional<Vec3> fallback) {
   const toml::node* n = get(key);
   if (!n) {
-    if (!fallback) fail(key, "missing required key (array of 3 values)");
+    if (!fallback) missing(key, "array of 3 values");
     table_->insert(key, toml::array{fallback->x, fallback->y, fallback->z});
     return *fallback;
   }
@@ -245,12 +328,16 @@ std::array<bool, 3> Config::bool3(std::string_view key, std::array<bool, 3> fall
 
 Config Config::table(std::string_view key) {
   const toml::node* n = get(key);
+  std::optional<std::string> typo;
   if (!n) {
+    typo = unread_near_miss(key);
     table_->insert(key, toml::table{});
   } else if (!n->is_table()) {
     fail(key, "expected a table");
   }
-  return Config(*table_->get(key)->as_table(), key_path(key), file_);
+  Config child(*table_->get(key)->as_table(), key_path(key), file_);
+  if (typo) child.absent_ = AbsentTable{where(*typo), key_path(*typo), std::string(key)};
+  return child;
 }
 
 std::vector<Config> Config::array_of_tables(std::string_view key) {
@@ -272,7 +359,9 @@ void Config::finish() const {
     if (read_.count(k.str())) continue;
     std::string known;
     for (const auto& r : read_) known += (known.empty() ? "" : ", ") + r;
-    fail(k.str(), fmt::format("unknown key (known keys here: {})", known));
+    const auto meant = closest(k.str(), std::vector<std::string>(read_.begin(), read_.end()));
+    fail(k.str(), fmt::format("unknown key{} (known keys here: {})", meant ? fmt::format("; did you mean '{}'?", *meant) : "",
+                              known));
   }
 }
 

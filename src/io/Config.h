@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -52,6 +53,11 @@ class Config {
   /// the checkpoints the runner writes, …), so that no stage writes outside --out or over another
   /// output.
   std::string output_name(std::string_view key, std::optional<std::string> fallback);
+  /// The path of an input file or folder (a specimen, a size-distribution table). A relative
+  /// path written in the scenario file is taken from the scenario file's folder, one given on the
+  /// command line (`--set`) from the working directory; the absolute, normalised path is written
+  /// back, so that the resolved scenario reads the same file from anywhere.
+  std::string input_path(std::string_view key, std::optional<std::string> fallback);
   Vec3 vec3(std::string_view key, Dimension dim, std::optional<Vec3> fallback);
   std::array<bool, 3> bool3(std::string_view key, std::array<bool, 3> fallback);
   /// An array of strings (absent = `fallback`).
@@ -85,10 +91,23 @@ class Config {
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;
 
  private:
+  /// A misspelt name of this table in its parent (the table is absent, a near miss is there).
+  struct AbsentTable {
+    std::string where, key, wanted;
+  };
   toml::table* table_;
   std::string path_;
   std::shared_ptr<const std::string> file_;
   std::set<std::string, std::less<>> read_;
+  std::optional<AbsentTable> absent_;
+  /// Where the values that input_path() rewrote stood in the file, for later errors about them.
+  std::map<std::string, toml::source_region, std::less<>> rewritten_;
+
+  /// Stops on a missing required key; a misspelling of it, or of this table's own name, is
+  /// reported first, at its position (a typo must not read as "missing").
+  [[noreturn]] void missing(std::string_view key, std::string_view shape) const;
+  /// The key of this table not read so far that is one slip from `key` (a plausible typo of it).
+  std::optional<std::string> unread_near_miss(std::string_view key) const;
 
   const toml::node* get(std::string_view key);
   double to_si(std::string_view key, const toml::node& node, Dimension dim) const;

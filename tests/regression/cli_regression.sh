@@ -185,6 +185,9 @@ expect_input_error psd_not_monotone "$(loc psd_not_monotone stages\\.0\\.size_di
 expect_input_error walls_overlap    "$(loc walls_overlap domain\\.hi):.*overlap"               "$BAD/walls_overlap.toml"
 expect_input_error move_wall_unknown "$(loc move_wall_unknown stages\\.1\\.wall):.*'top'"       "$BAD/move_wall_unknown.toml"
 expect_input_error missing_key      "$(loc missing_key stages\\.0\\.radius_min): missing required key" "$BAD/missing_key.toml"
+expect_input_error misspelt_required_key "$(loc misspelt_required_key stages\\.0\\.raduis_min): unknown key; did you mean 'radius_min'\\?" \
+  "$BAD/misspelt_required_key.toml"
+expect_input_error misspelt_table   "$(loc misspelt_table domian): unknown key; did you mean 'domain'\\?" "$BAD/misspelt_table.toml"
 expect_input_error hertz_poisson_half "$(loc hertz_poisson_half material\\.poisson_ratio): .*out of range" "$BAD/hertz_poisson_half.toml"
 expect_input_error hertz_linear_key "$(loc hertz_linear_key material\\.contact_modulus): unknown key" "$BAD/hertz_linear_key.toml"
 expect_input_error missing_key_table "$(loc missing_key_table material\\.contact_modulus): missing required key" "$BAD/missing_key_table.toml"

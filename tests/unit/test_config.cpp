@@ -272,6 +272,62 @@ radius_mean = 1
   }
 }
 
+TEST(unitConfig, MisspeltKeysGetDidYouMean) {
+  toml::table t = parse(R"(sede = 1
+
+[domian]
+lo = [0, 0, 0]
+
+[material]
+desnity = 2650
+stiffness_convention = "pfc44"
+
+[[stages]]
+type = "pack"
+radius_mni = "1 mm"
+)");
+  Config root = root_of(t);
+  // A typo of a required key is reported as the unknown key it is, at its own position.
+  auto stages = root.array_of_tables("stages");
+  std::string e = error_of([&] { (void)stages[0].quantity("radius_min", Dimension::length, std::nullopt); });
+  EXPECT_CONTAINS(e, "scenario.toml:12:");
+  EXPECT_CONTAINS(e, "stages.0.radius_mni: unknown key; did you mean 'radius_min'? (stages.0.radius_min is required");
+  // A misspelt table name: its required keys are missing because the table is, so the typo
+  // in the parent is reported, not "missing domain.hi".
+  Config d = root.table("domain");
+  e = error_of([&] { (void)d.vec3("hi", Dimension::length, std::nullopt); });
+  EXPECT_CONTAINS(e, "scenario.toml:3:");
+  EXPECT_CONTAINS(e, "domian: unknown key; did you mean 'domain'? (domain.hi is required and missing");
+  // Optional keys: finish() names the nearest key that was read.
+  Config m = root.table("material");
+  (void)m.number("density", 2650.0);
+  e = error_of([&] { (void)m.choice("stiffness_convention", "pfc4", {"pfc4", "pfc5", "constant"}); });
+  EXPECT_CONTAINS(e, "did you mean \"pfc4\"?");
+  e = error_of([&] { m.finish(); });
+  EXPECT_CONTAINS(e, "material.desnity: unknown key; did you mean 'density'?");
+  (void)root.integer("seed", 1, 0);
+  e = error_of([&] { root.finish(); });
+  EXPECT_CONTAINS(e, "domian: unknown key; did you mean 'domain'?");
+  t.erase("domian");
+  e = error_of([&] { root.finish(); });
+  EXPECT_CONTAINS(e, "sede: unknown key; did you mean 'seed'?");
+  // A missing required key is not blamed on a sibling two slips away, which may be a valid key
+  // read later (radius_max beside a missing radius_min).
+  toml::table t3 = parse("radius_max = 1\n");
+  Config r3 = root_of(t3);
+  e = error_of([&] { (void)r3.number("radius_min", std::nullopt); });
+  EXPECT_CONTAINS(e, "radius_min: missing required key");
+  // No suggestion when nothing is close, and none between one-letter names (x, y, z).
+  toml::table t2 = parse("colour = 1\ny = 2\n");
+  Config r2 = root_of(t2);
+  (void)r2.number("radius", 1.0);
+  (void)r2.number("x", 1.0);
+  e = error_of([&] { r2.finish(); });
+  EXPECT_EQ(e.find("did you mean"), std::string::npos) << e;
+  e = error_of([&] { (void)r2.number("z", std::nullopt); });
+  EXPECT_CONTAINS(e, "z: missing required key");
+}
+
 TEST(unitConfig, ArrayOfTablesShapeErrors) {
   toml::table t = parse("stages = 5\nwalls = [1, 2]\n");
   Config root = root_of(t);
