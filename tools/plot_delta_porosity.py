@@ -14,6 +14,7 @@ import pathlib
 import textwrap
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -64,10 +65,20 @@ a = 1e3 * geometry["hole_radius_m"]
 window = geometry["window_half_width_deg"]
 fig, axes = plt.subplots(1, len(panels), figsize=(6.2 * len(panels), 5.8), squeeze=False)
 for ax, (label, values) in zip(axes[0], panels):
-    for key, value in values.items():
-        x, y, _, band = cells[key]
-        colour = plt.cm.RdBu_r(0.5 + 0.5 * max(-1.0, min(1.0, value / args.limit)))
-        ax.add_patch(Rectangle((x - h / 2, y - h / 2), h, h, facecolor=colour, edgecolor="none"))
+    # One mesh on the cells' index grid (a patch per cell takes minutes for the full-scale
+    # 180 × 180 cells); cells the analysis has not (hole, outside the specimen) stay blank.
+    i_lo = min(k[0] for k in values)
+    j_lo = min(k[1] for k in values)
+    grid = np.full((max(k[1] for k in values) - j_lo + 1, max(k[0] for k in values) - i_lo + 1), np.nan)
+    for (i, j), value in values.items():
+        grid[j - j_lo, i - i_lo] = value
+    key0 = next(iter(values))
+    x_first = cells[key0][0] - (key0[0] - i_lo) * h
+    y_first = cells[key0][1] - (key0[1] - j_lo) * h
+    x_edges = x_first - h / 2 + h * np.arange(grid.shape[1] + 1)
+    y_edges = y_first - h / 2 + h * np.arange(grid.shape[0] + 1)
+    ax.pcolormesh(x_edges, y_edges, np.ma.masked_invalid(grid), cmap="RdBu_r", vmin=-args.limit, vmax=args.limit,
+                  shading="flat")
     for key, (x, y, _, band) in cells.items():
         if band:
             ax.add_patch(Rectangle((x - h / 2, y - h / 2), h, h, fill=False, edgecolor="k", linewidth=0.6))
