@@ -46,7 +46,25 @@ std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng,
   const std::vector<double> radii = draw_radii(s, rng);
   if (radii.empty()) return 0;
   const double rmax = radii.front() * s.radius_scale;
-  const double h = 2.0 * rmax;
+  const auto& periodic = sim.domain.periodic;
+  // The balls of earlier stages that a new ball in the region could reach: within their radius
+  // plus the largest new one of the region's box on every walled axis. A new ball must not
+  // overlap them either (a second pack next to or over an earlier one); none in the first pack.
+  const ParticleStore& existing = sim.particles;
+  std::vector<std::uint32_t> near;
+  double near_rmax = 0.0;
+  for (std::size_t i = 0; i < existing.size(); ++i) {
+    const double reach = existing.radius[i] + rmax;
+    bool close = true;
+    for (int a = 0; a < 3 && close; ++a)
+      close = periodic[a] || (existing.position[i][a] > s.lo[a] - reach && existing.position[i][a] < s.hi[a] + reach);
+    if (!close) continue;
+    near.push_back(static_cast<std::uint32_t>(i));
+    near_rmax = std::max(near_rmax, existing.radius[i]);
+  }
+  // Cells of at least the largest contact distance, so that a candidate's overlaps lie in the 27
+  // cells about it.
+  const double h = std::max(2.0 * rmax, rmax + near_rmax);
   const Vec3 len = s.hi - s.lo;
   std::array<long, 3> n{};
   for (int k = 0; k < 3; ++k) n[k] = std::max(1L, static_cast<long>(len[k] / h));
@@ -58,7 +76,14 @@ std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng,
   std::unordered_map<long, std::vector<std::uint32_t>> grid;
   std::vector<Vec3> placed;
   std::vector<double> placed_r;
-  const auto& periodic = sim.domain.periodic;
+  // The nearby balls of the model come first; the new balls follow from first_new.
+  for (const std::uint32_t i : near) {
+    grid[key(cell_of(existing.position[i], 0), cell_of(existing.position[i], 1), cell_of(existing.position[i], 2))]
+        .push_back(static_cast<std::uint32_t>(placed.size()));
+    placed.push_back(existing.position[i]);
+    placed_r.push_back(existing.radius[i]);
+  }
+  const std::size_t first_new = placed.size();
 
   for (std::size_t k = 0; k < radii.size(); ++k) {
     if (stop_requested && stop_requested()) throw PackingStopped{};
@@ -116,16 +141,18 @@ std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng,
     if (!ok)
       throw InputError(fmt::format(
           "pack: placed only {} of {} balls after {} attempts for the next one; the requested {} cannot be "
-          "reached by random insertion at radius_scale = {} (lower the count or porosity target, or insert at a "
+          "reached by random insertion at radius_scale = {}{} (lower the count or porosity target, or insert at a "
           "smaller radius_scale and use an 'expand' stage)",
           k, radii.size(), s.max_attempts,
           s.count > 0 ? fmt::format("count = {}", s.count) : fmt::format("target_porosity = {}", s.target_porosity),
-          s.radius_scale));
+          s.radius_scale,
+          near.empty() ? std::string()
+                       : fmt::format(" beside the {} balls of earlier stages in or next to the region", near.size())));
     grid[key(cell_of(x, 0), cell_of(x, 1), cell_of(x, 2))].push_back(static_cast<std::uint32_t>(placed.size()));
     placed.push_back(x);
     placed_r.push_back(r);
   }
-  for (std::size_t k = 0; k < placed.size(); ++k) {
+  for (std::size_t k = first_new; k < placed.size(); ++k) {
     ParticleInit p;
     p.position = placed[k];
     p.radius = placed_r[k];
@@ -135,7 +162,7 @@ std::size_t pack_random(Simulation& sim, const PackSettings& s, Random& rng,
   }
   sim.request_rebuild();
   sim.dt = 0.0;
-  return placed.size();
+  return placed.size() - first_new;
 }
 
 void scale_radii(Simulation& sim, double ratio) {
