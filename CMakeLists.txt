@@ -51,6 +51,7 @@ add_library(dembreak_lib
   src/specimen/SpecimenMetrics.cpp
   src/specimen/SizeDistribution.cpp
   src/specimen/BondInstaller.cpp
+  src/specimen/PlacedBalls.cpp
   src/io/Units.cpp
   src/io/Config.cpp
   src/io/AtomicFile.cpp

@@ -90,6 +90,32 @@ nlohmann::json bond_summary(const Simulation& sim) {
           {"broken_by_stage", by_stage}};
 }
 
+/// The balls held at a prescribed velocity and spin (a `prescribe` stage) and what holds them
+/// there: the resultant force and moment of their contacts, bonds and gravity in the last cycle
+/// (docs/model.md §0.3: a bond's moment and the lever arm of its force), which the prescribed
+/// motion balances. Listed by id, the first 100; their total force always.
+nlohmann::json prescribed_summary(const Simulation& sim) {
+  const ParticleStore& p = sim.particles;
+  std::vector<std::pair<std::uint64_t, std::size_t>> held;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (has_flag(p.flags[i], ParticleFlag::fixed_velocity)) held.emplace_back(p.id[i], i);
+  std::sort(held.begin(), held.end());
+  const auto triple = [](const Vec3& v) { return nlohmann::json{v.x, v.y, v.z}; };
+  Vec3 total{};
+  nlohmann::json balls = nlohmann::json::array();
+  for (const auto& [id, i] : held) {
+    total += p.force[i];
+    if (balls.size() < 100)
+      balls.push_back({{"id", id},
+                       {"position_m", triple(p.position[i])},
+                       {"velocity_m_s", triple(p.velocity[i])},
+                       {"spin_rad_s", triple(p.angular_velocity[i])},
+                       {"force_N", triple(p.force[i])},
+                       {"torque_Nm", triple(p.torque[i])}});
+  }
+  return {{"count", held.size()}, {"force_N", triple(total)}, {"balls", balls}};
+}
+
 /// Refuses facing planes that have crossed (the specimen side of one lies behind the other).
 void check_walls_apart(Config& root, const Simulation& sim) {
   for (std::size_t i = 0; i < sim.walls.size(); ++i)
@@ -594,6 +620,10 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       {"specimen", specimen_summary(sim, stages)},
       {"stages", stages},
   };
+  // Only when some ball is held, so that the summaries of scenarios without one stay as they were.
+  if (std::any_of(sim.particles.flags.begin(), sim.particles.flags.end(),
+                  [](std::uint8_t f) { return has_flag(f, ParticleFlag::fixed_velocity); }))
+    summary["prescribed"] = prescribed_summary(sim);
   // The last breakout analysis (docs/model.md §9) also at the top level.
   for (const auto& st : stages)
     if (st.contains("breakout")) summary["breakout"] = st["breakout"];

@@ -273,8 +273,8 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
   const std::string type = cfg.choice("type", std::nullopt,
                                       {"pack", "expand", "bond", "cycle", "move_wall", "strain_cell", "servo",
                                        "remove_floaters", "friction", "save", "drill", "measure", "bond_strength", "figure", "breakout", "vtk",
-                                       "crushing", "crushing_onset", "triaxial"});
-  std::unique_ptr<Stage> stage = make_genesis_stage(type, cfg, sim);
+                                       "crushing", "crushing_onset", "triaxial", "place", "prescribe"});
+  std::unique_ptr<Stage> stage = make_genesis_stage(type, cfg, sim, material, index);
   if (!stage) stage = make_borehole_stage(type, cfg, sim);
   if (!stage) stage = make_breakout_stage(type, cfg, sim, drilled_radius);
   if (!stage) stage = make_vtk_stage(type, cfg, sim);

@@ -29,8 +29,10 @@ struct EquilibriumCriteria {
 /// `origin`. Throws SimulationError with the reached stresses after max_cycles.
 std::uint64_t equilibrate(StageContext& ctx, const EquilibriumCriteria& eq, std::uint64_t origin);
 EquilibriumCriteria read_equilibrium(Config& cfg, std::uint64_t default_max_cycles);
-/// servo, remove_floaters, friction, save; nullptr for other types.
-std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, const Simulation& sim);
+/// place, prescribe, servo, remove_floaters, friction, bond_strength, save; nullptr for other
+/// types. `index` is the stage's position in the scenario.
+std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, const Simulation& sim,
+                                          const MaterialDefaults& material, std::size_t index);
 /// drill, measure; nullptr for other types.
 std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg, const Simulation& sim);
 /// breakout (BreakoutStage.cpp), vtk (VtkStage.cpp); nullptr for other types.

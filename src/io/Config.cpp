@@ -177,6 +177,22 @@ std::vector<double> Config::quantity_list(std::string_view key, Dimension dim, R
   return out;
 }
 
+std::vector<std::int64_t> Config::integer_list(std::string_view key, std::int64_t lo, std::int64_t hi) {
+  const toml::node* n = get(key);
+  if (!n) fail(key, "missing required key (array of integers)");
+  const toml::array* a = n->as_array();
+  if (!a || a->empty()) fail(key, "expected a non-empty array of integers");
+  std::vector<std::int64_t> out;
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const toml::node& e = *a->get(k);
+    if (!e.is_integer()) fail(key, fmt::format("element {} is not an integer", k));
+    const std::int64_t v = *e.value<std::int64_t>();
+    if (v < lo || v > hi) fail(key, fmt::format("element {} = {} is out of range: allowed [{}, {}]", k, v, lo, hi));
+    out.push_back(v);
+  }
+  return out;
+}
+
 std::vector<Vec3> Config::point_list(std::string_view key, Dimension dim, int components) {
   const toml::node* n = get(key);
   const std::string shape = fmt::format("array of [{}] points ({})", components == 2 ? "x, y" : "x, y, z",

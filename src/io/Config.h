@@ -58,6 +58,9 @@ class Config {
   std::vector<std::string> string_list(std::string_view key, std::vector<std::string> fallback);
   /// A required non-empty array of quantities, each converted to SI and checked against `range`.
   std::vector<double> quantity_list(std::string_view key, Dimension dim, Range range = {});
+  /// A required non-empty array of integers, each in [lo, hi].
+  std::vector<std::int64_t> integer_list(std::string_view key, std::int64_t lo,
+                                         std::int64_t hi = std::numeric_limits<std::int64_t>::max());
   /// A required non-empty array of points, each an array of `components` (2 or 3) quantities.
   std::vector<Vec3> point_list(std::string_view key, Dimension dim, int components);
   /// The keys present in this table, in key order (toml++ keeps tables sorted).

@@ -16,7 +16,7 @@ struct Unit {
   double factor;
 };
 constexpr double deg = 1.0;  // angles are kept in degrees
-constexpr std::array<Unit, 40> units{{
+constexpr std::array<Unit, 41> units{{
     {"m", Dimension::length, 1.0},          {"cm", Dimension::length, 1e-2},
     {"mm", Dimension::length, 1e-3},        {"um", Dimension::length, 1e-6},
     {"µm", Dimension::length, 1e-6},        {"km", Dimension::length, 1e3},
@@ -37,6 +37,7 @@ constexpr std::array<Unit, 40> units{{
     {"deg", Dimension::angle, deg},         {"rad", Dimension::angle, 180.0 / std::numbers::pi},
     {"kg", Dimension::mass, 1.0},           {"g", Dimension::mass, 1e-3},
     {"%", Dimension::dimensionless, 1e-2},  {"1/min", Dimension::rate, 1.0 / 60.0},
+    {"rad/s", Dimension::rate, 1.0},  // a spin: the radian is the unit of an angle in SI
 }};
 }  // namespace
 
@@ -61,7 +62,7 @@ std::string_view dimension_name(Dimension d) {
     case Dimension::stiffness:
       return "stiffness (N/m, kN/m, MN/m, GN/m)";
     case Dimension::rate:
-      return "rate (1/s)";
+      return "rate (1/s, rad/s)";
     case Dimension::angle:
       return "angle (deg, rad)";
     case Dimension::mass:

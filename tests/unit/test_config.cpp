@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
@@ -195,6 +196,17 @@ TEST(unitConfig, IntegerRangeAndWholeFloats) {
   EXPECT_CONTAINS(e, "c: value -1 is out of range");
   e = error_of([&] { (void)root.integer("d", std::nullopt, 0); });  // too big to be exact
   EXPECT_CONTAINS(e, "d: expected an integer");
+}
+
+TEST(unitConfig, IntegerLists) {
+  toml::table t = parse("a = [3, 0, 7]\nb = [1, 2.5]\nc = [1, -4]\nd = []\ne = 5\n");
+  Config root = root_of(t);
+  EXPECT_EQ(root.integer_list("a", 0), (std::vector<std::int64_t>{3, 0, 7}));
+  EXPECT_CONTAINS(error_of([&] { (void)root.integer_list("b", 0); }), "scenario.toml:2:5: b: element 1 is not an integer");
+  EXPECT_CONTAINS(error_of([&] { (void)root.integer_list("c", 0); }), "c: element 1 = -4 is out of range: allowed [0, ");
+  EXPECT_CONTAINS(error_of([&] { (void)root.integer_list("d", 0); }), "d: expected a non-empty array of integers");
+  EXPECT_CONTAINS(error_of([&] { (void)root.integer_list("e", 0); }), "e: expected a non-empty array of integers");
+  EXPECT_CONTAINS(error_of([&] { (void)root.integer_list("f", 0); }), "f: missing required key (array of integers)");
 }
 
 TEST(unitConfig, ChoiceListsTheAllowedValues) {

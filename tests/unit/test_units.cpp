@@ -122,7 +122,8 @@ TEST(unitUnits, Stiffness) {
 TEST(unitUnits, Rate) {
   for (const Case& c : std::vector<Case>{{"20 1/s", Dimension::rate, 20.0},
                                          {"20 /s", Dimension::rate, 20.0},
-                                         {"30 1/min", Dimension::rate, 0.5}})
+                                         {"30 1/min", Dimension::rate, 0.5},
+                                         {"12.5 rad/s", Dimension::rate, 12.5}})
     expect_si(c);
 }
 
