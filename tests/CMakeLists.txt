@@ -40,6 +40,16 @@ else()
   set_tests_properties(cli.regression PROPERTIES TIMEOUT 300)
 endif()
 
+# Two-body verification through the command line (docs/verification.md, "Two-body tests"): two
+# placed balls bonded and turned at a prescribed spin (bending, pure bending, twist) against the
+# parallel bond's closed forms, its failure loads, the same pair from a CSV file, a resume inside
+# the prescribed cycling, and a ball held at a velocity under gravity, then released.
+add_test(NAME verification.two_body
+         COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
+                 python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_two_body.py $<TARGET_FILE:dembreak>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios ${CMAKE_BINARY_DIR}/fixtures/two-body)
+set_tests_properties(verification.two_body PROPERTIES TIMEOUT 120)
+
 # The quick specimen is generated once and shared by the tests that need one (ctest fixture).
 set(QUICK_SPECIMEN_DIR ${CMAKE_BINARY_DIR}/fixtures/quick-specimen)
 add_test(NAME specimen.quick.generate

@@ -442,6 +442,19 @@ expect_input_error triaxial_zero_rate "$(loc triaxial_zero_rate stages\\.0\\.str
 expect_input_error triaxial_bad_drop "$(loc triaxial_bad_drop stages\\.0\\.post_peak_drop):.*1\\.5.*out of range" "$BAD/triaxial_bad_drop.toml"
 expect_input_error triaxial_unknown_key "$(loc triaxial_unknown_key stages\\.0\\.confinement): unknown key" "$BAD/triaxial_unknown_key.toml"
 expect_input_error triaxial_no_walls "stages\\.0\\.axis: a triaxial test needs exactly one planar wall" "$BAD/triaxial_no_walls.toml"
+# The place and prescribe stages: the key, or the ball (index, key or file line, position) and
+# what it meets; before the run when the scenario alone decides it (the first stage places into the
+# model as the scenario gives it), else when the stage runs.
+expect_input_error place_negative_radius "$(loc place_negative_radius stages\\.0\\.balls\\.1\\.radius): .*out of range" "$BAD/place_negative_radius.toml"
+expect_input_error place_overlap "place_overlap\\.toml: stages\\.0: stage 'pair': ball 1 \\(stages\\.0\\.balls\\.1\\) at \\(0\\.0055, 0\\.005, 0\\.005\\) m, radius 0\\.001 m, overlaps ball 0 of this stage" "$BAD/place_overlap.toml"
+expect_input_error place_outside_wall "place_outside_wall\\.toml: stages\\.0: stage 'ball': ball 0 .* overlaps wall 'zmax' by 0\\.0005 m" "$BAD/place_outside_wall.toml"
+expect_input_error place_into_pack "stage 'extra': ball 0 \\(stages\\.1\\.balls\\.0\\) at \\(0\\.005, 0\\.005, 0\\.005\\) m, radius 0\\.002 m, overlaps ball id [0-9]+" "$BAD/place_into_pack.toml"
+expect_input_error place_file_missing "$(loc place_file stages\\.0\\.file): ball file 'no-such-balls\\.csv': cannot open it" "$BAD/place_file.toml"
+printf 'x,y,z,radius\n0.005,0.005,0.005,-0.001\n' >"$WORK/negative_radius.csv"
+expect_input_error place_file_negative_radius "stages\\.0\\.file: ball file '.*negative_radius\\.csv':2: radius -0\\.001 m must be positive" \
+  "$BAD/place_file.toml" --set "stages.0.file=$WORK/negative_radius.csv"
+expect_input_error prescribe_unknown_id "stage 'hold': ids: ball id 5 does not exist \\(the model holds 2 balls, ids up to 1\\)" "$BAD/prescribe_unknown_id.toml"
+expect_input_error prescribe_two_selections "$(loc prescribe_two_selections stages\\.1\\.id_range): select the balls by exactly one of" "$BAD/prescribe_two_selections.toml"
 
 # ---------------------------------------------------------------- analytic solutions -------
 # analytic ARGS...: dembreak analytic ARGS; sets RC, AOUT (stdout file), AERR (stderr file).
