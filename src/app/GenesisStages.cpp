@@ -370,8 +370,8 @@ std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, 
                "give either balls = [{ position = [x, y, z], radius = \"1 mm\" }, ...] or file = \"balls.csv\", "
                "not both");
     if (cfg.has("file")) {
-      // Relative to the working directory, as a size_distribution file.
-      const std::string file = cfg.string("file", std::nullopt);
+      // Relative to the scenario file (from --set: the working directory), as every input path.
+      const std::string file = cfg.input_path("file", std::nullopt);
       try {
         s->balls = read_placed_balls(file, density, friction);
       } catch (const InputError& e) {
