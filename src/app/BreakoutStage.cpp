@@ -300,16 +300,17 @@ class BreakoutStage final : public Stage {
     write_file_atomically(ctx.out_dir / section_file, out);
   }
 
-  /// The damage after P: bond failures at their contact points and crushed grains at their centroids.
+  /// The damage after P: bond failures at their contact points and crushed grains at their centroids,
+  /// each with its cycle as history.csv counts steps (so every row's step exceeds P's).
   void write_damage(const StageContext& ctx, const breakout::BreakoutInput& in) const {
     std::string out = "step,stage,kind,x,y,z\n";
     for (const auto& e : in.bond_breaks)
       if (e.step >= in.pre_drill_step)
-        fmt::format_to(std::back_inserter(out), "{},{},{},{:.9e},{:.9e},{:.9e}\n", e.step, in.stage_names.at(e.stage),
+        fmt::format_to(std::back_inserter(out), "{},{},{},{:.9e},{:.9e},{:.9e}\n", reported_step(e.step), in.stage_names.at(e.stage),
                        e.mode == breakout::BreakMode::tension ? "tension" : "shear", e.point.x, e.point.y, e.point.z);
     for (const auto& e : in.crushing)
       if (e.step >= in.pre_drill_step)
-        fmt::format_to(std::back_inserter(out), "{},{},crushed,{:.9e},{:.9e},{:.9e}\n", e.step,
+        fmt::format_to(std::back_inserter(out), "{},{},crushed,{:.9e},{:.9e},{:.9e}\n", reported_step(e.step),
                        in.stage_names.at(e.stage), e.position.x, e.position.y, e.position.z);
     write_file_atomically(ctx.out_dir / damage_file, out);
   }

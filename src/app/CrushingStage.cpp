@@ -66,8 +66,10 @@ void parse_crushing(Config cfg, CrushingSettings& s) {
 
 void write_crushing_log(const std::filesystem::path& path, const Simulation& sim) {
   std::string out = "step,stage,particle_id,x,y,z,radius,sigma_ch,strength\n";
+  // The cycle of the crushing as history.csv counts it; σ_ch and σ_crush in full double precision
+  // (a row holds σ_ch ≥ σ_crush, docs/model.md §6.1).
   for (const CrushEvent& e : sim.crushing.events)
-    out += fmt::format("{},{},{},{:.9e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e}\n", e.step, sim.stage_names.at(e.stage), e.id,
+    out += fmt::format("{},{},{},{:.9e},{:.9e},{:.9e},{:.9e},{:.17g},{:.17g}\n", reported_step(e.step), sim.stage_names.at(e.stage), e.id,
                        e.position.x, e.position.y, e.position.z, e.radius, e.sigma_ch, e.strength);
   write_file_atomically(path, out);
 }

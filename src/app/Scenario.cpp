@@ -63,8 +63,9 @@ void parse_material(Config cfg, Simulation& sim, MaterialDefaults& defaults) {
 void write_crack_log(const std::filesystem::path& path, const Simulation& sim) {
   std::string out = "step,time,stage,mode,x,y,z,id_a,id_b,radius_multiplier,sigma_max,tau_max\n";
   for (const BondBreak& e : sim.bonds.breaks)
-    // The strengths at the failure, in full double precision (they are compared with σ̄_c, c̄).
-    out += fmt::format("{},{:.10e},{},{},{:.9e},{:.9e},{:.9e},{},{},{:.6f},{:.17g},{:.17g}\n", e.step, e.time,
+    // The cycle of the failure as history.csv counts it, at the time its cycle began; λ̄ and the
+    // stresses at the failure in full double precision (they are compared with σ̄_c, c̄).
+    out += fmt::format("{},{:.10e},{},{},{:.9e},{:.9e},{:.9e},{},{},{:.17g},{:.17g},{:.17g}\n", reported_step(e.step), e.time,
                        sim.stage_names.at(e.stage), e.mode == BondState::broken_tension ? "tension" : "shear",
                        e.point.x, e.point.y, e.point.z, e.id_a, e.id_b, e.radius_multiplier, e.sigma_max, e.tau_max);
   write_file_atomically(path, out);

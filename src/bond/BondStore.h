@@ -21,6 +21,12 @@ struct BondBreak {
   double sigma_max = 0.0, tau_max = 0.0;
 };
 
+/// The step an output file gives a logged event (a bond failure here, a crushed grain in the
+/// crushing log, which logs alike): the number of the cycle it happened in, as history.csv counts
+/// steps (its row N is the state after N cycles, the first row that counts the event). The logs
+/// keep the step count at the start of that cycle (docs/model.md §9), one less.
+constexpr std::uint64_t reported_step(std::uint64_t logged_step) { return logged_step + 1; }
+
 class BondStore {
  public:
   std::vector<ParallelBond> bonds;

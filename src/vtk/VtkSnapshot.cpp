@@ -100,7 +100,7 @@ PolyData bonds_polydata(const Simulation& sim) {
     d.verts.push_back({d.points.size()});
     d.points.push_back(e.point);
     state.values.push_back(e.mode == BondState::broken_tension ? 1.0 : 2.0);
-    step.values.push_back(static_cast<double>(e.step));
+    step.values.push_back(static_cast<double>(reported_step(e.step)));
   }
   const std::vector<std::uint32_t> slot = sim.slot_of_id();
   const auto slot_of = [&](std::uint64_t id) {

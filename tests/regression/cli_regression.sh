@@ -212,6 +212,17 @@ expect_input_error infinite_value "$(loc infinite_value material\\.contact_modul
 
 # ---------------------------------------------------------------- bonds and crack log -------
 BONDED="$SCEN/bonded.toml"
+events_match_history() {  # events_match_history DIR LOG COLUMN: history's COLUMN = events of LOG up to its step
+  python3 - "$@" <<'PY'
+import bisect, csv, sys
+d, log, column = sys.argv[1:]
+steps = sorted(int(r["step"]) for r in csv.DictReader(open(f"{d}/{log}")))
+rows = list(csv.DictReader(open(f"{d}/history.csv")))
+# The row of step N is the state after N cycles: it counts the events of steps <= N (user guide, "Steps").
+bad = [r["step"] for r in rows if int(r[column]) != bisect.bisect_right(steps, int(r["step"]))]
+assert steps and rows and not bad, (len(steps), bad[:5])
+PY
+}
 crack_log_matches_summary() {
   python3 - "$1" <<'PY'
 import csv, json, sys
@@ -233,6 +244,8 @@ if run_ok bonded.a "$BONDED" --threads 2; then
     crack_log_matches_summary "$WORK/bonded.a"
   check "cracks.csv has a header row naming its columns" \
     bash -c 'head -1 "$1/cracks.csv" | grep -q "^step,time,stage,mode,x,y,z,id_a,id_b,radius_multiplier,sigma_max,tau_max$"' _ "$WORK/bonded.a"
+  check "cracks.csv counts steps as history.csv does: the row of step N counts the failures of steps <= N" \
+    events_match_history "$WORK/bonded.a" cracks.csv broken_bonds
   if run_ok bonded.b "$BONDED" --threads 1; then
     check "bonded run: identical crack log and summary with 1 and 2 threads" \
       bash -c 'cmp -s "$1/cracks.csv" "$2/cracks.csv" && cmp -s "$1/summary.json" "$2/summary.json"' _ "$WORK/bonded.a" "$WORK/bonded.b"
@@ -261,6 +274,8 @@ if run_ok crushing.a "$CRUSHING" --threads 2; then
     bash -c 'head -1 "$1/crushing.csv" | grep -qx "step,stage,particle_id,x,y,z,radius,sigma_ch,strength"' _ "$WORK/crushing.a"
   check "crushing run: crushing.csv rows match summary.json, each grain once, sigma_ch >= strength" \
     crushing_log_matches_summary "$WORK/crushing.a"
+  check "crushing.csv counts steps as history.csv does: the row of step N counts the grains crushed in steps <= N" \
+    events_match_history "$WORK/crushing.a" crushing.csv crushed
   if run_ok crushing.b "$CRUSHING" --threads 1; then
     check "crushing run: identical crushing.csv, cracks.csv and summary with 1 and 2 threads" \
       bash -c 'cmp -s "$1/crushing.csv" "$2/crushing.csv" && cmp -s "$1/cracks.csv" "$2/cracks.csv" &&
