@@ -28,6 +28,8 @@ find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+# Compressed binary VTK files (vtkZLibDataCompressor): Debian's zlib1g-dev.
+find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
 
@@ -78,6 +80,7 @@ add_library(dembreak_lib
   src/region/Region.cpp
   src/measure/Measurement.cpp
   src/measure/InertialNumber.cpp
+  src/measure/ContactForces.cpp
   src/breakout/BreakoutAnalysis.cpp
   src/vtk/VtkWriter.cpp
   src/vtk/VtkSnapshot.cpp
@@ -108,7 +111,7 @@ target_compile_definitions(dembreak_lib PRIVATE DEMBREAK_TOOLS_DIR="${PROJECT_SO
 target_compile_options(dembreak_lib PRIVATE ${DEMBREAK_WARNINGS})
 target_link_libraries(dembreak_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
                                           PkgConfig::TOMLPLUSPLUS)
-target_link_libraries(dembreak_lib PRIVATE CLI11::CLI11)
+target_link_libraries(dembreak_lib PRIVATE CLI11::CLI11 ZLIB::ZLIB)
 if(DEMBREAK_NATIVE)
   target_compile_options(dembreak_lib PUBLIC -march=native)
 endif()

@@ -19,6 +19,8 @@ if(VERIFICATION_TESTS)
   dembreak_test_exe(verification_tests ${VERIFICATION_TESTS})
   # Stored files the tests read (e.g. a checkpoint of an older format).
   target_compile_definitions(verification_tests PRIVATE DEMBREAK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/verification/data")
+  # The VTK test inflates the compressed arrays itself.
+  target_link_libraries(verification_tests PRIVATE ZLIB::ZLIB)
 endif()
 
 # The layering of ARCHITECTURE.md ("Layering") in the includes of src/: the table is read from the
@@ -29,6 +31,15 @@ add_test(NAME architecture.include_layering_self_test
          COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check_layering.py --self-test)
 set_tests_properties(architecture.include_layering architecture.include_layering_self_test PROPERTIES
                      TIMEOUT 60 LABELS unit)
+
+# The checks that read VTK files with VTK's reader run on Debian's Python, where python3-vtk9 installs
+# (the figure stage's rule); another Python with the vtk module may be given.
+if(EXISTS /usr/bin/python3)
+  set(DEMBREAK_VTK_PYTHON_DEFAULT /usr/bin/python3)
+else()
+  set(DEMBREAK_VTK_PYTHON_DEFAULT python3)
+endif()
+set(DEMBREAK_VTK_PYTHON ${DEMBREAK_VTK_PYTHON_DEFAULT} CACHE STRING "Python with VTK's module (python3-vtk9) for the VTK checks")
 
 # Command-line regression tests: determinism and bad input, through the real binary.
 add_test(NAME cli.regression
@@ -182,7 +193,7 @@ foreach(variant damaged control)
   set_tests_properties(specimen.quick.breakout_${variant} PROPERTIES FIXTURES_REQUIRED quick_specimen
                        FIXTURES_SETUP quick_breakout_${variant} TIMEOUT 300 LABELS specimen)
   add_test(NAME specimen.quick.breakout_${variant}_checks
-           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_breakout.py
+           COMMAND ${DEMBREAK_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_breakout.py
                    ${CMAKE_BINARY_DIR}/fixtures/quick-breakout-${variant} ${variant})
   set_tests_properties(specimen.quick.breakout_${variant}_checks PROPERTIES FIXTURES_REQUIRED quick_breakout_${variant}
                        TIMEOUT 60 LABELS specimen)
@@ -221,8 +232,10 @@ foreach(seed 2024 7 11)
   set(QUICK_RUN_SET --set seed=${seed}
                     --set stages.breakout.control=${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control${tag})
   if(seed STREQUAL "2024")
-    # Every 1100th step kept as checkpoint-STEP-STAGE.ckpt, for the resume proof below.
-    list(APPEND QUICK_RUN_SET --set output.checkpoint_interval=1100 --set output.keep_checkpoints=true)
+    # Every 1100th step kept as checkpoint-STEP-STAGE.ckpt, for the resume proof below, which also
+    # compares the VTK frames written every 5500 steps.
+    list(APPEND QUICK_RUN_SET --set output.checkpoint_interval=1100 --set output.keep_checkpoints=true
+                              --set output.vtk_interval=5500)
   endif()
   add_test(NAME breakout.quick.run${tag}
            COMMAND $<TARGET_FILE:dembreak> run --overwrite ${PROJECT_SOURCE_DIR}/examples/quick-breakout.toml
@@ -259,7 +272,7 @@ foreach(scope suite study)
                    ${PROJECT_SOURCE_DIR}/examples/quick-breakout.toml ${CMAKE_BINARY_DIR}/fixtures/breakout-quick
                    ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-resume-${scope} ${which}
                    -- --set seed=2024 --set stages.breakout.control=${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control
-                   --set output.checkpoint_interval=1100 --set output.keep_checkpoints=true)
+                   --set output.checkpoint_interval=1100 --set output.keep_checkpoints=true --set output.vtk_interval=5500)
   set_tests_properties(breakout.quick.resume_${scope} PROPERTIES
                        FIXTURES_REQUIRED "breakout_quick_run;breakout_quick_control" TIMEOUT 900 LABELS "${labels}")
 endforeach()
@@ -288,6 +301,30 @@ add_test(NAME breakout.quick.study_rule_checks
                  ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-study-rule ${CMAKE_BINARY_DIR}/fixtures/breakout-quick-control)
 set_tests_properties(breakout.quick.study_rule_checks PROPERTIES
                      FIXTURES_REQUIRED "breakout_quick_study_rule;breakout_quick_control" TIMEOUT 60 LABELS breakout)
+
+# Force and VTK output (docs/user-guide.md, `forces` and `vtk` stages, `[output] vtk_*`) on a small
+# bonded packing loaded until some bonds break: the force tables against summary.json and closed
+# forms; every VTK file read by VTK's reader and checked against summary.json, the history, the
+# crack log and the force tables, for the compressed default and, rerun, binary uncompressed and
+# ASCII; and a resume inside the expansion and the settling, frames and collection included.
+set(FORCES_VTK ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/forces-vtk.toml)
+set(FORCES_VTK_SET --set output.checkpoint_interval=600 --set output.keep_checkpoints=true)
+add_test(NAME output.forces_vtk.run
+         COMMAND $<TARGET_FILE:dembreak> run --overwrite ${FORCES_VTK} --out ${CMAKE_BINARY_DIR}/fixtures/forces-vtk
+                 --quiet ${FORCES_VTK_SET})
+set_tests_properties(output.forces_vtk.run PROPERTIES FIXTURES_SETUP forces_vtk TIMEOUT 120 LABELS output)
+add_test(NAME output.forces_vtk.forces
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_forces.py ${CMAKE_BINARY_DIR}/fixtures/forces-vtk)
+add_test(NAME output.forces_vtk.vtk_files
+         COMMAND ${DEMBREAK_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_vtk_output.py $<TARGET_FILE:dembreak>
+                 ${FORCES_VTK} ${CMAKE_BINARY_DIR}/fixtures/forces-vtk ${CMAKE_BINARY_DIR}/fixtures/forces-vtk-encodings
+                 -- ${FORCES_VTK_SET})
+add_test(NAME output.forces_vtk.resume
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_resume.py $<TARGET_FILE:dembreak> ${FORCES_VTK}
+                 ${CMAKE_BINARY_DIR}/fixtures/forces-vtk ${CMAKE_BINARY_DIR}/fixtures/forces-vtk-resume
+                 --stages expand,settle -- ${FORCES_VTK_SET})
+set_tests_properties(output.forces_vtk.forces output.forces_vtk.vtk_files output.forces_vtk.resume PROPERTIES
+                     FIXTURES_REQUIRED forces_vtk TIMEOUT 300 LABELS output)
 
 # Triaxial tests: a tiny 2:1 specimen with its own genesis, compressed at 0 and 5 MPa,
 # then its curves, peaks, Mohr-Coulomb fit and figure checked.

@@ -213,6 +213,14 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
     sc.history_interval = static_cast<std::uint64_t>(cfg.integer("history_interval", 100, 0));
     sc.checkpoint_interval = static_cast<std::uint64_t>(cfg.integer("checkpoint_interval", 0, 0));
     sc.keep_checkpoints = cfg.boolean("keep_checkpoints", false);
+    sc.vtk_interval = static_cast<std::uint64_t>(cfg.integer("vtk_interval", 0, 0));
+    VtkOutput& frames = sc.vtk_frames;
+    frames.directory = cfg.output_name("vtk_directory", "vtk");
+    frames.collection = cfg.output_name("vtk_collection", "series.pvd");
+    if (std::filesystem::path(frames.collection).extension() != ".pvd")
+      cfg.fail("vtk_collection", fmt::format("'{}' must end in .pvd", frames.collection));
+    frames.encoding = read_vtk_encoding(cfg, "vtk_format", "vtk_compress");
+    frames.contacts = cfg.boolean("vtk_contacts", true);
     cfg.finish();
   }
   auto stage_tables = root.array_of_tables("stages");
@@ -405,12 +413,19 @@ nlohmann::json specimen_summary(const Simulation& sim, const nlohmann::json& sta
 }
 
 /// What a resume must share with the run that wrote its checkpoint: the resolved scenario but its
-/// [output] table (intervals and file settings may change between the two). For a checkpoint of
-/// an older format, the defaults that format's dembreak did not yet write are left out: before
-/// format 7, `material.contact_law` (the linear law was the only one).
+/// [output] table and the vtk stages' encoding (intervals and file settings may change between
+/// the two). For a checkpoint of an older format, the defaults that format's dembreak did not yet
+/// write are left out: before format 7, `material.contact_law` (the linear law was the only one).
 std::string resume_identity(const toml::table& resolved, std::uint32_t written_format = checkpoint_format_version) {
   toml::table t = resolved;
   t.erase("output");
+  // How a vtk stage encodes its files changes no result, as the [output] keys do not (and
+  // dembreaks before these keys wrote none).
+  if (auto* stages = t["stages"].as_array())
+    for (auto& stage : *stages)
+      if (auto* table = stage.as_table(); table && table->get_as<std::string>("type") &&
+                                          **table->get_as<std::string>("type") == "vtk")
+        for (const char* key : {"format", "compress", "contacts"}) table->erase(key);
   if (written_format < 7)
     if (auto* material = t["material"].as_table())
       if (material->get_as<std::string>("contact_law") && **material->get_as<std::string>("contact_law") == "linear")
@@ -472,6 +487,8 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
     stages = nlohmann::json::parse(resume_at.reports_json);
     history.restore(resume_at.history_csv);
   }
+  // Collections continue from the checkpoint's time (VtkCollections).
+  VtkCollections collections(options.resume.empty() ? std::nullopt : std::optional<double>(sim.time));
   install_interrupt_handlers();
   // Wall-clock seconds per stage go to timing.json, apart from the reproducible outputs.
   nlohmann::json timing = nlohmann::json::array();
@@ -485,7 +502,11 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       sim.stage_index = static_cast<std::uint32_t>(sim.stage_names.size() - 1);
     }
     StageContext ctx{sim, rng, history, progress, stage.name, k, sc.stages.size(), sc.history_interval,
-                     options.out_dir, 0, {}, 0.0, {}, resumed, sc.checkpoint_interval, sc.keep_checkpoints, {}};
+                     options.out_dir, 0, {}, 0.0, {}, resumed, sc.checkpoint_interval, sc.keep_checkpoints, {},
+                     &collections, sc.vtk_interval, {}};
+    ctx.write_vtk_frame = [&](const Simulation& model) {
+      (void)write_vtk_state(model, options.out_dir, sc.vtk_frames, vtk_frame_prefix(model.step), collections);
+    };
     if (resumed) {
       ctx.stage_cycles = resume_at.stage_cycles;
       ctx.stage_state = resume_at.stage_state;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "app/VtkOutput.h"
 #include "core/Random.h"
 #include "engine/Simulation.h"
 #include "io/Config.h"
@@ -52,6 +53,12 @@ struct StageContext {
   /// Writes a checkpoint of the run to a path. With `finished_report`, the current stage is
   /// recorded as done (with that report) and a resume starts at the next stage.
   std::function<void(const std::filesystem::path&, const nlohmann::json* finished_report)> save_checkpoint;
+  /// The run's .pvd collections, shared by its vtk stages and frames (null: none shared).
+  VtkCollections* vtk_collections = nullptr;
+  /// A VTK frame of the model every this many steps of cycling (0 = none), written by
+  /// write_vtk_frame; on the step count, as history rows, so that a resumed run writes the same.
+  std::uint64_t vtk_interval = 0;
+  std::function<void(const Simulation&)> write_vtk_frame;
 };
 
 class Stage {
@@ -80,6 +87,10 @@ struct Scenario {
   std::uint64_t history_interval = 100;
   std::uint64_t checkpoint_interval = 0;
   bool keep_checkpoints = false;
+  /// [output] vtk_interval and the frames' files (vtk_directory, vtk_collection, vtk_format,
+  /// vtk_compress, vtk_contacts).
+  std::uint64_t vtk_interval = 0;
+  VtkOutput vtk_frames;
   std::string specimen;  ///< checkpoint the model starts from (empty: from nothing)
   Simulation prototype;  ///< settings and walls; no particles yet
   std::vector<std::unique_ptr<Stage>> stages;

@@ -70,6 +70,8 @@ std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ra
       if (record) ctx.history.record(sim, ctx.stage_name, ratio);
       ctx.progress.update(ctx.stage_cycles, sim.time, ratio);
     }
+    // Before the checkpoint of the same step: a run resumed from it finds the frame written.
+    if (ctx.vtk_interval > 0 && sim.step % ctx.vtk_interval == 0 && ctx.write_vtk_frame) ctx.write_vtk_frame(sim);
     if (check && ratio < until_ratio) break;
     if (const int sig = interrupt_requested()) {
       const std::filesystem::path file = ctx.out_dir / "interrupted.ckpt";
@@ -272,7 +274,7 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
                                   std::size_t index, std::optional<double> drilled_radius) {
   const std::string type = cfg.choice("type", std::nullopt,
                                       {"pack", "expand", "bond", "cycle", "move_wall", "strain_cell", "servo",
-                                       "remove_floaters", "friction", "save", "drill", "measure", "bond_strength", "figure", "breakout", "vtk",
+                                       "remove_floaters", "friction", "save", "drill", "measure", "bond_strength", "figure", "breakout", "vtk", "forces",
                                        "crushing", "crushing_onset", "triaxial"});
   std::unique_ptr<Stage> stage = make_genesis_stage(type, cfg, sim);
   if (!stage) stage = make_borehole_stage(type, cfg, sim);

@@ -33,7 +33,7 @@ EquilibriumCriteria read_equilibrium(Config& cfg, std::uint64_t default_max_cycl
 std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, const Simulation& sim);
 /// drill, measure; nullptr for other types.
 std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg, const Simulation& sim);
-/// breakout (BreakoutStage.cpp), vtk (VtkStage.cpp); nullptr for other types.
+/// breakout (BreakoutStage.cpp), vtk and forces (VtkStage.cpp); nullptr for other types.
 /// `drilled_radius`: the breakout's default hole radius (the last drill stage's).
 std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg, const Simulation& sim,
                                            std::optional<double> drilled_radius);

@@ -147,7 +147,7 @@ class TriaxialStage final : public Stage {
     std::uint64_t cycles = 0;
   };
 
-  /// One confinement on a copy of the current model. No history rows and no periodic
+  /// One confinement on a copy of the current model. No history rows, VTK frames or periodic
   /// checkpoints from the copy; an interrupt saves the model as it was at the start of the stage
   /// (`save_start`).
   Confinement run_confinement(StageContext& ctx, std::size_t k, Progress& progress,
@@ -167,7 +167,9 @@ class TriaxialStage final : public Stage {
                      .checkpoint_interval = 0,
                      .save_checkpoint = [&save_start](const std::filesystem::path& path, const nlohmann::json*) {
                        save_start(path);
-                     }};
+                     },
+                     .vtk_interval = 0,  // no VTK frames of the copies
+                     .write_vtk_frame = {}};
     TriaxialSettings s = settings;
     s.confining_stress = confining;
     Confinement c;

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <unordered_map>
+
+#include "measure/ContactForces.h"
 
 namespace dembreak::vtk {
 
@@ -29,6 +32,13 @@ std::array<Vec3, 2> particle_box(const Simulation& sim) {
       hi[k] = std::max(hi[k], p.position[i][k] + p.radius[i]);
     }
   return {lo, hi};
+}
+
+/// The names the `wall` index arrays refer to, in wall order.
+StringArray wall_names(const Simulation& sim) {
+  StringArray names{"wall_name", {}};
+  for (const Wall& w : sim.walls) names.values.push_back(w.name);
+  return names;
 }
 }  // namespace
 
@@ -94,37 +104,77 @@ PolyData particles_polydata(const Simulation& sim, const std::vector<std::uint8_
 
 PolyData bonds_polydata(const Simulation& sim) {
   PolyData d;
-  DataArray state{"state", 1, true, {}}, step{"step", 1, true, {}};
+  DataArray state{"state", 1, true, {}}, step{"step", 1, true, {}}, radius{"bond_radius", 1, false, {}},
+      fn{"fn", 1, false, {}}, shear{"shear_force", 3, false, {}}, twist{"twisting_moment", 3, false, {}},
+      bend{"bending_moment", 3, false, {}}, sigma{"sigma_max", 1, false, {}}, tau{"tau_max", 1, false, {}};
+  const auto push = [](DataArray& a, const Vec3& v) { a.values.insert(a.values.end(), {v.x, v.y, v.z}); };
+  // A failure's bond by its pair (the last bond of that pair: a later bond stage may bond it again).
+  std::unordered_map<std::uint64_t, double> radius_of;
+  for (const ParallelBond& b : sim.bonds.bonds) radius_of[pair_key(b.id_a, b.id_b)] = b.radius;
   // Vertices first: VTK orders cell data verts, then lines.
   for (const BondBreak& e : sim.bonds.breaks) {
     d.verts.push_back({d.points.size()});
     d.points.push_back(e.point);
     state.values.push_back(e.mode == BondState::broken_tension ? 1.0 : 2.0);
     step.values.push_back(static_cast<double>(reported_step(e.step)));
+    const auto r = radius_of.find(pair_key(e.id_a, e.id_b));
+    radius.values.push_back(r == radius_of.end() ? 0.0 : r->second);
+    fn.values.push_back(0.0);
+    for (DataArray* a : {&shear, &twist, &bend}) push(*a, Vec3{});
+    sigma.values.push_back(e.sigma_max);
+    tau.values.push_back(e.tau_max);
   }
-  const std::vector<std::uint32_t> slot = sim.slot_of_id();
-  const auto slot_of = [&](std::uint64_t id) {
-    return id < slot.size() ? slot[id] : std::numeric_limits<std::uint32_t>::max();
-  };
-  for (const ParallelBond& b : sim.bonds.bonds) {
-    if (b.state != BondState::intact) continue;
-    const std::uint32_t i = slot_of(b.id_a), j = slot_of(b.id_b);
-    if (i == std::numeric_limits<std::uint32_t>::max() || j == std::numeric_limits<std::uint32_t>::max()) continue;
-    Vec3 dx = sim.particles.position[j] - sim.particles.position[i];
-    sim.domain.minimum_image(dx);  // across a periodic boundary the line runs to the nearest image
+  for (const BondForceRecord& b : bond_forces(sim)) {
+    if (b.state != BondState::intact || !b.located) continue;
+    // Across a periodic boundary the line runs to the nearest image.
     d.lines.push_back({d.points.size(), d.points.size() + 1});
-    d.points.push_back(sim.particles.position[i]);
-    d.points.push_back(sim.particles.position[i] + dx);
+    d.points.push_back(b.origin);
+    d.points.push_back(b.origin + b.branch);
     state.values.push_back(0.0);
     step.values.push_back(0.0);
+    radius.values.push_back(b.radius);
+    fn.values.push_back(b.normal_force);
+    push(shear, b.shear_force);
+    push(twist, b.twisting_moment);
+    push(bend, b.bending_moment);
+    sigma.values.push_back(b.sigma_max);
+    tau.values.push_back(b.tau_max);
   }
-  d.cell_data = {state, step};
+  d.cell_data = {state, step, radius, fn, shear, twist, bend, sigma, tau};
+  return d;
+}
+
+PolyData contacts_polydata(const Simulation& sim) {
+  PolyData d;
+  DataArray id_a{"id_a", 1, true, {}}, id_b{"id_b", 1, true, {}}, wall{"wall", 1, true, {}},
+      overlap{"overlap", 1, false, {}}, fn{"fn", 1, false, {}}, normal_force{"normal_force", 3, false, {}},
+      shear{"shear_force", 3, false, {}}, force{"force", 3, false, {}}, bonded{"bonded", 1, true, {}},
+      sliding{"sliding", 1, true, {}};
+  const auto push = [](DataArray& a, const Vec3& v) { a.values.insert(a.values.end(), {v.x, v.y, v.z}); };
+  for (const ContactForceRecord& c : contact_forces(sim)) {
+    const bool at_wall = c.wall != ContactForceRecord::no_wall;
+    d.lines.push_back({d.points.size(), d.points.size() + 1});
+    d.points.push_back(c.origin);
+    d.points.push_back(c.origin + c.branch);
+    id_a.values.push_back(at_wall ? -1.0 : static_cast<double>(c.id_a));
+    id_b.values.push_back(static_cast<double>(c.id_b));
+    wall.values.push_back(at_wall ? static_cast<double>(c.wall) : -1.0);
+    overlap.values.push_back(c.overlap);
+    fn.values.push_back(c.normal_force);
+    push(normal_force, c.normal_force_vector);
+    push(shear, c.shear_force);
+    push(force, c.force);
+    bonded.values.push_back(c.bonded ? 1.0 : 0.0);
+    sliding.values.push_back(c.sliding ? 1.0 : 0.0);
+  }
+  d.cell_data = {id_a, id_b, wall, overlap, fn, normal_force, shear, force, bonded, sliding};
+  d.field_data = {wall_names(sim)};
   return d;
 }
 
 PolyData walls_polydata(const Simulation& sim, int segments) {
   PolyData d;
-  DataArray index{"wall", 1, true, {}};
+  DataArray index{"wall", 1, true, {}}, stress{"stress", 1, false, {}}, force{"force", 3, false, {}};
   const auto box = particle_box(sim);
   const Vec3 centre = 0.5 * (box[0] + box[1]), span = box[1] - box[0];
   for (std::size_t w = 0; w < sim.walls.size(); ++w) {
@@ -145,6 +195,8 @@ PolyData walls_polydata(const Simulation& sim, int segments) {
         d.points.push_back(o + (a * half[0]) * t[0] + (b * half[1]) * t[1]);
       d.polys.push_back({first, first + 1, first + 2, first + 3});
       index.values.push_back(static_cast<double>(w));
+      stress.values.push_back(sim.wall_stress(w));
+      force.values.insert(force.values.end(), {wall.force.x, wall.force.y, wall.force.z});
     } else {
       const Vec3 axis = wall.normal;
       const Vec3 seed = std::abs(axis.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
@@ -166,10 +218,13 @@ PolyData walls_polydata(const Simulation& sim, int segments) {
         const std::uint64_t b = first + 2 * static_cast<std::uint64_t>((k + 1) % segments);
         d.polys.push_back({a, b, b + 1, a + 1});
         index.values.push_back(static_cast<double>(w));
+        stress.values.push_back(sim.wall_stress(w));
+        force.values.insert(force.values.end(), {wall.force.x, wall.force.y, wall.force.z});
       }
     }
   }
-  d.cell_data = {index};
+  d.cell_data = {index, stress, force};
+  d.field_data = {wall_names(sim)};
   return d;
 }
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Checks the outputs of tests/regression/scenarios/quick-breakout.toml (docs/model.md §9 and the
 VTK files): the summary's breakout block and its keys, the CSV headers and their consistency
-with the block, the figures, and the .vtp/.pvd files re-read with the XML parser.
+with the block, the figures, and the .pvd collection (XML parser) and the .vtp files (binary, read
+with VTK's reader: Debian's python3-vtk9).
 Usage: check_breakout.py OUT_DIR damaged|control
   damaged: bonds broke after the pre-drilling state; control: unbreakable bonds, none broke."""
 import csv
@@ -9,6 +10,9 @@ import json
 import os
 import sys
 import xml.etree.ElementTree as ET
+
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
 
 out, mode = sys.argv[1], sys.argv[2]
 failures = []
@@ -72,47 +76,54 @@ for png in ("breakout_section.png", "breakout_section_th0015.png", "bond_density
     path = os.path.join(out, png)
     check(os.path.exists(path) and os.path.getsize(path) > 10000, f"figure {png} written")
 
-# VTK: the collection lists both snapshots, three pieces each; every piece parses.
+# VTK: the collection lists both snapshots, four pieces each; every piece reads without an error.
+messages = vtk.vtkStringOutputWindow()
+vtk.vtkOutputWindow.SetInstance(messages)
 pvd = ET.parse(os.path.join(out, "series.pvd")).getroot()
 check(pvd.get("type") == "Collection", "series.pvd is a VTK collection")
 entries = pvd.findall("./Collection/DataSet")
-check(len(entries) == 6, f"series.pvd lists 6 pieces (2 snapshots × particles, bonds, walls): {len(entries)}")
+check(len(entries) == 8, f"series.pvd lists 8 pieces (2 snapshots × particles, bonds, walls, contacts): {len(entries)}")
 times = sorted({float(e.get("timestep")) for e in entries})
 check(len(times) == 2, "two snapshot times")
 final_stage = [s for s in summary["stages"] if s["type"] == "vtk"][-1]
 
 
 def piece(path):
-    root = ET.parse(path).getroot()
-    check(root.get("type") == "PolyData", f"{os.path.basename(path)} is PolyData")
-    return root.find("./PolyData/Piece")
+    reader = vtk.vtkXMLPolyDataReader()
+    reader.SetFileName(path)
+    before = len(messages.GetOutput())
+    reader.Update()
+    check(len(messages.GetOutput()) == before, f"{os.path.basename(path)} read without a VTK error")
+    return reader.GetOutput()
 
 
-def arrays(node):
-    return {a.get("Name"): (int(a.get("NumberOfComponents", "1")), a.text.split()) for a in node.findall("DataArray")}
+def arrays(data):
+    return {data.GetArrayName(k): vtk_to_numpy(data.GetArray(k)) for k in range(data.GetNumberOfArrays())}
 
 
 for e in entries:
-    check(os.path.exists(os.path.join(out, e.get("file"))), f"{e.get('file')} exists")
+    path = os.path.join(out, e.get("file"))
+    check(os.path.exists(path) and piece(path).GetNumberOfPoints() > 0, f"{e.get('file')} exists and holds points")
 p = piece(os.path.join(out, final_stage["files"]["particles"]))
-n = int(p.get("NumberOfPoints"))
+n = p.GetNumberOfPoints()
 check(n == summary["particles"], f"particles: {n} points = the final particle count {summary['particles']}")
-pd = arrays(p.find("PointData"))
+pd = arrays(p.GetPointData())
 for name, comps in (("id", 1), ("radius", 1), ("velocity", 3), ("angular_velocity", 3), ("stiffness_factor", 1),
                     ("crushed", 1), ("contact_radius", 1), ("stress", 9)):
-    check(name in pd and pd[name][0] == comps and len(pd[name][1]) == comps * n, f"particles: array {name} ({comps} per point)")
-check(len(p.find("./Points/DataArray").text.split()) == 3 * n, "particles: 3 coordinates per point")
-stress = [float(v) for v in pd["stress"][1]]
-mean_p = sum(stress[9 * i] + stress[9 * i + 4] + stress[9 * i + 8] for i in range(n)) / (3 * n)
+    check(name in pd and pd[name].size == comps * n, f"particles: array {name} ({comps} per point)")
+stress = pd["stress"].reshape(n, 9)
+mean_p = (stress[:, 0] + stress[:, 4] + stress[:, 8]).sum() / (3 * n)
 check(mean_p > 1e6, f"particles: mean particle stress compressive under the far field ({mean_p / 1e6:.1f} MPa)")
 b = piece(os.path.join(out, final_stage["files"]["bonds"]))
 bonds = summary["bonds"]
-check(int(b.get("NumberOfLines")) == bonds["intact"], "bonds: one line per intact bond")
-check(int(b.get("NumberOfVerts")) == bonds["broken_tension"] + bonds["broken_shear"], "bonds: one vertex per failure")
-cd = arrays(b.find("CellData"))
-cells = int(b.get("NumberOfLines")) + int(b.get("NumberOfVerts"))
-check("state" in cd and len(cd["state"][1]) == cells, "bonds: state per cell")
+check(b.GetNumberOfLines() == bonds["intact"], "bonds: one line per intact bond")
+check(b.GetNumberOfVerts() == bonds["broken_tension"] + bonds["broken_shear"], "bonds: one vertex per failure")
+cd = arrays(b.GetCellData())
+cells = b.GetNumberOfLines() + b.GetNumberOfVerts()
+check("state" in cd and len(cd["state"]) == cells, "bonds: state per cell")
 w = piece(os.path.join(out, final_stage["files"]["walls"]))
-check(int(w.get("NumberOfPolys")) == 6 and int(w.get("NumberOfPoints")) == 24, "walls: six quads")
+check(w.GetNumberOfPolys() == 6 and w.GetNumberOfPoints() == 24, "walls: six quads")
+c = piece(os.path.join(out, final_stage["files"]["contacts"]))
+check(c.GetNumberOfLines() == summary["contacts"], f"contacts: one line per contact ({summary['contacts']})")
 print(f"{len(failures)} failed")
 sys.exit(1 if failures else 0)

@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """Resume proof: a run made with `[output] checkpoint_interval` and `keep_checkpoints = true` is
 resumed from a periodic checkpoint taken inside each of the named stages (the middle one of that
-stage's checkpoints), each into a folder of its own holding what the run's `save` stages before
-that stage wrote (as a resume in the run's own folder finds them), and every output file of the
-resumed run must
-equal the uninterrupted run's byte for byte (timing.json, wall-clock seconds, apart; the periodic
-checkpoints the resumed run starts after are not written by it).
+stage's checkpoints), each into a folder of its own holding what the run's `save`, `vtk` and
+`forces` stages before that stage wrote and the VTK frames (`[output] vtk_interval`, files `step-STEP_*.vtp`) up to the
+checkpoint's step with the .pvd collections (as a resume in the run's own folder finds them), and
+every output file of the resumed run must equal the uninterrupted run's byte for byte
+(timing.json, wall-clock seconds, apart; the periodic checkpoints and frames the resumed run
+starts after are not written by it; the collections it rewrites must come out the same).
 
   check_resume.py DEMBREAK SCENARIO STRAIGHT_DIR WORK_DIR --stages a,b,c [--all] -- [run arguments]
 
@@ -22,6 +23,7 @@ import sys
 
 IGNORED = {"timing.json"}
 KEPT = re.compile(r"checkpoint-(\d+)-(.+)\.ckpt$")
+FRAME = re.compile(r"^step-(\d+)_[a-z]+\.vtp$")
 
 
 def files(root: pathlib.Path) -> set[str]:
@@ -69,9 +71,18 @@ def main() -> int:
         out.mkdir(parents=True)
         earlier = set()
         for r in reports[:order.index(stage)] if stage in order else []:
-            if r["type"] == "save":
-                shutil.copy2(args.straight / r["file"], out / r["file"])
-                earlier.add(r["file"])
+            written = [r["file"]] if r["type"] == "save" else list(r["files"].values()) if r["type"] in ("vtk", "forces") else []
+            for f in written:
+                (out / f).parent.mkdir(parents=True, exist_ok=True)
+                shutil.copy2(args.straight / f, out / f)
+                earlier.add(f)
+        frames = [p for p in args.straight.rglob("step-*.vtp") if (m := FRAME.match(p.name)) and int(m.group(1)) <= step]
+        for p in frames + (list(args.straight.rglob("*.pvd")) if frames else []):
+            rel = p.relative_to(args.straight)
+            (out / rel).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(p, out / rel)
+            if p.suffix == ".vtp":
+                earlier.add(str(rel))
         cmd = [args.dembreak, "run", args.scenario, "--out", str(out), "--quiet", *extra, "--resume", str(ckpt)]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         if proc.returncode != 0:

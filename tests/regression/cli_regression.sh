@@ -168,6 +168,12 @@ expect_input_error stage_name_duplicate "stages\.1\.name: 'generate' is already 
   "$SCEN/genesis.toml" --set stages.1.name=generate
 expect_input_error stage_name_characters "stages\.0\.name: 'a b': a stage name is letters" \
   "$SCEN/genesis.toml" --set "stages.0.name=a b"
+# VTK encodings and the frames' collection.
+expect_input_error vtk_ascii_compressed "output\.vtk_compress: ASCII files are not compressed" \
+  "$SMALL" --set output.vtk_format=ascii --set output.vtk_compress=true
+expect_input_error vtk_format_unknown "output\.vtk_format: \"text\" is not one of" "$SMALL" --set output.vtk_format=text
+expect_input_error vtk_collection_not_pvd "output\.vtk_collection: 'frames\.xml' must end in \.pvd" \
+  "$SMALL" --set output.vtk_collection=frames.xml
 expect_input_error malformed_toml   "malformed_toml\.toml:12:[0-9]+: malformed TOML" "$BAD/malformed_toml.toml"
 expect_input_error unknown_key_top  "$(loc unknown_key_top colour): unknown key"                "$BAD/unknown_key_top.toml"
 expect_input_error unknown_key_table "$(loc unknown_key_table material\\.poisson): unknown key" "$BAD/unknown_key_table.toml"
@@ -239,7 +245,9 @@ ok = (t == s["broken_tension"] and sh == s["broken_shear"] and t + sh > 0
 sys.exit(0 if ok else 1)
 PY
 }
-if run_ok bonded.a "$BONDED" --threads 2; then
+# A history row every step: an event stamped with the step count at its cycle's start (one less)
+# would show in the row before the one that counts it.
+if run_ok bonded.a "$BONDED" --threads 2 --set output.history_interval=1; then
   check "bonded packing loaded past failure: cracks.csv counts match summary.json (by mode and stage)" \
     crack_log_matches_summary "$WORK/bonded.a"
   check "cracks.csv has a header row naming its columns" \
@@ -269,7 +277,7 @@ assert all(float(r["sigma_ch"]) >= float(r["strength"]) > 0 for r in rows)
 assert sum(s["crushed_by_stage"].values()) == len(rows)
 PY
 }
-if run_ok crushing.a "$CRUSHING" --threads 2; then
+if run_ok crushing.a "$CRUSHING" --threads 2 --set output.history_interval=1; then
   check "crushing.csv has the header step,stage,particle_id,x,y,z,radius,sigma_ch,strength" \
     bash -c 'head -1 "$1/crushing.csv" | grep -qx "step,stage,particle_id,x,y,z,radius,sigma_ch,strength"' _ "$WORK/crushing.a"
   check "crushing run: crushing.csv rows match summary.json, each grain once, sigma_ch >= strength" \
@@ -544,7 +552,8 @@ check "--set with an unknown stage name lists the names (exit $RC)" \
   bash -c '[[ $0 -eq 2 ]] && grep -q "nor the name of an element (names: generate, expand" "$1"' "$RC" "$VERR"
 # Outputs stay inside --out and never overwrite the run's own files.
 for bad in "stages.drilled.file=../x.ckpt" "stages.drilled.file=/tmp/x.ckpt" "stages.final.directory=../vtk" \
-           "stages.fig6.output=../x.png" "stages.drilled.file=summary.json" "stages.breakout.report_file=sub/../../x.json"; do
+           "stages.fig6.output=../x.png" "stages.drilled.file=summary.json" "stages.breakout.report_file=sub/../../x.json" \
+           "output.vtk_directory=../vtk" "output.vtk_collection=/tmp/series.pvd"; do
   validate escape "$QUICK_BREAKOUT" --set "$bad"
   check "an output name that leaves --out or takes a run file is refused: --set $bad (exit $RC)" \
     bash -c '[[ $0 -eq 2 ]] && grep -Eq "(absolute path|leaves the run|a file the run writes itself)" "$1"' "$RC" "$VERR"

@@ -1,15 +1,21 @@
 // VTK output: the per-particle Love–Weber stress against the region average of src/measure
-// (docs/model.md §7.1), and the pieces' point, cell and array counts.
+// (docs/model.md §7.1), the pieces' point, cell and array counts, and the binary encoding decoded
+// here (appended raw data, zlib blocks as vtkZLibDataCompressor writes them) against the values.
+// tests/regression/check_vtk_output.py reads a run's files with VTK's own reader.
 //
 // Suite names start with "verification" so that `ctest -R verification` selects them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <regex>
 #include <string>
+
+#include <zlib.h>
 
 #include "engine/Simulation.h"
 #include "measure/Measurement.h"
@@ -121,6 +127,81 @@ TEST(verificationVtk, PiecesHoldOnePointPerParticleAndOneQuadPerPlane) {
   vtk::PolyData bad = p;
   bad.point_data[1].values.pop_back();
   EXPECT_THROW((void)vtk::polydata_xml(bad), std::logic_error);
+}
+
+/// Little-endian UInt64 at `at`.
+std::uint64_t read_u64(const std::string& s, std::size_t at) {
+  std::uint64_t v = 0;
+  for (int k = 7; k >= 0; --k) v = (v << 8) | static_cast<unsigned char>(s.at(at + static_cast<std::size_t>(k)));
+  return v;
+}
+
+/// The bytes of the first appended array named `name` of a binary piece, inflated if compressed.
+std::string appended_bytes(const std::string& xml, const std::string& name) {
+  std::smatch m;
+  if (!std::regex_search(xml, m, std::regex("Name=\"" + name + "\"[^>]*offset=\"([0-9]+)\"")))
+    throw std::runtime_error("no appended array " + name);
+  const std::size_t data = xml.find('_', xml.find("<AppendedData encoding=\"raw\">")) + 1;
+  std::size_t at = data + std::stoull(m[1].str());
+  if (xml.find("compressor=\"vtkZLibDataCompressor\"") == std::string::npos) return xml.substr(at + 8, read_u64(xml, at));
+  const std::uint64_t blocks = read_u64(xml, at), block = read_u64(xml, at + 8), last = read_u64(xml, at + 16);
+  std::size_t packed = at + 24 + 8 * blocks;
+  std::string out;
+  for (std::uint64_t k = 0; k < blocks; ++k) {
+    const std::uint64_t size = read_u64(xml, at + 24 + 8 * k);
+    uLongf length = (k + 1 == blocks && last > 0) ? last : block;
+    std::string raw(length, '\0');
+    EXPECT_EQ(uncompress(reinterpret_cast<Bytef*>(raw.data()), &length,
+                         reinterpret_cast<const Bytef*>(xml.data() + packed), size),
+              Z_OK);
+    out += raw.substr(0, length);
+    packed += size;
+  }
+  return out;
+}
+
+std::vector<double> as_doubles(const std::string& bytes) {
+  std::vector<double> v(bytes.size() / 8);
+  for (std::size_t k = 0; k < v.size(); ++k) v[k] = std::bit_cast<double>(read_u64(bytes, 8 * k));
+  return v;
+}
+
+TEST(verificationVtk, BinaryPiecesHoldTheExactValues) {
+  const verification::SingleThread one_thread;
+  const Simulation sim = compressed_lattice({2e-6, 1e-6, 0.5e-6});
+  const vtk::PolyData p = vtk::particles_polydata(sim, {});
+  const vtk::PolyData w = vtk::walls_polydata(sim, 16);
+  for (const bool compress : {false, true}) {
+    const std::string xml = vtk::polydata_xml(p, {true, compress});
+    EXPECT_EQ(xml.find("format=\"ascii\""), std::string::npos);
+    EXPECT_EQ(xml.find("compressor=\"vtkZLibDataCompressor\"") != std::string::npos, compress);
+    EXPECT_EQ(as_doubles(appended_bytes(xml, "radius")), p.point_data[1].values);
+    EXPECT_EQ(as_doubles(appended_bytes(xml, "stress")), p.point_data[7].values) << "Float64 as stored";
+    const std::vector<double> points = as_doubles(appended_bytes(xml, "Points"));
+    ASSERT_EQ(points.size(), 3 * p.points.size());
+    EXPECT_EQ(points[3 * 5 + 1], p.points[5].y);
+    const std::string ids = appended_bytes(xml, "id");
+    EXPECT_EQ(read_u64(ids, 8 * 23), 23u) << "Int64";
+    const std::string offsets = appended_bytes(xml, "offsets");
+    EXPECT_EQ(read_u64(offsets, 8 * 23), 24u) << "one vertex per point, offsets end at 24";
+    // An array of several 32 KiB blocks (3000 points × 24 B), the last one partial.
+    vtk::PolyData big;
+    big.points.resize(3000);
+    for (std::size_t k = 0; k < big.points.size(); ++k) {
+      const double x = static_cast<double>(k);
+      big.points[k] = Vec3{x, 0.5 / (x + 1.0), -2.0 * x};
+    }
+    EXPECT_EQ(as_doubles(appended_bytes(vtk::polydata_xml(big, {true, compress}), "Points")).at(3 * 2999 + 1),
+              0.5 / 3000);
+    // The wall names as VTK writes a string array: each name followed by a NUL.
+    const std::string names = appended_bytes(vtk::polydata_xml(w, {true, compress}), "wall_name");
+    EXPECT_EQ(names, std::string("xlo\0xhi\0ylo\0yhi\0zlo\0zhi\0", 24));
+  }
+  // ASCII: 9 digits, the names as their bytes.
+  const std::string ascii = vtk::polydata_xml(w, {false, false});
+  EXPECT_NE(ascii.find("<Array type=\"String\" Name=\"wall_name\" NumberOfTuples=\"6\" format=\"ascii\">"),
+            std::string::npos);
+  EXPECT_NE(ascii.find("120 108 111 0 "), std::string::npos) << "xlo";
 }
 
 TEST(verificationVtk, CollectionRoundTrip) {
