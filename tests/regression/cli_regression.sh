@@ -168,6 +168,12 @@ expect_input_error stage_name_duplicate "stages\.1\.name: 'generate' is already 
   "$SCEN/genesis.toml" --set stages.1.name=generate
 expect_input_error stage_name_characters "stages\.0\.name: 'a b': a stage name is letters" \
   "$SCEN/genesis.toml" --set "stages.0.name=a b"
+# VTK encodings and the frames' collection.
+expect_input_error vtk_ascii_compressed "output\.vtk_compress: ASCII files are not compressed" \
+  "$SMALL" --set output.vtk_format=ascii --set output.vtk_compress=true
+expect_input_error vtk_format_unknown "output\.vtk_format: \"text\" is not one of" "$SMALL" --set output.vtk_format=text
+expect_input_error vtk_collection_not_pvd "output\.vtk_collection: 'frames\.xml' must end in \.pvd" \
+  "$SMALL" --set output.vtk_collection=frames.xml
 expect_input_error malformed_toml   "malformed_toml\.toml:12:[0-9]+: malformed TOML" "$BAD/malformed_toml.toml"
 expect_input_error unknown_key_top  "$(loc unknown_key_top colour): unknown key"                "$BAD/unknown_key_top.toml"
 expect_input_error unknown_key_table "$(loc unknown_key_table material\\.poisson): unknown key" "$BAD/unknown_key_table.toml"
@@ -215,6 +221,17 @@ expect_input_error infinite_value "$(loc infinite_value material\\.contact_modul
 
 # ---------------------------------------------------------------- bonds and crack log -------
 BONDED="$SCEN/bonded.toml"
+events_match_history() {  # events_match_history DIR LOG COLUMN: history's COLUMN = events of LOG up to its step
+  python3 - "$@" <<'PY'
+import bisect, csv, sys
+d, log, column = sys.argv[1:]
+steps = sorted(int(r["step"]) for r in csv.DictReader(open(f"{d}/{log}")))
+rows = list(csv.DictReader(open(f"{d}/history.csv")))
+# The row of step N is the state after N cycles: it counts the events of steps <= N (user guide, "Steps").
+bad = [r["step"] for r in rows if int(r[column]) != bisect.bisect_right(steps, int(r["step"]))]
+assert steps and rows and not bad, (len(steps), bad[:5])
+PY
+}
 crack_log_matches_summary() {
   python3 - "$1" <<'PY'
 import csv, json, sys
@@ -231,11 +248,15 @@ ok = (t == s["broken_tension"] and sh == s["broken_shear"] and t + sh > 0
 sys.exit(0 if ok else 1)
 PY
 }
-if run_ok bonded.a "$BONDED" --threads 2; then
+# A history row every step: an event stamped with the step count at its cycle's start (one less)
+# would show in the row before the one that counts it.
+if run_ok bonded.a "$BONDED" --threads 2 --set output.history_interval=1; then
   check "bonded packing loaded past failure: cracks.csv counts match summary.json (by mode and stage)" \
     crack_log_matches_summary "$WORK/bonded.a"
   check "cracks.csv has a header row naming its columns" \
     bash -c 'head -1 "$1/cracks.csv" | grep -q "^step,time,stage,mode,x,y,z,id_a,id_b,radius_multiplier,sigma_max,tau_max$"' _ "$WORK/bonded.a"
+  check "cracks.csv counts steps as history.csv does: the row of step N counts the failures of steps <= N" \
+    events_match_history "$WORK/bonded.a" cracks.csv broken_bonds
   if run_ok bonded.b "$BONDED" --threads 1; then
     check "bonded run: identical crack log and summary with 1 and 2 threads" \
       bash -c 'cmp -s "$1/cracks.csv" "$2/cracks.csv" && cmp -s "$1/summary.json" "$2/summary.json"' _ "$WORK/bonded.a" "$WORK/bonded.b"
@@ -259,11 +280,13 @@ assert all(float(r["sigma_ch"]) >= float(r["strength"]) > 0 for r in rows)
 assert sum(s["crushed_by_stage"].values()) == len(rows)
 PY
 }
-if run_ok crushing.a "$CRUSHING" --threads 2; then
+if run_ok crushing.a "$CRUSHING" --threads 2 --set output.history_interval=1; then
   check "crushing.csv has the header step,stage,particle_id,x,y,z,radius,sigma_ch,strength" \
     bash -c 'head -1 "$1/crushing.csv" | grep -qx "step,stage,particle_id,x,y,z,radius,sigma_ch,strength"' _ "$WORK/crushing.a"
   check "crushing run: crushing.csv rows match summary.json, each grain once, sigma_ch >= strength" \
     crushing_log_matches_summary "$WORK/crushing.a"
+  check "crushing.csv counts steps as history.csv does: the row of step N counts the grains crushed in steps <= N" \
+    events_match_history "$WORK/crushing.a" crushing.csv crushed
   if run_ok crushing.b "$CRUSHING" --threads 1; then
     check "crushing run: identical crushing.csv, cracks.csv and summary with 1 and 2 threads" \
       bash -c 'cmp -s "$1/crushing.csv" "$2/crushing.csv" && cmp -s "$1/cracks.csv" "$2/cracks.csv" &&
@@ -545,7 +568,8 @@ check "--set with an unknown stage name lists the names (exit $RC)" \
   bash -c '[[ $0 -eq 2 ]] && grep -q "nor the name of an element (names: generate, expand" "$1"' "$RC" "$VERR"
 # Outputs stay inside --out and never overwrite the run's own files.
 for bad in "stages.drilled.file=../x.ckpt" "stages.drilled.file=/tmp/x.ckpt" "stages.final.directory=../vtk" \
-           "stages.fig6.output=../x.png" "stages.drilled.file=summary.json" "stages.breakout.report_file=sub/../../x.json"; do
+           "stages.fig6.output=../x.png" "stages.drilled.file=summary.json" "stages.breakout.report_file=sub/../../x.json" \
+           "output.vtk_directory=../vtk" "output.vtk_collection=/tmp/series.pvd"; do
   validate escape "$QUICK_BREAKOUT" --set "$bad"
   check "an output name that leaves --out or takes a run file is refused: --set $bad (exit $RC)" \
     bash -c '[[ $0 -eq 2 ]] && grep -Eq "(absolute path|leaves the run|a file the run writes itself)" "$1"' "$RC" "$VERR"
