@@ -220,8 +220,8 @@ def failure(name, extra, mode, rate, strength, stress_per_rad, bending):
     if len(rows) != 1:
         return
     row = rows[0]
-    # The event carries the step count at the start of its cycle (docs/model.md §9): k* − 1.
-    expect(int(row["step"]) == k_star - 1, f"{name}: fails in cycle {int(row['step']) + 1}, closed form {k_star} "
+    # The event carries the number of the cycle it happened in, as history.csv counts (docs/user-guide.md).
+    expect(int(row["step"]) == k_star, f"{name}: fails in cycle {int(row['step'])}, closed form {k_star} "
                                            f"(strength / increment = {ratio:.4f})")
     stress = float(row["sigma_max" if mode == "tension" else "tau_max"])
     want = per_step * k_star

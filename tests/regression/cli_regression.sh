@@ -475,7 +475,7 @@ expect_input_error place_negative_radius "$(loc place_negative_radius stages\\.0
 expect_input_error place_overlap "place_overlap\\.toml: stages\\.0: stage 'pair': ball 1 \\(stages\\.0\\.balls\\.1\\) at \\(0\\.0055, 0\\.005, 0\\.005\\) m, radius 0\\.001 m, overlaps ball 0 of this stage" "$BAD/place_overlap.toml"
 expect_input_error place_outside_wall "place_outside_wall\\.toml: stages\\.0: stage 'ball': ball 0 .* overlaps wall 'zmax' by 0\\.0005 m" "$BAD/place_outside_wall.toml"
 expect_input_error place_into_pack "stage 'extra': ball 0 \\(stages\\.1\\.balls\\.0\\) at \\(0\\.005, 0\\.005, 0\\.005\\) m, radius 0\\.002 m, overlaps ball id [0-9]+" "$BAD/place_into_pack.toml"
-expect_input_error place_file_missing "$(loc place_file stages\\.0\\.file): ball file 'no-such-balls\\.csv': cannot open it" "$BAD/place_file.toml"
+expect_input_error place_file_missing "$(loc place_file stages\\.0\\.file): ball file '[^']*/no-such-balls\\.csv': cannot open it" "$BAD/place_file.toml"
 printf 'x,y,z,radius\n0.005,0.005,0.005,-0.001\n' >"$WORK/negative_radius.csv"
 expect_input_error place_file_negative_radius "stages\\.0\\.file: ball file '.*negative_radius\\.csv':2: radius -0\\.001 m must be positive" \
   "$BAD/place_file.toml" --set "stages.0.file=$WORK/negative_radius.csv"
