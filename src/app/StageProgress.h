@@ -68,6 +68,21 @@ struct FloaterProgress {
   }
 };
 
+/// The move_wall stage: where the wall stood when the stage began, so that a resumed stage reports
+/// the whole stage's displacement.
+struct MoveWallProgress {
+  static constexpr const char* label = "move_wall progress";
+  bool begun = false;
+  double start_x = 0.0, start_y = 0.0, start_z = 0.0;
+
+  template <class V>
+  void members(V& v) {
+    v(begun), v(start_x), v(start_y), v(start_z);
+  }
+  /// Formats 2–5 kept nothing for this stage.
+  static MoveWallProgress from_legacy(const std::array<std::uint64_t, 3>&, const std::vector<double>&) { return {}; }
+};
+
 /// The triaxial stage; begun when an interrupt saved the model of the stage's start, from which a
 /// resume reruns every confinement.
 struct TriaxialProgress {

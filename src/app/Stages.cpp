@@ -227,7 +227,8 @@ class MoveWallStage final : public Stage {
     const std::size_t w = sim.wall_index(wall);
     // Refuse a motion that would carry the wall through its opposite (walls that cross).
     if (sim.dt <= 0.0) sim.update_time_step();
-    const double travel = velocity * sim.dt * static_cast<double>(steps) * 1.05;
+    const std::uint64_t remaining = steps - std::min(steps, ctx.stage_cycles);
+    const double travel = velocity * sim.dt * static_cast<double>(remaining) * 1.05;
     for (std::size_t o = 0; o < sim.walls.size(); ++o) {
       if (o == w || dot(sim.walls[o].normal, sim.walls[w].normal) > -1.0 + 1e-9) continue;
       const double gap = dot(sim.walls[o].point - sim.walls[w].point, sim.walls[w].normal);
@@ -239,12 +240,20 @@ class MoveWallStage final : public Stage {
     }
     sim.walls[w].servo.active = false;
     sim.walls[w].velocity = velocity;
-    const Vec3 start = sim.walls[w].point;
+    // A resumed stage measures from where the wall stood when the stage began (a checkpoint of a
+    // format before the record began it where it resumed).
+    MoveWallProgress progress = ctx.stage_state.load<MoveWallProgress>();
+    if (!progress.begun) {
+      const Vec3 p = sim.walls[w].point;
+      progress = {.begun = true, .start_x = p.x, .start_y = p.y, .start_z = p.z};
+      ctx.stage_state.store(progress);
+    }
+    const Vec3 start{progress.start_x, progress.start_y, progress.start_z};
     ctx.progress.begin_stage(ctx.stage_name, steps);
-    const std::uint64_t done = run_cycles(ctx, steps - std::min(steps, ctx.stage_cycles), 0.0);
+    run_cycles(ctx, remaining, 0.0);
     ctx.progress.end_stage();
     sim.walls[w].velocity = 0.0;
-    return {{"cycles", done},
+    return {{"cycles", ctx.stage_cycles},
             {"displacement_m", dot(sim.walls[w].point - start, sim.walls[w].normal)},
             {"wall_stress_Pa", sim.wall_stress(w)}};
   }

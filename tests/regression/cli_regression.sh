@@ -405,6 +405,17 @@ s = json.load(open(sys.argv[1]))
 assert all(abs(w["stress_Pa"] / 5e5 - 1) < 0.005 for w in s["walls"].values()), s["walls"]
 assert s["bonds"]["installed"] > 0' "$OUT/summary.json"
   fi
+  # move_wall interrupted mid-stage: the resumed stage reports the whole stage's cycles and the
+  # displacement from where the wall stood when the stage began, as the straight run does.
+  printf 'specimen = "%s"\n[output]\ncheckpoint_interval = 250\nkeep_checkpoints = true\n[[stages]]\ntype = "move_wall"\nname = "push"\nwall = "zmax"\nvelocity = "0.01 m/s"\nsteps = 600\n' \
+    "$WORK/genesis.a/mid.ckpt" >"$WORK/move_wall.toml"
+  if run_ok move_wall "$WORK/move_wall.toml" --threads 2; then
+    cp "$(ls "$OUT"/checkpoint-*-push.ckpt | head -1)" "$WORK/move_wall_mid.ckpt"
+    if run_ok move_wall.resume "$WORK/move_wall.toml" --threads 2 --resume "$WORK/move_wall_mid.ckpt"; then
+      check "move_wall resumed mid-stage: summary.json (its cycles and displacement) and history byte-identical" \
+        same_outputs "$WORK/move_wall" "$WORK/move_wall.resume"
+    fi
+  fi
   # Measurement and drilling on the saved 12 × 12 × 10 mm specimen: regions and holes that do
   # not fit, analytic cases outside their range.
   on_specimen() {  # on_specimen NAME STAGE-TOML: a scenario of one stage on the saved specimen

@@ -26,6 +26,7 @@ TEST(unitStageProgress, AStateNotBegunIsEveryRecordsDefault) {
   EXPECT_EQ(none.load<FloaterProgress>().passes_begun, 0u);
   EXPECT_FALSE(none.load<PackProgress>().insertion_begun);
   EXPECT_FALSE(none.load<TriaxialProgress>().begun);
+  EXPECT_FALSE(none.load<MoveWallProgress>().begun);
 }
 
 TEST(unitStageProgress, RecordsComeBackFieldForField) {
@@ -56,6 +57,12 @@ TEST(unitStageProgress, RecordsComeBackFieldForField) {
   EXPECT_TRUE(state.load<PackProgress>().insertion_begun);
   state.store(TriaxialProgress{.begun = true});
   EXPECT_TRUE(state.load<TriaxialProgress>().begun);
+  state.store(MoveWallProgress{.begun = true, .start_x = 0.25, .start_y = -1e-3, .start_z = 3.0});
+  const MoveWallProgress wall = state.load<MoveWallProgress>();
+  EXPECT_TRUE(wall.begun);
+  EXPECT_EQ(wall.start_x, 0.25);
+  EXPECT_EQ(wall.start_y, -1e-3);
+  EXPECT_EQ(wall.start_z, 3.0);
 }
 
 TEST(unitStageProgress, FormatFiveCountersConvertAsDocumented) {
