@@ -7,7 +7,7 @@ DEBIAN_PACKAGES := cmake g++ make pkg-config libtomlplusplus-dev libcli11-dev li
 
 PREFIX ?= /usr/local
 
-.PHONY: deps configure build build-demo demo test test-all test-sanitize fuzz install clean
+.PHONY: deps configure build build-demo demo test test-all test-sanitize test-tsan fuzz install clean
 
 # $(call install_missing,PACKAGES): apt-get install those of PACKAGES that are not installed.
 define install_missing
@@ -82,6 +82,22 @@ fuzz: deps
 	  (cd $(FUZZ_BUILD) && ./fuzz/fuzz_$$t -seed=$(FUZZ_SEED) -runs=$$runs -max_total_time=$(FUZZ_SECONDS) \
 	     -rss_limit_mb=2048 -timeout=20 -print_final_stats=1 corpus-$$t) || exit 1; \
 	done
+
+# ThreadSanitizer on every parallel loop (neighbour search, ball and wall forces, bonds, crushing,
+# law of motion): the production bench on 20,000 balls, whose packing build also runs the unbonded
+# kernel. clang with LLVM's OpenMP runtime and its Archer tool, which tells TSan about OpenMP's
+# barriers (libgomp cannot be instrumented); the runtime itself is not instrumented, hence
+# ignore_noninstrumented_modules. Any report fails the job (halt_on_error).
+TSAN_BUILD ?= build-tsan
+TSAN_PACKAGES := clang libclang-rt-14-dev libomp-14-dev
+ARCHER ?= /usr/lib/llvm-14/lib/libarcher.so
+test-tsan: deps
+	$(call install_missing,$(TSAN_PACKAGES))
+	cmake -S . -B $(TSAN_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="-g -O1" \
+	  -DDEMBREAK_SANITIZE=thread -DDEMBREAK_WERROR=OFF -DDEMBREAK_BUILD_TESTS=OFF -DDEMBREAK_BUILD_BENCHMARKS=OFF
+	cmake --build $(TSAN_BUILD) -j $(JOBS) --target dembreak
+	OMP_TOOL_LIBRARIES=$(ARCHER) TSAN_OPTIONS="halt_on_error=1 ignore_noninstrumented_modules=1" OMP_WAIT_POLICY=passive \
+	  $(TSAN_BUILD)/dembreak bench --production --particles 20000 --steps 100 --warmup 20 --threads 2
 
 install: build-demo
 	cmake --install $(BUILD) --prefix $(PREFIX)

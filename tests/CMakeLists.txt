@@ -348,6 +348,15 @@ add_test(NAME triaxial.quick.checks
                  ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial 0 5)
 set_tests_properties(triaxial.quick.checks PROPERTIES FIXTURES_REQUIRED quick_triaxial TIMEOUT 60 LABELS triaxial)
 
+# Interrupted (SIGINT) inside the triaxial stage and resumed: every output byte-identical to the
+# straight run above (the stage reruns its confinements from the model of its start).
+add_test(NAME triaxial.quick.resume
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_triaxial_resume.py $<TARGET_FILE:dembreak>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-triaxial.toml
+                 ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial-resume
+                 -- --threads 1)
+set_tests_properties(triaxial.quick.resume PROPERTIES FIXTURES_REQUIRED quick_triaxial TIMEOUT 900 LABELS study)
+
 # The second contact law (docs/model.md §1.4) on the same test: its E50 at 5 MPa against the
 # linear law's, and its stiffening with the confinement.
 add_test(NAME triaxial.quick.hertz
