@@ -1,5 +1,7 @@
 #include "crushing/CrushingModel.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -202,26 +204,38 @@ std::vector<double> column_porosity_by_lattice(const ParticleStore& p, double co
   auto cell = [&](long i, long j) -> double& {
     return row_sum[static_cast<std::size_t>(j - j_lo) * (nx + 1) + static_cast<std::size_t>(i - i_lo) + 1];
   };
-  for (std::size_t q = 0; q < n; ++q) {
-    const double x = p.position[q].x, y = p.position[q].y, r = p.radius[q];
-    const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
-    const long a0 = first(x - r), a1 = last(x + r), b0 = first(y - r), b1 = last(y + r);
-    double total = 0.0;
-    for (long i = a0; i <= a1; ++i)
-      for (long j = b0; j <= b1; ++j) {
-        const double s2 = (point(i) - x) * (point(i) - x) + (point(j) - y) * (point(j) - y);
-        if (s2 < r * r) total += 2.0 * std::sqrt(r * r - s2);
+  // Each thread owns a band of rows and deposits, in particle order, only onto its rows: every
+  // lattice point receives the same terms in the same order as in one pass over the particles,
+  // whatever the thread count. A particle straddling two bands is weighed in both.
+  const int bands = omp_get_max_threads();
+#pragma omp parallel for schedule(static) num_threads(bands) if (n > parallel_min_items)
+  for (int band = 0; band < bands; ++band) {
+    const long band_lo = j_lo + static_cast<long>(ny) * band / bands;
+    const long band_hi = j_lo + static_cast<long>(ny) * (band + 1) / bands;  // exclusive
+    for (std::size_t q = 0; q < n; ++q) {
+      const double x = p.position[q].x, y = p.position[q].y, r = p.radius[q];
+      const long a0 = first(x - r), a1 = last(x + r), b0 = first(y - r), b1 = last(y + r);
+      const long home = static_cast<long>(std::floor(y / spacing));
+      if (std::max(b1, home) < band_lo || std::min(b0, home) >= band_hi) continue;
+      const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+      double total = 0.0;
+      for (long i = a0; i <= a1; ++i)
+        for (long j = b0; j <= b1; ++j) {
+          const double s2 = (point(i) - x) * (point(i) - x) + (point(j) - y) * (point(j) - y);
+          if (s2 < r * r) total += 2.0 * std::sqrt(r * r - s2);
+        }
+      if (total == 0.0) {
+        if (home >= band_lo && home < band_hi) cell(static_cast<long>(std::floor(x / spacing)), home) += volume;
+        continue;
       }
-    if (total == 0.0) {
-      cell(static_cast<long>(std::floor(x / spacing)), static_cast<long>(std::floor(y / spacing))) += volume;
-      continue;
+      for (long i = a0; i <= a1; ++i)
+        for (long j = std::max(b0, band_lo); j <= std::min(b1, band_hi - 1); ++j) {
+          const double s2 = (point(i) - x) * (point(i) - x) + (point(j) - y) * (point(j) - y);
+          if (s2 < r * r) cell(i, j) += volume * (2.0 * std::sqrt(r * r - s2) / total);
+        }
     }
-    for (long i = a0; i <= a1; ++i)
-      for (long j = b0; j <= b1; ++j) {
-        const double s2 = (point(i) - x) * (point(i) - x) + (point(j) - y) * (point(j) - y);
-        if (s2 < r * r) cell(i, j) += volume * (2.0 * std::sqrt(r * r - s2) / total);
-      }
   }
+#pragma omp parallel for schedule(static) if (n > parallel_min_items)
   for (std::size_t j = 0; j < ny; ++j)
     for (std::size_t i = 0; i < nx; ++i) row_sum[j * (nx + 1) + i + 1] += row_sum[j * (nx + 1) + i];
   auto prefix = [&](long i, long j) {  // Σ of row j's points before i, i clipped to the lattice
