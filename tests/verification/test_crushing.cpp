@@ -501,6 +501,38 @@ void expect_columns_match_measurement(bool periodic, ColumnSum method) {
 TEST(verificationCrushing, LocalColumnPorosityFromTheLatticeDepositEqualsMeasurement) {
   expect_columns_match_measurement(false, ColumnSum::lattice);
 }
+// The deposit is split into bands of lattice rows, one per thread, above 4,096 balls: every
+// lattice point must receive the same terms in the same order on any number of threads.
+TEST(verificationCrushing, LatticeDepositIsBitIdenticalOnAnyThreadCount) {
+  Simulation sim;
+  sim.contact_law.linear = pfc4_law();
+  sim.domain.lo = Vec3{0, 0, 0};
+  sim.domain.hi = Vec3{40 * mm, 30 * mm, 3 * mm};
+  sim.walls.emplace_back("zmin", Vec3{0, 0, 0}, Vec3{0, 0, 1});
+  sim.walls.emplace_back("zmax", Vec3{0, 0, 3 * mm}, Vec3{0, 0, -1});
+  Random rng(11);
+  for (int k = 0; k < 6000; ++k) {
+    const double r = k % 25 == 0 ? 0.03 * mm : (0.1 + 0.5 * rng.uniform()) * mm;
+    const Vec3 x{40 * mm * rng.uniform(), 30 * mm * rng.uniform(), r + (3 * mm - 2 * r) * rng.uniform()};
+    sim.particles.add(fixed_ball(x, r));
+  }
+  sim.refresh_neighbors();
+  std::vector<std::uint32_t> slots;
+  for (std::uint32_t i = 0; i < sim.particles.size(); i += 3) slots.push_back(i);
+  const int threads_before = omp_get_max_threads();
+  std::vector<std::vector<double>> runs;
+  for (const int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    runs.push_back(local_column_porosity(sim, slots, 1.5 * mm, 1e-4, ColumnSum::lattice));
+  }
+  omp_set_num_threads(threads_before);
+  ASSERT_EQ(runs[0].size(), slots.size());
+  for (std::size_t t = 0; t < slots.size(); ++t) {
+    ASSERT_GT(runs[0][t], 0.0);
+    ASSERT_EQ(runs[1][t], runs[0][t]) << "column " << t << ", 2 threads";
+    ASSERT_EQ(runs[2][t], runs[0][t]) << "column " << t << ", 3 threads";
+  }
+}
 TEST(verificationCrushing, LocalColumnPorosityColumnByColumnEqualsMeasurement) {
   expect_columns_match_measurement(false, ColumnSum::per_column);
 }
