@@ -79,6 +79,7 @@ add_library(dembreak_lib
   src/app/Calibration.cpp
   src/app/MaterialProperties.cpp
   src/region/Region.cpp
+  src/region/ColumnPorosity.cpp
   src/measure/Measurement.cpp
   src/measure/InertialNumber.cpp
   src/measure/ContactForces.cpp

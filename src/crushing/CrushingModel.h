@@ -17,6 +17,7 @@
 #include "core/Domain.h"
 #include "core/ParticleStore.h"
 #include "core/Vec3.h"
+#include "region/ColumnPorosity.h"
 #include "wall/Wall.h"
 
 namespace dembreak {
@@ -81,17 +82,6 @@ double crushing_strength(const CrushingSettings& s, std::uint64_t id, double rad
 /// f_c + (1 − f_c) clamp((φ0 − φ_loc)/(φ0 − φ_min), 0, 1), f_c the crushed factor (f_c for
 /// recovery `none`).
 double recovered_crush_factor(const CrushingSettings& s, double crush_porosity, double local_porosity);
-
-/// Porosity of the vertical column of radius `column_radius` about (x_p, y_p) of each slot,
-/// spanning `column_height` (the platen separation), with the exact column partition of
-/// docs/model.md §7.3 (lattice spacing `spacing`); the minimum image follows `domain`.
-/// How: one column at a time over its neighbours, or every particle deposited once on the
-/// lattice and each column summed from it (non-periodic x-y only); `automatic` takes the
-/// deposit for many columns. On a Simulation: local_column_porosity of measure/Measurement.h.
-enum class ColumnSum : std::uint8_t { automatic, per_column, lattice };
-std::vector<double> local_column_porosity(const ParticleStore& particles, const Domain& domain, double column_height,
-                                          std::span<const std::uint32_t> slots, double column_radius, double spacing,
-                                          ColumnSum method = ColumnSum::automatic);
 
 /// The parts of the model the crushing steps read and write: the balls, the ball–ball contacts
 /// and their bonds (crush_scales_bonds, crush_breaks_bonds), the walls (their contacts enter

@@ -10,7 +10,7 @@
 #include <span>
 #include <vector>
 
-#include "crushing/CrushingModel.h"
+#include "region/ColumnPorosity.h"
 #include "region/Region.h"
 
 namespace dembreak {
@@ -75,7 +75,7 @@ LateralExtent lateral_extent(const Simulation& sim);
 
 /// The crushing model's local porosity (docs/model.md §6.4) of the model: the vertical column of
 /// radius `column_radius` about (x_p, y_p) of each slot, spanning specimen_height, by the column
-/// partition of §7.3 (lattice spacing `spacing`); local_column_porosity of src/crushing/ on the
+/// partition of §7.3 (lattice spacing `spacing`); local_column_porosity of region/ColumnPorosity.h on the
 /// model's particles and cell. Same value as measure_region(DiscColumn) up to summation order.
 std::vector<double> local_column_porosity(const Simulation& sim, std::span<const std::uint32_t> slots,
                                           double column_radius, double spacing,
