@@ -667,6 +667,21 @@ for case in "out_is_file|is a file, not a folder|$SMALL --out $WORK/a_file" \
   check "filesystem: $name exits 2 naming the path (exit $RC)" \
     bash -c '[[ $0 -eq 2 ]] && grep -qF -- "$2" "$1" && ! grep -q "internal error" "$1"' "$RC" "$WORK/fs.$name.stderr" "$pattern"
 done
+# A full disk: the genesis into a 300 kB tmpfs mounted in a private mount namespace (as root, or
+# through a user namespace): exit 2 naming the file whose write failed, no temporary file left,
+# no summary. Where neither can mount (a container without the privilege), the case is reported
+# as not run.
+if unshare -rm true 2>/dev/null; then
+  unshare -rm bash -c 'mkdir -p "$1/full" && mount -t tmpfs -o size=300k tmpfs "$1/full" &&
+    timeout 60 "$2" run "$3" --out "$1/full/run" --quiet --threads 1 >/dev/null 2>"$1/full.stderr"; rc=$?
+    ls -A "$1/full/run" >"$1/full.files" 2>/dev/null; exit $rc' _ "$WORK" "$DEMBREAK" "$GENESIS"; RC=$?
+  check "full disk: exit 2 naming the file being written, no temporary file or summary left (exit $RC)" \
+    bash -c '[[ $0 -eq 2 ]] && grep -q "No space left on device" "$1" && grep -qF "$3/full/run/" "$1" &&
+             ! grep -q "internal error" "$1" && ! grep -q "\.tmp$" "$2" && ! grep -qx "summary.json" "$2"' \
+    "$RC" "$WORK/full.stderr" "$WORK/full.files" "$WORK"
+else
+  echo "NOT RUN: full disk (this machine cannot mount a private tmpfs)"
+fi
 # The production bench runs the base case's mix: bonds, servo walls, grains crushing in the window.
 timeout 120 "$DEMBREAK" bench --production --particles 2000 --steps 100 --warmup 50 --threads 1 --json \
   >"$WORK/bench.json" 2>"$WORK/bench.stderr"; RC=$?
