@@ -19,11 +19,9 @@ import subprocess
 import sys
 import time
 
+from check_resume import files
+
 IGNORED = {"timing.json", "interrupted.ckpt"}
-
-
-def files(root: pathlib.Path) -> set[str]:
-    return {str(p.relative_to(root)) for p in root.rglob("*") if p.is_file()}
 
 
 def main() -> int:

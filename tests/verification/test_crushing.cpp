@@ -466,24 +466,29 @@ TEST(verificationCrushing, CrushingLogIsIndependentOfTheThreadCount) {
 // x-y) or walks each column's neighbours (few columns, or periodic): both must equal
 // measure_region on the same disc, for columns inside, at the edge of and beyond the packing,
 // and with balls smaller than the lattice spacing (the centre-point rule of §7.3).
-void expect_columns_match_measurement(bool periodic, ColumnSum method) {
-  const dembreak::verification::SingleThread one_thread;
-  Simulation sim;
+/// `balls` fixed balls in a lx × ly × 3 mm box between two platens: radii 0.03–0.6 mm (a few
+/// below δ = 0.1 mm), centres anywhere, overlaps allowed (the partition counts each ball's
+/// volume on its own).
+void scatter_balls(Simulation& sim, int balls, double lx, double ly, bool periodic, std::uint64_t seed) {
   sim.contact_law.linear = pfc4_law();
   sim.domain.lo = Vec3{0, 0, 0};
-  sim.domain.hi = Vec3{10 * mm, 8 * mm, 3 * mm};
+  sim.domain.hi = Vec3{lx, ly, 3 * mm};
   sim.domain.periodic[0] = sim.domain.periodic[1] = periodic;
   sim.walls.emplace_back("zmin", Vec3{0, 0, 0}, Vec3{0, 0, 1});
   sim.walls.emplace_back("zmax", Vec3{0, 0, 3 * mm}, Vec3{0, 0, -1});
-  Random rng(7);
-  for (int k = 0; k < 300; ++k) {
-    // Radii 0.03–0.6 mm: a few below δ = 0.1 mm; centres anywhere, overlaps allowed (the
-    // partition counts each ball's volume on its own).
+  Random rng(seed);
+  for (int k = 0; k < balls; ++k) {
     const double r = k % 25 == 0 ? 0.03 * mm : (0.1 + 0.5 * rng.uniform()) * mm;
-    const Vec3 x{10 * mm * rng.uniform(), 8 * mm * rng.uniform(), r + (3 * mm - 2 * r) * rng.uniform()};
+    const Vec3 x{lx * rng.uniform(), ly * rng.uniform(), r + (3 * mm - 2 * r) * rng.uniform()};
     sim.particles.add(fixed_ball(x, r));
   }
   sim.refresh_neighbors();
+}
+
+void expect_columns_match_measurement(bool periodic, ColumnSum method) {
+  const dembreak::verification::SingleThread one_thread;
+  Simulation sim;
+  scatter_balls(sim, 300, 10 * mm, 8 * mm, periodic, 7);
   std::vector<std::uint32_t> slots;
   for (std::uint32_t i = 0; i < sim.particles.size(); i += 7) slots.push_back(i);
   const double radius = 1.5 * mm, spacing = 1e-4;
@@ -505,18 +510,7 @@ TEST(verificationCrushing, LocalColumnPorosityFromTheLatticeDepositEqualsMeasure
 // lattice point must receive the same terms in the same order on any number of threads.
 TEST(verificationCrushing, LatticeDepositIsBitIdenticalOnAnyThreadCount) {
   Simulation sim;
-  sim.contact_law.linear = pfc4_law();
-  sim.domain.lo = Vec3{0, 0, 0};
-  sim.domain.hi = Vec3{40 * mm, 30 * mm, 3 * mm};
-  sim.walls.emplace_back("zmin", Vec3{0, 0, 0}, Vec3{0, 0, 1});
-  sim.walls.emplace_back("zmax", Vec3{0, 0, 3 * mm}, Vec3{0, 0, -1});
-  Random rng(11);
-  for (int k = 0; k < 6000; ++k) {
-    const double r = k % 25 == 0 ? 0.03 * mm : (0.1 + 0.5 * rng.uniform()) * mm;
-    const Vec3 x{40 * mm * rng.uniform(), 30 * mm * rng.uniform(), r + (3 * mm - 2 * r) * rng.uniform()};
-    sim.particles.add(fixed_ball(x, r));
-  }
-  sim.refresh_neighbors();
+  scatter_balls(sim, 6000, 40 * mm, 30 * mm, false, 11);
   std::vector<std::uint32_t> slots;
   for (std::uint32_t i = 0; i < sim.particles.size(); i += 3) slots.push_back(i);
   const int threads_before = omp_get_max_threads();
