@@ -77,6 +77,10 @@ add_library(dembreak_lib
   src/triaxial/TriaxialTest.cpp
   src/app/TriaxialStage.cpp
   src/app/Calibration.cpp
+  src/sweep/SweepPlan.cpp
+  src/sweep/SweepRuns.cpp
+  src/sweep/SweepTable.cpp
+  src/app/Sweep.cpp
   src/app/MaterialProperties.cpp
   src/region/Region.cpp
   src/measure/Measurement.cpp

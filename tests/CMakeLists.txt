@@ -381,3 +381,34 @@ add_test(NAME triaxial.quick.calibrate_checks
                  ${CMAKE_BINARY_DIR}/fixtures/quick-triaxial/specimen.ckpt)
 set_tests_properties(triaxial.quick.calibrate_checks PROPERTIES FIXTURES_REQUIRED "quick_triaxial;quick_calibration"
                      TIMEOUT 120 LABELS triaxial)
+
+# `dembreak sweep` (docs/user-guide.md, "Sweeps") on the quick sweep (scenarios/quick-sweep.toml:
+# examples/quick-breakout.toml at reduced cycles, σH = 45 and 50 MPa against their control runs,
+# and a case that fails input validation): the failure reported while the others run, sweep.csv
+# against the summaries, the figures; then on its folder a missing and a corrupt summary rerun, a
+# SIGINT mid-run and the resume, byte-identical; and --print-commands run by hand with --collect.
+set(SWEEP_QUICK ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-sweep.toml)
+set(SWEEP_QUICK_DIR ${CMAKE_BINARY_DIR}/fixtures/sweep-quick)
+add_test(NAME sweep.quick.run
+         COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
+                 python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_sweep.py run $<TARGET_FILE:dembreak>
+                 ${SWEEP_QUICK} ${SWEEP_QUICK_DIR})
+set_tests_properties(sweep.quick.run PROPERTIES FIXTURES_SETUP sweep_quick TIMEOUT 600 LABELS sweep)
+add_test(NAME sweep.quick.resume
+         COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
+                 python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_sweep.py resume $<TARGET_FILE:dembreak>
+                 ${SWEEP_QUICK} ${SWEEP_QUICK_DIR})
+add_test(NAME sweep.quick.commands
+         COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
+                 python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_sweep.py commands $<TARGET_FILE:dembreak>
+                 ${SWEEP_QUICK} ${SWEEP_QUICK_DIR} ${SWEEP_QUICK_DIR}-by-hand)
+set_tests_properties(sweep.quick.resume sweep.quick.commands PROPERTIES FIXTURES_REQUIRED sweep_quick TIMEOUT 600
+                     LABELS sweep)
+# A sweep with a shared genesis (scenarios/quick-sweep-genesis.toml): the quick specimen generated
+# once, the controls and cases drilled into it; a second sweep reruns nothing.
+add_test(NAME sweep.quick.genesis
+         COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
+                 python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_sweep.py genesis $<TARGET_FILE:dembreak>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-sweep-genesis.toml
+                 ${CMAKE_BINARY_DIR}/fixtures/sweep-quick-genesis)
+set_tests_properties(sweep.quick.genesis PROPERTIES TIMEOUT 300 LABELS sweep)

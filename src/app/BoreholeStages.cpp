@@ -542,9 +542,8 @@ class MeasureStage final : public Stage {
   }
 };
 
-/// Runs a plotting script of tools/ (matplotlib) on a CSV of this run, like the study's figures.
-/// The plotting scripts: `../share/dembreak/tools` beside an installed binary, else the source
-/// tree's tools/ (a build that was not installed).
+}  // namespace
+
 std::filesystem::path tools_dir() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
@@ -555,14 +554,21 @@ std::filesystem::path tools_dir() {
   return DEMBREAK_TOOLS_DIR;
 }
 
+std::string plot_python() {
+  const char* env = std::getenv("DEMBREAK_PYTHON");
+  // Debian's interpreter is the one python3-matplotlib installs into.
+  return env ? env : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+}
+
+namespace {
+
+/// Runs a plotting script of tools/ (matplotlib) on a CSV of this run, like the study's figures.
 class FigureStage final : public Stage {
  public:
   std::string script, input, output, title;
   std::string type() const override { return "figure"; }
   nlohmann::json run(StageContext& ctx) override {
-    const char* env = std::getenv("DEMBREAK_PYTHON");
-    // Debian's interpreter is the one python3-matplotlib installs into.
-    const std::string python = env ? env : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string python = plot_python();
     auto quote = [](const std::string& v) {
       std::string q = "'";
       for (const char ch : v) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);

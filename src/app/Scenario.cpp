@@ -484,14 +484,16 @@ void check_same_scenario(const std::filesystem::path& checkpoint, const std::str
 
 }  // namespace
 
+std::string resolved_scenario_text(const Scenario& sc) {
+  std::ostringstream resolved;
+  resolved << "# resolved scenario: every default filled in (defaults in SI units, given values as written)\n"
+           << sc.table << '\n';
+  return resolved.str();
+}
+
 nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
   std::filesystem::create_directories(options.out_dir);
-  {
-    std::ostringstream resolved;
-    resolved << "# resolved scenario: every default filled in (defaults in SI units, given values as written)\n"
-             << sc.table << '\n';
-    write_file_atomically(options.out_dir / "scenario.resolved.toml", resolved.str());
-  }
+  write_file_atomically(options.out_dir / "scenario.resolved.toml", resolved_scenario_text(sc));
   Simulation& sim = sc.prototype;
   Random rng(sc.seed);
   HistoryWriter history(options.out_dir / "history.csv", sim);

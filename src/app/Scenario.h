@@ -112,6 +112,10 @@ struct RunInterrupted {
   std::filesystem::path checkpoint;
 };
 
+/// scenario.resolved.toml as a run writes it: the resolved table under its header line. A sweep
+/// compares a folder's file with it to tell whether the folder holds this run.
+std::string resolved_scenario_text(const Scenario& scenario);
+
 /// Runs every stage; writes summary.json, history.csv and scenario.resolved.toml to out_dir.
 nlohmann::json run_scenario(Scenario& scenario, const RunOptions& options);
 

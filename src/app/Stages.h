@@ -52,6 +52,13 @@ void parse_crushing(Config cfg, CrushingSettings& settings);
 void write_crushing_log(const std::filesystem::path& path, const Simulation& sim);
 nlohmann::json crushing_summary(const Simulation& sim);
 
+/// The plotting scripts of tools/ (plot_*.py): `../share/dembreak/tools` beside an installed
+/// binary, else the source tree's tools/ (a build that was not installed).
+std::filesystem::path tools_dir();
+/// The Python that runs them: $DEMBREAK_PYTHON, else Debian's /usr/bin/python3 (where
+/// python3-matplotlib installs), else python3 on the PATH.
+std::string plot_python();
+
 /// Cycles `steps` (or until R_unb < until_ratio; ctx.unbalanced_ratio if set), recording history
 /// and progress.
 /// Returns the cycles run.

@@ -1,4 +1,4 @@
-// dembreak command line: run a scenario, benchmark the engine.
+// dembreak command line: run a scenario or a sweep of them, benchmark the engine.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <unistd.h>
@@ -16,7 +16,9 @@
 #include "app/Bench.h"
 #include "app/Calibration.h"
 #include "app/Scenario.h"
+#include "app/Sweep.h"
 #include "core/Error.h"
+#include "sweep/SweepPlan.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -37,16 +39,6 @@ void set_threads(int threads) {
 #else
   (void)threads;
 #endif
-}
-
-/// `text` as one POSIX shell word (unchanged when it holds only safe characters).
-std::string shell_quote(const std::string& text) {
-  if (!text.empty() && text.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./:,@%") ==
-                           std::string::npos)
-    return text;
-  std::string q = "'";
-  for (const char ch : text) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
 }
 
 /// A new run into a folder that holds an earlier run's outputs would mix the two (a failed run
@@ -156,6 +148,29 @@ int main(int argc, char** argv) {
   calibrate->add_flag("--quiet", co.quiet, "no progress or per-iteration lines");
   calibrate->add_option("--set", co.overrides, "override a value of the base scenario in every iteration (repeatable)");
 
+  auto* sweep = app.add_subcommand(
+      "sweep", "run a family of breakout cases from a sweep file, each against its own control run, up to N at a "
+               "time, resumable; then tabulate (sweep.csv) and plot them");
+  SweepOptions so;
+  sweep->add_option("file", so.file, "sweep file (TOML)")->required();
+  sweep->add_option("--out", so.out, "output folder (default: out/<the sweep file's name>)");
+  sweep->add_option("--jobs", so.jobs, "runs at a time (default: hardware threads / threads per job)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_option("--threads-per-job", so.threads_per_job, "OpenMP threads of each run")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sweep->add_flag("--quiet", so.quiet, "no progress line (failures are still reported)");
+  auto* print_commands = sweep->add_flag(
+      "--print-commands", so.print_commands,
+      "print the command of every run, one a line, in dependency order (genesis, controls, cases), and run none");
+  sweep->add_option("--phase", so.phase, "with --print-commands: only the genesis, controls or cases commands")
+      ->check(CLI::IsMember({"genesis", "controls", "cases"}))
+      ->needs(print_commands);
+  sweep->add_flag("--collect", so.collect, "run nothing: tabulate the finished cases into sweep.csv and plot them")
+      ->excludes(print_commands);
+  bool no_figures = false;
+  sweep->add_flag("--no-figures", no_figures, "write sweep.csv only, no figures");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -197,6 +212,14 @@ int main(int argc, char** argv) {
         return 128 + stop.signal;
       }
       return 0;
+    }
+    if (*sweep) {
+      if (so.threads_per_job > thread_limit())
+        throw InputError(fmt::format("--threads-per-job {}: this machine has {} hardware threads; use at most {}",
+                                     so.threads_per_job, std::max(1u, std::thread::hardware_concurrency()),
+                                     thread_limit()));
+      so.figures = !no_figures;
+      return run_sweep(so);
     }
     if (*calibrate) {
       set_threads(calibration_threads);

@@ -71,6 +71,13 @@ class Config {
   std::vector<Vec3> point_list(std::string_view key, Dimension dim, int components);
   /// The keys present in this table, in key order (toml++ keeps tables sorted).
   std::vector<std::string> keys() const;
+  /// The value of `key` as written, of any type, marked as read (so `finish()` accepts it and
+  /// suggests it for a misspelling); null when absent. For values whose shape the caller reads
+  /// itself (a sweep's parameter values, which pass on to a scenario as written).
+  toml::node* node(std::string_view key) {
+    read_.insert(std::string(key));
+    return table_->get(key);
+  }
 
   bool has(std::string_view key) const { return table_->contains(key); }
   /// Records a default sub-table for a missing key (so the resolved scenario shows it).

@@ -656,6 +656,19 @@ for case in "out_is_file|is a file, not a folder|$SMALL --out $WORK/a_file" \
   check "filesystem: $name exits 2 naming the path (exit $RC)" \
     bash -c '[[ $0 -eq 2 ]] && grep -qF -- "$2" "$1" && ! grep -q "internal error" "$1"' "$RC" "$WORK/fs.$name.stderr" "$pattern"
 done
+# Bad sweep files (docs/user-guide.md, "Sweeps"): exit 2, the key named at its position, nothing run.
+expect_sweep_error() {  # NAME PATTERN: scenarios/bad/NAME.toml
+  local name=$1 pattern=$2
+  timeout 20 "$DEMBREAK" sweep "$BAD/$name.toml" --out "$WORK/$name" --quiet >/dev/null 2>"$WORK/$name.stderr"; RC=$?
+  if [[ $RC -eq 2 ]] && grep -Eq -- "$pattern" "$WORK/$name.stderr" && [[ ! -e "$WORK/$name" ]]; then
+    pass "bad sweep '$name': exit 2, message matches /$pattern/, nothing run"
+  else
+    fail "bad sweep '$name': exit $RC (want 2), stderr: $(head -c 400 "$WORK/$name.stderr")"
+  fi
+}
+expect_sweep_error sweep_unknown_key "$(loc sweep_unknown_key parameters\\.0\\.unti): unknown key; did you mean 'unit'\\?"
+expect_sweep_error sweep_missing_base "$(loc sweep_missing_base base): no scenario file '[^']*/no-such-scenario\\.toml'"
+expect_sweep_error sweep_empty_grid "$(loc sweep_empty_grid grid\\.sigmaH): an empty list"
 # The production bench runs the base case's mix: bonds, servo walls, grains crushing in the window.
 timeout 120 "$DEMBREAK" bench --production --particles 2000 --steps 100 --warmup 50 --threads 1 --json \
   >"$WORK/bench.json" 2>"$WORK/bench.stderr"; RC=$?
