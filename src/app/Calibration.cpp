@@ -73,17 +73,10 @@ struct CalibrationFile {
 };
 
 CalibrationFile parse_calibration(const std::filesystem::path& file) {
-  toml::table table;
-  try {
-    table = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: malformed TOML: {}", file.string(), e.source().begin.line,
-                                 e.source().begin.column, e.description()));
-  }
+  toml::table table = parse_toml_file(file);
   Config root(table, "", std::make_shared<const std::string>(file.string()));
   CalibrationFile c;
-  const std::filesystem::path scenario = root.string("scenario", std::nullopt);
-  c.scenario = scenario.is_absolute() ? scenario : file.parent_path() / scenario;
+  c.scenario = root.input_path("scenario", std::nullopt);
   if (!std::filesystem::exists(c.scenario)) root.fail("scenario", fmt::format("no file '{}'", c.scenario.string()));
   c.fixed_overrides = root.string_list("set", {});
   c.max_iterations = static_cast<std::uint64_t>(root.integer("max_iterations", 12, 1, 1000));

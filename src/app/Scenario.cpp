@@ -276,14 +276,7 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
 }
 
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
-  toml::table table;
-  try {
-    table = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    const auto& src = e.source();
-    throw InputError(
-        fmt::format("{}:{}:{}: malformed TOML: {}", file.string(), src.begin.line, src.begin.column, e.description()));
-  }
+  toml::table table = parse_toml_file(file);
   for (const auto& o : overrides) apply_override(table, o);
   return parse_scenario(std::move(table), file.string());
 }

@@ -381,6 +381,15 @@ void Config::finish() const {
   }
 }
 
+toml::table parse_toml_file(const std::filesystem::path& file) {
+  try {
+    return toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: malformed TOML: {}", file.string(), e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+}
+
 namespace {
 /// An array element by index ("3") or, in an array of tables, by the `name` of the table
 /// ("far-field"), so that `stages.far-field.targets.x` addresses a stage without counting.

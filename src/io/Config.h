@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <initializer_list>
 #include <limits>
 #include <map>
@@ -122,6 +123,9 @@ class Config {
   const toml::node* get(std::string_view key);
   double to_si(std::string_view key, const toml::node& node, Dimension dim) const;
 };
+
+/// The TOML file at `file`; malformed TOML is an InputError at FILE:LINE:COLUMN.
+toml::table parse_toml_file(const std::filesystem::path& file);
 
 /// Applies `--set a.b.c=value` to a parsed table. Numeric path segments index arrays
 /// (`stages.1.steps=200`). The value is TOML (`45`, `true`, `"45 MPa"`), or a bare string.

@@ -10,25 +10,11 @@
 #include <unordered_map>
 
 #include "core/Error.h"
+#include "specimen/CsvLine.h"
 
 namespace dembreak {
 
 namespace {
-
-std::string trim(std::string s) {
-  s.erase(0, s.find_first_not_of(" \t\r"));
-  s.erase(s.find_last_not_of(" \t\r") + 1);
-  return s;
-}
-
-/// A line quoted in a message: at most 60 characters, other than printable ASCII shown as '?', so
-/// that a binary file given by mistake does not write raw bytes to the terminal.
-std::string printable(const std::string& text) {
-  std::string out = trim(text).substr(0, 60);
-  for (char& c : out)
-    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
-  return text.size() > 60 ? out + "…" : out;
-}
 
 /// Overlaps below this fraction of the radii count as touching: positions given in decimal, e.g. a
 /// lattice of spacing 2R, are touching balls up to the rounding of their coordinates.
@@ -110,13 +96,13 @@ std::vector<PlacedBall> read_placed_balls(const std::filesystem::path& file, dou
     std::stringstream header(line);
     std::string col;
     while (std::getline(header, col, ',')) {
-      col = trim(col);
+      col = trim_blanks(col);
       const auto it = std::find(known.begin(), known.end(), col);
       if (it == known.end() || column[static_cast<std::size_t>(it - known.begin())] >= 0)
         throw InputError(
             fmt::format("ball file '{}': header '{}': column '{}' is {}; the columns are x,y,z,radius "
                         "and optionally vx,vy,vz and wx,wy,wz (SI units)",
-                        name, printable(line), printable(col), it == known.end() ? "unknown" : "repeated"));
+                        name, quoted_line(line), quoted_line(col), it == known.end() ? "unknown" : "repeated"));
       column[static_cast<std::size_t>(it - known.begin())] = columns++;
     }
   }
@@ -125,18 +111,18 @@ std::vector<PlacedBall> read_placed_balls(const std::filesystem::path& file, dou
       throw InputError(
           fmt::format("ball file '{}': header '{}' has no column '{}'; the columns are x,y,z,radius and "
                       "optionally vx,vy,vz and wx,wy,wz (SI units)",
-                      name, printable(line), known[k]));
+                      name, quoted_line(line), known[k]));
   for (const std::size_t first : {std::size_t{4}, std::size_t{7}}) {
     const int given = (column[first] >= 0) + (column[first + 1] >= 0) + (column[first + 2] >= 0);
     if (given != 0 && given != 3)
-      throw InputError(fmt::format("ball file '{}': header '{}': give all of {},{},{} or none", name, printable(line),
+      throw InputError(fmt::format("ball file '{}': header '{}': give all of {},{},{} or none", name, quoted_line(line),
                                    known[first], known[first + 1], known[first + 2]));
   }
   std::vector<PlacedBall> balls;
   int line_no = 1;
   while (std::getline(in, line)) {
     ++line_no;
-    if (trim(line).empty()) continue;
+    if (trim_blanks(line).empty()) continue;
     std::vector<double> v;
     std::stringstream row(line);
     std::string field;
@@ -148,9 +134,9 @@ std::vector<PlacedBall> read_placed_balls(const std::filesystem::path& file, dou
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used == 0 || !trim(field.substr(used)).empty() || !std::isfinite(value))
+      if (used == 0 || !trim_blanks(field.substr(used)).empty() || !std::isfinite(value))
         throw InputError(fmt::format("ball file '{}':{}: '{}' is not a finite number (row '{}')", name, line_no,
-                                     printable(field), printable(line)));
+                                     quoted_line(field), quoted_line(line)));
       // The magnitudes of the scenario rule (io/Config.cpp): 0 or within [1e-30, 1e30] in SI units.
       if (value != 0.0 && (std::abs(value) < 1e-30 || std::abs(value) > 1e30))
         throw InputError(
@@ -161,7 +147,7 @@ std::vector<PlacedBall> read_placed_balls(const std::filesystem::path& file, dou
     }
     if (static_cast<int>(v.size()) != columns)
       throw InputError(fmt::format("ball file '{}':{}: {} values, the header names {} columns (row '{}')", name,
-                                   line_no, v.size(), columns, printable(line)));
+                                   line_no, v.size(), columns, quoted_line(line)));
     const auto at = [&](std::size_t k) { return column[k] >= 0 ? v[static_cast<std::size_t>(column[k])] : 0.0; };
     PlacedBall b;
     b.position = {at(0), at(1), at(2)};

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/Error.h"
+#include "specimen/CsvLine.h"
 
 namespace dembreak {
 
@@ -136,21 +137,8 @@ SizeDistribution SizeDistribution::from_csv(const std::filesystem::path& file, B
   std::string size_col, pass_col;
   std::getline(header, size_col, ',');
   std::getline(header, pass_col, ',');
-  auto trim = [](std::string s) {
-    s.erase(0, s.find_first_not_of(" \t\r"));
-    s.erase(s.find_last_not_of(" \t\r") + 1);
-    return s;
-  };
-  // A line quoted in a message: at most 60 characters, other than printable ASCII shown as '?', so
-  // that a binary file given by mistake does not write raw bytes to the terminal.
-  auto quoted = [&](const std::string& text) {
-    std::string out = trim(text).substr(0, 60);
-    for (char& c : out)
-      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
-    return text.size() > 60 ? out + "…" : out;
-  };
-  size_col = trim(size_col);
-  pass_col = trim(pass_col);
+  size_col = trim_blanks(size_col);
+  pass_col = trim_blanks(pass_col);
   const double size_scale = size_col == "radius_m"      ? 1.0
                             : size_col == "radius_mm"   ? 1e-3
                             : size_col == "diameter_m"  ? 0.5
@@ -160,12 +148,12 @@ SizeDistribution SizeDistribution::from_csv(const std::filesystem::path& file, B
   if (size_scale == 0.0 || pass_scale == 0.0)
     throw InputError(fmt::format("size distribution file '{}': header '{}' must name the columns radius_m, "
                                  "radius_mm, diameter_m or diameter_mm, then passing or passing_percent",
-                                 file.string(), quoted(line)));
+                                 file.string(), quoted_line(line)));
   std::vector<double> radius, passing;
   int line_no = 1;
   while (std::getline(in, line)) {
     ++line_no;
-    if (trim(line).empty()) continue;
+    if (trim_blanks(line).empty()) continue;
     std::stringstream row(line);
     std::string a, b;
     std::getline(row, a, ',');
@@ -177,7 +165,7 @@ SizeDistribution SizeDistribution::from_csv(const std::filesystem::path& file, B
       passing.push_back(pass * pass_scale);
     } catch (const std::exception&) {
       throw InputError(fmt::format("size distribution file '{}':{}: expected two numbers, got '{}'", file.string(),
-                                   line_no, quoted(line)));
+                                   line_no, quoted_line(line)));
     }
   }
   try {

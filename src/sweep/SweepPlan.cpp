@@ -308,13 +308,7 @@ std::size_t shared_run(std::vector<SweepRun>& runs, std::map<std::string, std::p
 }  // namespace
 
 SweepPlan plan_sweep(const std::filesystem::path& file, const std::filesystem::path& out) {
-  toml::table table;
-  try {
-    table = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: malformed TOML: {}", file.string(), e.source().begin.line,
-                                 e.source().begin.column, e.description()));
-  }
+  toml::table table = parse_toml_file(file);
   Config root(table, "", std::make_shared<const std::string>(file.string()));
   SweepPlan plan;
   plan.file = file;
