@@ -46,6 +46,7 @@ add_library(dembreak_lib
   src/wall/Wall.cpp
   src/integrate/Leapfrog.cpp
   src/engine/Simulation.cpp
+  src/engine/BondPass.cpp
   src/engine/SimulationState.cpp
   src/crushing/CrushingModel.cpp
   src/specimen/RandomPacking.cpp
@@ -128,6 +129,12 @@ target_compile_options(dembreak_lib PUBLIC -ffp-contract=fast)
 # sqrt need not set errno (nothing reads it): without this a sqrt in a loop is a possible call
 # and the force loop and the integrator cannot be vectorised. Results are unchanged.
 target_compile_options(dembreak_lib PUBLIC -fno-math-errno)
+# The bond pass of the force loop may evaluate a division or sqrt whose result it then discards
+# (rotate_into_plane_selected computes both forms of the magnitude restoration); with trapping
+# math a conditional one keeps its branch and the loop is not vectorised. The flag is for that
+# file only: on the whole library it moves FMA contractions elsewhere and changes the last bits
+# of unbonded runs (measured on the periodic regression scenario, 2026-12-22).
+set_source_files_properties(src/engine/BondPass.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 
 add_executable(dembreak src/app/main.cpp)
 target_link_libraries(dembreak PRIVATE dembreak_lib CLI11::CLI11)

@@ -161,12 +161,13 @@ class DrillStage final : public Stage {
                                .ks;
       cs.shear_force[k] *= before > 0.0 ? after / before : 0.0;
       if (cs.bond[k] >= 0) {
-        ParallelBond& b = sim.bonds.bonds[static_cast<std::size_t>(cs.bond[k])];
-        b.stiffness_scale *= ratio;
-        b.fn *= ratio;
-        b.fs *= ratio;
-        b.mt *= ratio;
-        b.mb *= ratio;
+        BondStore& bonds = sim.bonds;
+        const auto b = static_cast<std::size_t>(cs.bond[k]);
+        bonds.stiffness_scale[b] *= ratio;
+        bonds.fn[b] *= ratio;
+        bonds.fs[b] *= ratio;
+        bonds.mt[b] *= ratio;
+        bonds.mb[b] *= ratio;
       }
     }
   }

@@ -233,10 +233,11 @@ class BondStrengthStage final : public Stage {
   nlohmann::json run(StageContext& ctx) override {
     if (failure) ctx.sim.bonds.failure_enabled = *failure;
     std::size_t n = 0;
-    for (auto& b : ctx.sim.bonds.bonds) {
-      if (b.state != BondState::intact) continue;
-      b.tensile_strength = tensile ? *tensile : b.tensile_strength * factor;
-      b.cohesion = shear ? *shear : b.cohesion * factor;
+    BondStore& bonds = ctx.sim.bonds;
+    for (std::size_t k = 0; k < bonds.size(); ++k) {
+      if (bonds.state[k] != BondState::intact) continue;
+      bonds.tensile_strength[k] = tensile ? *tensile : bonds.tensile_strength[k] * factor;
+      bonds.cohesion[k] = shear ? *shear : bonds.cohesion[k] * factor;
       ++n;
     }
     return {{"bonds", n}, {"failure", ctx.sim.bonds.failure_enabled}};

@@ -81,9 +81,8 @@ nlohmann::json bond_summary(const Simulation& sim) {
     count = count.get<std::size_t>() + 1;
   }
   const auto removed =
-      static_cast<std::size_t>(std::count_if(sim.bonds.bonds.begin(), sim.bonds.bonds.end(),
-                                             [](const ParallelBond& b) { return b.state == BondState::removed; }));
-  return {{"installed", sim.bonds.bonds.size()},
+      static_cast<std::size_t>(std::count(sim.bonds.state.begin(), sim.bonds.state.end(), BondState::removed));
+  return {{"installed", sim.bonds.size()},
           {"intact", sim.bonds.intact_count()},
           {"removed", removed},
           {"broken_tension", tension},
@@ -425,7 +424,7 @@ nlohmann::json specimen_summary(const Simulation& sim, const nlohmann::json& sta
                    {"coordination_number", np > 0 ? (2.0 * static_cast<double>(ball_ball) + static_cast<double>(ball_wall)) / np : 0.0},
                    {"coordination_number_ball_ball", np > 0 ? 2.0 * static_cast<double>(ball_ball) / np : 0.0},
                    {"floaters_removed", floaters},
-                   {"bonds_installed", sim.bonds.bonds.size()},
+                   {"bonds_installed", sim.bonds.size()},
                    {"wall_stress_by_axis_Pa", axes},
                    {"size_distribution", size_distribution_summary(sim, stages)}};
   return j;

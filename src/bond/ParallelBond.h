@@ -2,6 +2,7 @@
 // Potyondy–Cundall parallel bond (docs/model.md §2): a cement cylinder of radius R̄ = λ̄ min(R_A, R_B)
 // acting in parallel with the linear contact, carrying normal and shear force and twisting and
 // bending moment, updated incrementally and failing in tension or shear.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -61,37 +62,71 @@ inline double bond_shear_strength(const ParallelBond& b, double sigma_normal) {
 
 /// Failure test of docs/model.md §2.4 without square roots or divisions (the update runs on every
 /// bonded contact every step): σ̄_max ≥ σ̄_c and τ̄_max ≥ τ̄_c are multiplied through by Ā (and R̄),
-/// using Ā/Ī = 4/R̄² and R̄/J̄ = 2/(Ā R̄), and compared squared where both sides are ≥ 0.
-inline BondState bond_failure(const ParallelBond& b, double moment_factor) {
-  const double a = b.area(), r = b.radius;
+/// using Ā/Ī = 4/R̄² and R̄/J̄ = 2/(Ā R̄), and compared squared where both sides are ≥ 0. Straight-line
+/// code on the bond's values, returning the BondState as a 64-bit code so that the force loop's
+/// bond pass vectorises with one element size.
+inline std::int64_t bond_failure_code(double fn, const Vec3& fs, double mt, const Vec3& mb, double radius,
+                                      double tensile_strength, double cohesion, double tan_friction,
+                                      double moment_factor) {
+  const double a = std::numbers::pi * radius * radius, r = radius;
   // Tension: β|M̄_b| 4/R̄ ≥ σ̄_c Ā + F̄_n   ⇔  (4β)²|M̄_b|² ≥ (σ̄_c Ā + F̄_n)² R̄² when the right side is > 0.
-  const double t_rhs = b.tensile_strength * a + b.fn;
+  const double t_rhs = tensile_strength * a + fn;
   const double t_lhs = 4.0 * moment_factor;
-  if (t_rhs <= 0.0 || t_lhs * t_lhs * norm2(b.mb) >= t_rhs * t_rhs * r * r) return BondState::broken_tension;
+  const bool tension = (t_rhs <= 0.0) | (t_lhs * t_lhs * norm2(mb) >= t_rhs * t_rhs * r * r);
   // Shear: |F̄_s| R̄ ≥ τ̄_c Ā R̄ − 2β|M̄_t|, with τ̄_c Ā = c̄ Ā − min(−F̄_n, σ̄_c Ā) tan φ̄.
-  const double tau_a = b.cohesion * a - std::min(-b.fn, b.tensile_strength * a) * b.tan_friction;
-  const double s_rhs = tau_a * r - 2.0 * moment_factor * std::abs(b.mt);
-  if (s_rhs <= 0.0 || norm2(b.fs) * r * r >= s_rhs * s_rhs) return BondState::broken_shear;
-  return BondState::intact;
+  const double tau_a = cohesion * a - std::min(-fn, tensile_strength * a) * tan_friction;
+  const double s_rhs = tau_a * r - 2.0 * moment_factor * std::abs(mt);
+  const bool shear = (s_rhs <= 0.0) | (norm2(fs) * r * r >= s_rhs * s_rhs);
+  return tension ? std::int64_t{static_cast<std::uint8_t>(BondState::broken_tension)}
+                 : (shear ? std::int64_t{static_cast<std::uint8_t>(BondState::broken_shear)}
+                          : std::int64_t{static_cast<std::uint8_t>(BondState::intact)});
+}
+
+inline BondState bond_failure(const ParallelBond& b, double moment_factor) {
+  return static_cast<BondState>(bond_failure_code(b.fn, b.fs, b.mt, b.mb, b.radius, b.tensile_strength, b.cohesion,
+                                                  b.tan_friction, moment_factor));
+}
+
+/// The state of one bond that the incremental update of §2.3 changes, and its constants.
+struct BondUpdateState {
+  double fn;
+  Vec3 fs;
+  double mt;
+  Vec3 mb;
+  Vec3 normal;
+};
+
+/// Incremental update of §2.3 on the bond's values (straight-line code, so that it vectorises):
+/// the stored F̄_s and M̄_b are turned into the new contact plane, then the four increments added.
+/// `kn`, `ks` are k̄_n, k̄_s with the stiffness multiplier applied.
+inline void update_bond_state(BondUpdateState& s, double radius, double kn, double ks, const Vec3& n,
+                              const Vec3& spin_dt, double dun, const Vec3& dus, const Vec3& dtheta) {
+  s.fs = rotate_into_plane_selected(s.fs, s.normal, n, spin_dt);
+  s.mb = rotate_into_plane_selected(s.mb, s.normal, n, spin_dt);
+  s.normal = n;
+  const double a = std::numbers::pi * radius * radius, i = 0.25 * a * radius * radius, j = 2.0 * i;
+  const double dtheta_n = dot(dtheta, n);
+  const Vec3 dtheta_s = dtheta - dtheta_n * n;
+  s.fn -= kn * a * dun;
+  s.fs -= (ks * a) * dus;
+  s.mt -= ks * j * dtheta_n;
+  s.mb -= (kn * i) * dtheta_s;
 }
 
 /// Incremental update of an intact bond (§2.3) followed by the failure test (§2.4). Returns the
 /// new state; a bond that fails here exerts nothing in this cycle (§3.6). `stresses` is filled
-/// only when the bond fails (for the crack log).
+/// only when the bond fails (for the crack log). The force loop runs the same two steps on the
+/// columns of BondStore.
 /// `dun` = ΔU_n (> 0 separating), `dus` = ΔU_s, `dtheta` = (ω_B − ω_A) Δt.
 inline BondState update_parallel_bond(ParallelBond& b, const Vec3& n, const Vec3& spin_dt, double dun, const Vec3& dus,
                                       const Vec3& dtheta, double moment_factor, BondStresses& stresses) {
-  b.fs = rotate_into_plane(b.fs, b.normal, n, spin_dt);
-  b.mb = rotate_into_plane(b.mb, b.normal, n, spin_dt);
-  b.normal = n;
-  const double a = b.area(), i = 0.25 * a * b.radius * b.radius, j = 2.0 * i;
-  const double kn = b.kn * b.stiffness_scale, ks = b.ks * b.stiffness_scale;
-  const double dtheta_n = dot(dtheta, n);
-  const Vec3 dtheta_s = dtheta - dtheta_n * n;
-  b.fn -= kn * a * dun;
-  b.fs -= (ks * a) * dus;
-  b.mt -= ks * j * dtheta_n;
-  b.mb -= (kn * i) * dtheta_s;
+  BondUpdateState s{b.fn, b.fs, b.mt, b.mb, b.normal};
+  update_bond_state(s, b.radius, b.kn * b.stiffness_scale, b.ks * b.stiffness_scale, n, spin_dt, dun, dus, dtheta);
+  b.fn = s.fn;
+  b.fs = s.fs;
+  b.mt = s.mt;
+  b.mb = s.mb;
+  b.normal = s.normal;
   const BondState state = bond_failure(b, moment_factor);
   if (state != BondState::intact) stresses = bond_stresses(b, moment_factor);
   return state;

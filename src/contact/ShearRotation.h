@@ -10,7 +10,7 @@ namespace dembreak {
 
 /// Rotates a stored shear vector (force, or a bond's bending moment) into the current contact
 /// plane: rigid rotation of the normal, spin about the new normal, removal of the residual normal
-/// part, magnitude restored (docs/model.md §1.1 step 1). The ball–wall and bond variant.
+/// part, magnitude restored (docs/model.md §1.1 step 1). The ball–wall variant.
 inline Vec3 rotate_into_plane(const Vec3& v, const Vec3& n_old, const Vec3& n_new, const Vec3& spin_dt) {
   const double mag2 = norm2(v);
   if (mag2 == 0.0) return v;
@@ -25,6 +25,21 @@ inline Vec3 rotate_into_plane(const Vec3& v, const Vec3& n_old, const Vec3& n_ne
   const double e = (mag2 - f2) / f2;
   if (std::abs(e) < 1e-6) return f * (1.0 + e * (0.5 - 0.125 * e));
   return f * std::sqrt(mag2 / f2);
+}
+
+/// rotate_into_plane as straight-line code (selects for its early returns), the same values: the
+/// parallel bond's variant (F̄_s and M̄_b), so that the bond pass of the force loop vectorises.
+inline Vec3 rotate_into_plane_selected(const Vec3& v, const Vec3& n_old, const Vec3& n_new, const Vec3& spin_dt) {
+  const double mag2 = norm2(v);
+  Vec3 f = v - dot(n_new, v) * n_old;
+  f += cross(spin_dt, f);
+  f -= dot(f, n_new) * n_new;
+  const double f2 = norm2(f);
+  const double e = (mag2 - f2) / f2;
+  const double series = 1.0 + e * (0.5 - 0.125 * e), root = std::sqrt(mag2 / f2);
+  const double scale = std::abs(e) < 1e-6 ? series : root;
+  // A zero v stays itself; an f without magnitude (f2 = 0, or NaN) is returned unscaled.
+  return select(mag2 == 0.0, v, select(f2 > 0.0, f * scale, f));
 }
 
 /// Rotates the stored shear force of a ball–ball contact into the current contact plane

@@ -87,7 +87,7 @@ void CrushingModel::set_factors(const CrushingTarget& model, std::span<const std
   for (std::size_t c = 0; c < cs.size(); ++c) {
     if (cs.bond[c] < 0) continue;
     const double ratio = bond_ratio[cs.a[c]] * bond_ratio[cs.b[c]];
-    if (ratio != 1.0) model.bonds.bonds[static_cast<std::size_t>(cs.bond[c])].stiffness_scale *= ratio;
+    if (ratio != 1.0) model.bonds.stiffness_scale[static_cast<std::size_t>(cs.bond[c])] *= ratio;
   }
 }
 
@@ -165,7 +165,7 @@ void CrushingModel::check(const CrushingTarget& model) {
     ContactStore& contacts = model.contacts;
     for (std::size_t c = 0; c < contacts.size(); ++c) {
       if (contacts.bond[c] < 0 || !(crushed_now[contacts.a[c]] || crushed_now[contacts.b[c]])) continue;
-      model.bonds.bonds[static_cast<std::size_t>(contacts.bond[c])].state = BondState::removed;
+      model.bonds.state[static_cast<std::size_t>(contacts.bond[c])] = BondState::removed;
       contacts.bond[c] = -1;
     }
   }

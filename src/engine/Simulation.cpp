@@ -10,6 +10,7 @@
 
 #include "core/Error.h"
 #include "core/Parallel.h"
+#include "engine/ForceLoop.h"
 #include "neighbor/NeighborGrid.h"
 
 namespace dembreak {
@@ -96,8 +97,8 @@ void Simulation::install_neighbors() {
     bool appended = false;
     for (std::size_t k = 0; k < bond_keys.size(); ++k) {
       if (found[k]) continue;
-      const ParallelBond& b = bonds.bonds[bond_keys[k].second];
-      const std::uint32_t sa = slot[b.id_a], sb = slot[b.id_b];
+      const std::uint32_t bk = bond_keys[k].second;
+      const std::uint32_t sa = slot[bonds.id_a[bk]], sb = slot[bonds.id_b[bk]];
       pairs.emplace_back(std::min(sa, sb), std::max(sa, sb));
       appended = true;
     }
@@ -114,16 +115,16 @@ void Simulation::install_neighbors() {
       if (it != bond_keys.end() && it->first == key) contacts.bond[c] = static_cast<std::int32_t>(it->second);
     }
     // Store the intact bonds in contact order, so the force loop reads them sequentially.
-    std::vector<ParallelBond> ordered;
-    ordered.reserve(bonds.bonds.size());
+    std::vector<std::uint32_t> order;
+    order.reserve(bonds.size());
     for (std::size_t c = 0; c < contacts.size(); ++c) {
       if (contacts.bond[c] < 0) continue;
-      ordered.push_back(bonds.bonds[static_cast<std::size_t>(contacts.bond[c])]);
-      contacts.bond[c] = static_cast<std::int32_t>(ordered.size() - 1);
+      order.push_back(static_cast<std::uint32_t>(contacts.bond[c]));
+      contacts.bond[c] = static_cast<std::int32_t>(order.size() - 1);
     }
-    for (const ParallelBond& b : bonds.bonds)
-      if (b.state != BondState::intact) ordered.push_back(b);
-    bonds.bonds.swap(ordered);
+    for (std::uint32_t k = 0; k < bonds.size(); ++k)
+      if (bonds.state[k] != BondState::intact) order.push_back(k);
+    bonds.permute(order);
   }
 
   wall_stash_.resize(walls.size());
@@ -169,12 +170,13 @@ void Simulation::rebuild(bool resort) {
 
 void Simulation::remove_particles(std::span<const std::uint8_t> remove) {
   stash_histories();
-  if (!bonds.bonds.empty()) {
+  if (!bonds.empty()) {
     std::vector<std::uint8_t> gone(particles.next_id(), 0);
     for (std::size_t i = 0; i < particles.size(); ++i)
       if (remove[i]) gone[particles.id[i]] = 1;
-    for (auto& b : bonds.bonds)
-      if (b.state == BondState::intact && (gone[b.id_a] || gone[b.id_b])) b.state = BondState::removed;
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+      if (bonds.state[k] == BondState::intact && (gone[bonds.id_a[k]] || gone[bonds.id_b[k]]))
+        bonds.state[k] = BondState::removed;
   }
   particles.remove_if(remove);
   install_neighbors();
@@ -182,11 +184,10 @@ void Simulation::remove_particles(std::span<const std::uint8_t> remove) {
 
 namespace {
 
-// The ball–ball force loop runs in two passes over chunks of consecutive contacts. The first
-// evaluates the contact law of every contact of the chunk, independently of the others, with
-// straight-line code that the compiler vectorises; the second, scalar, adds the bonds and sums
-// the results onto the balls in contact order, as a scalar loop would.
-constexpr std::uint32_t chunk_contacts = 256;
+using force_loop::BondColumns;
+using force_loop::BondScratch;
+using force_loop::chunk_contacts;
+using force_loop::ChunkScratch;
 
 struct ForceLoopInput {
   const Vec3* x;
@@ -203,22 +204,6 @@ struct ForceLoopInput {
   Vec3 period;       ///< cell length on periodic axes, 0 on the others
   Vec3 half_period;  ///< half the cell length on periodic axes, +∞ on the others
   double h;
-};
-
-/// Per-contact results of one chunk, structure of arrays (unit-stride vector stores).
-struct alignas(64) ChunkScratch {
-  double tax[chunk_contacts], tay[chunk_contacts], taz[chunk_contacts];  ///< moment on A
-  double tbx[chunk_contacts], tby[chunk_contacts], tbz[chunk_contacts];  ///< moment on B
-  // New ContactState bits, 64-bit so that the vector loop has one element size (a byte array
-  // there would multiply its vectorisation factor by 8 and spill everything).
-  std::int64_t state[chunk_contacts];
-  std::int64_t ia[chunk_contacts], ib[chunk_contacts];  ///< the pair's slots, widened likewise
-  // Kinematics kept for the bond pass (bonded models only).
-  double nx[chunk_contacts], ny[chunk_contacts], nz[chunk_contacts];
-  double vsx[chunk_contacts], vsy[chunk_contacts], vsz[chunk_contacts];
-  double vn[chunk_contacts], spin[chunk_contacts], arm_a[chunk_contacts], arm_b[chunk_contacts];
-  double fn[chunk_contacts];  ///< normal force F·n (compression positive), for the crushing test
-  std::int64_t crushes[chunk_contacts];  ///< F·n reaches σ_crush D² of A or B
 };
 
 /// The crushing test of docs/model.md §6.1 on contacts [c0, c1) of a chunk: appends (slot, F·n) for
@@ -330,6 +315,9 @@ template <bool Periodic, bool Bonded, class Law>
       s.spin[k] = spin;
       s.arm_a[k] = arm_a;
       s.arm_b[k] = arm_b;
+      s.dwx[k] = wj.x - wi.x;
+      s.dwy[k] = wj.y - wi.y;
+      s.dwz[k] = wj.z - wi.z;
     }
   }
 }
@@ -366,11 +354,9 @@ void Simulation::compute_ball_forces_impl(const Law& law, const double* contact_
     in.half_period[k] = p ? 0.5 * (domain.hi[k] - domain.lo[k]) : std::numeric_limits<double>::infinity();
   }
   const Vec3* x = in.x;
-  const Vec3* w = in.w;
   Vec3* force = particles.force.data();
   Vec3* torque = particles.torque.data();
   const std::uint32_t* ca = in.ca;
-  const std::uint32_t* cb = in.cb;
   const std::uint32_t* owner = contacts.owner_offset.data();
   Vec3* out_f = in.out_f;
   const std::uint32_t* cross_slot = contacts.cross_slot.data();
@@ -379,7 +365,10 @@ void Simulation::compute_ball_forces_impl(const Law& law, const double* contact_
   const double h = dt;
   std::uint8_t* state = contacts.state.data();
   std::int32_t* bond_of = contacts.bond.data();
-  ParallelBond* bond_data = bonds.bonds.data();
+  [[maybe_unused]] const BondColumns bond_columns{bonds.fn.data(),       bonds.fs.data(),         bonds.mt.data(),
+                                 bonds.mb.data(),       bonds.normal.data(),     bonds.radius.data(),
+                                 bonds.kn.data(),       bonds.ks.data(),         bonds.stiffness_scale.data(),
+                                 bonds.tensile_strength.data(), bonds.cohesion.data(), bonds.tan_friction.data()};
   const double moment_factor = bonds.moment_factor;
   const bool failure_enabled = bonds.failure_enabled;
   const std::uint64_t step_now = step;
@@ -398,6 +387,7 @@ void Simulation::compute_ball_forces_impl(const Law& law, const double* contact_
 #pragma omp parallel if (blocks > 1)
   {
     ChunkScratch scratch;
+    [[maybe_unused]] BondScratch bond_scratch;
 #pragma omp for schedule(dynamic, 1)
     for (std::size_t blk = 0; blk < blocks; ++blk) {
       const std::size_t lo = blk * block, hi = std::min(np, lo + block);
@@ -416,40 +406,49 @@ void Simulation::compute_ball_forces_impl(const Law& law, const double* contact_
             chunk_end = std::min(block_end, c + chunk_contacts);
             ball_contacts<Periodic, Bonded>(in, law, chunk_begin, chunk_end, scratch);
             if constexpr (Bonded) {
-              // Parallel bonds (docs/model.md §2.3) from the kinematics of the contact pass.
+              // Parallel bonds (docs/model.md §2.3): the chunk's bonded contacts, then one pass over their bonds.
+              BondScratch& t = bond_scratch;
+              std::int64_t nb = 0;
               for (std::uint32_t b = chunk_begin; b < chunk_end; ++b) {
                 const std::int32_t bi = bond_of[b];
-                if (bi < 0) continue;
-                const std::uint32_t k = b - chunk_begin, i = ca[b], j = cb[b];
-                const Vec3 n{scratch.nx[k], scratch.ny[k], scratch.nz[k]};
-                const Vec3 vs{scratch.vsx[k], scratch.vsy[k], scratch.vsz[k]};
-                const double arm_a = scratch.arm_a[k];
-                ParallelBond& bd = bond_data[bi];
-                BondStresses st;
-                const BondState result = update_parallel_bond(bd, n, scratch.spin[k] * n, scratch.vn[k] * h, vs * h,
-                                                              (w[j] - w[i]) * h, moment_factor, st);
-                if (result == BondState::intact || !failure_enabled) {
-                  out_f[b] += bd.fn * n + bd.fs;
-                  if (crush_with_bonds) scratch.fn[k] += bd.fn;  // F_n + F̄_n (docs/model.md §6.1)
-                  // M̄ on B, −M̄ on A, plus the moments of the bond's shear force at the contact.
-                  const Vec3 moment_b = bd.mt * n + bd.mb;
-                  const Vec3 nxfs = cross(n, bd.fs);
-                  const double arm_b = scratch.arm_b[k];
-                  const Vec3 ta = -moment_b - arm_a * nxfs, tb = moment_b - arm_b * nxfs;
-                  scratch.tax[k] += ta.x;
-                  scratch.tay[k] += ta.y;
-                  scratch.taz[k] += ta.z;
-                  scratch.tbx[k] += tb.x;
-                  scratch.tby[k] += tb.y;
-                  scratch.tbz[k] += tb.z;
-                } else {
-                  // Fails on the updated state and exerts nothing in this cycle (docs/model.md §3.6).
-                  bd.state = result;
-                  bond_of[b] = -1;
-                  BondBreak e{step_now, time_now, stage_now,            result,       x[i] + arm_a * n,
-                              bd.id_a,  bd.id_b,  bd.radius_multiplier, st.sigma_max, st.tau_max};
+                t.k[nb] = b - chunk_begin;
+                t.index[nb] = bi;
+                nb += bi >= 0 ? 1 : 0;
+              }
+              if (nb > 0) {
+                const std::int64_t first = t.index[0];
+                std::int64_t gaps = 0;
+                for (std::int64_t m = 0; m < nb; ++m) gaps |= t.index[m] ^ (first + m);
+                const std::int64_t failures = gaps == 0
+                                                  ? force_loop::bond_pass<true>(bond_columns, scratch, t, nb, first, h, moment_factor)
+                                                  : force_loop::bond_pass<false>(bond_columns, scratch, t, nb, first, h, moment_factor);
+                for (std::int64_t m = 0; m < nb; ++m) {
+                  const std::int64_t k = t.k[m];
+                  const std::uint32_t b = chunk_begin + static_cast<std::uint32_t>(k);
+                  if (failures != 0 && t.failure[m] != 0 && failure_enabled) {
+                    // Fails on the updated state and exerts nothing in this cycle (docs/model.md §3.6).
+                    const auto bi = static_cast<std::size_t>(t.index[m]);
+                    const auto result = static_cast<BondState>(t.failure[m]);
+                    bonds.state[bi] = result;
+                    bond_of[b] = -1;
+                    const BondStresses st = bond_stresses(bonds.bond(bi), moment_factor);
+                    const Vec3 n{scratch.nx[k], scratch.ny[k], scratch.nz[k]};
+                    BondBreak e{step_now,        time_now,        stage_now,
+                                result,          x[ca[b]] + scratch.arm_a[k] * n,
+                                bonds.id_a[bi],  bonds.id_b[bi],  bonds.radius_multiplier[bi],
+                                st.sigma_max,    st.tau_max};
 #pragma omp critical(dembreak_bond_breaks)
-                  pending.push_back(e);
+                    pending.push_back(e);
+                    continue;
+                  }
+                  out_f[b] += Vec3{t.fx[m], t.fy[m], t.fz[m]};
+                  if (crush_with_bonds) scratch.fn[k] += t.fn[m];  // F_n + F̄_n (docs/model.md §6.1)
+                  scratch.tax[k] += t.tax[m];
+                  scratch.tay[k] += t.tay[m];
+                  scratch.taz[k] += t.taz[m];
+                  scratch.tbx[k] += t.tbx[m];
+                  scratch.tby[k] += t.tby[m];
+                  scratch.tbz[k] += t.tbz[m];
                 }
               }
             }
@@ -493,7 +492,7 @@ void Simulation::compute_ball_forces_impl(const Law& law, const double* contact_
 
 void Simulation::compute_ball_forces(const double* contact_radius) {
   // One instantiation per law and case, so that unbonded and non-periodic models pay for neither.
-  const bool periodic = domain.any_periodic(), bonded = !bonds.bonds.empty();
+  const bool periodic = domain.any_periodic(), bonded = !bonds.empty();
   visit_law(contact_law, [&](const auto& law) {
     if (periodic) {
       if (bonded)
@@ -759,7 +758,7 @@ double Simulation::critical_time_step_impl(const Law& law) const {
     if (contacts.bond[c] < 0) continue;
     // Bond springs (docs/model.md §3.4): translational max(k̄_n, k̄_s) Ā, rotational
     // max(k̄_n Ī, k̄_s J̄) + k̄_s Ā R_p².
-    const ParallelBond& b = bonds.bonds[static_cast<std::size_t>(contacts.bond[c])];
+    const ParallelBond b = bonds.bond(static_cast<std::size_t>(contacts.bond[c]));
     const double kn = b.kn * b.stiffness_scale, ks = b.ks * b.stiffness_scale;
     const double area = b.area();
     const double rot = std::max(kn * b.inertia(), ks * b.polar_inertia());
@@ -850,7 +849,7 @@ double Simulation::strain_energy() const {
   });
   e += chunked_sum(contacts.size(), [&](std::size_t c) {
     if (contacts.bond[c] < 0) return 0.0;
-    const ParallelBond& b = bonds.bonds[static_cast<std::size_t>(contacts.bond[c])];
+    const ParallelBond b = bonds.bond(static_cast<std::size_t>(contacts.bond[c]));
     const double kn = b.kn * b.stiffness_scale, ks = b.ks * b.stiffness_scale;
     if (kn <= 0.0 || ks <= 0.0) return 0.0;
     return 0.5 * (b.fn * b.fn / (kn * b.area()) + norm2(b.fs) / (ks * b.area()) +

@@ -98,7 +98,11 @@ void members(V& v, C& c) {
 }
 template <class V, Is<BondStore> B>
 void members(V& v, B& b) {
-  v(b.bonds), v(b.breaks), v(b.moment_factor);
+  // Written bond by bond, as when the store was an array of ParallelBond: the bytes do not change.
+  std::vector<ParallelBond> records = b.records();
+  v(records);
+  if constexpr (!std::is_const_v<B>) b.assign(records);
+  v(b.breaks), v(b.moment_factor);
   v.since(3, b.failure_enabled);
 }
 template <class V, Is<Wall> W>
@@ -249,7 +253,7 @@ void Simulation::load_state(BinaryReader& in, std::uint32_t format_version) {
     throw BinaryFormatError("contact arrays of different lengths");
   for (std::size_t k = 0; k < nc; ++k) {
     if (c.a[k] >= n || c.b[k] >= n) throw BinaryFormatError("contact refers to a missing particle");
-    if (c.bond[k] >= static_cast<std::int64_t>(bonds.bonds.size()))
+    if (c.bond[k] >= static_cast<std::int64_t>(bonds.size()))
       throw BinaryFormatError("contact refers to a missing bond");
   }
   // Until the next neighbour rebuild the force loop indexes with the stored layout; a model whose

@@ -14,7 +14,7 @@ double contact_radius(const ParticleStore& p, std::size_t i) { return p.radius[i
 std::vector<ContactForceRecord> contact_forces(const Simulation& sim) {
   const ParticleStore& p = sim.particles;
   const ContactStore& cs = sim.contacts;
-  const auto& bonds = sim.bonds.bonds;
+  const BondStore& bonds = sim.bonds;
   std::vector<ContactForceRecord> out;
   for (std::size_t c = 0; c < cs.size(); ++c) {
     const bool touching = (cs.state[c] & bits(ContactState::touching)) != 0;
@@ -41,8 +41,8 @@ std::vector<ContactForceRecord> contact_forces(const Simulation& sim) {
       // shear force is the law's F_s of the same cycle.
       Vec3 law = r.force;
       if (bonded) {
-        const ParallelBond& bond = bonds[static_cast<std::size_t>(cs.bond[c])];
-        law -= bond.fn * bond.normal + bond.fs;
+        const auto k = static_cast<std::size_t>(cs.bond[c]);
+        law -= bonds.fn[k] * bonds.normal[k] + bonds.fs[k];
       }
       r.shear_force = cs.shear_force[c];
       r.normal_force_vector = law - r.shear_force;
@@ -82,8 +82,8 @@ std::vector<BondForceRecord> bond_forces(const Simulation& sim) {
     return id < slot.size() ? slot[id] : std::numeric_limits<std::uint32_t>::max();
   };
   std::vector<BondForceRecord> out;
-  out.reserve(sim.bonds.bonds.size());
-  for (const ParallelBond& b : sim.bonds.bonds) {
+  out.reserve(sim.bonds.size());
+  for (const ParallelBond& b : sim.bonds.records()) {
     BondForceRecord r;
     r.id_a = b.id_a;
     r.id_b = b.id_b;

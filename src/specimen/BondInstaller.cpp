@@ -57,7 +57,7 @@ BondInstallReport install_bonds(Simulation& sim, const BondSettings& s, Random& 
     b.cohesion = s.cohesion.draw(rng);
     b.tan_friction = tan_phi;
     b.normal = e.n;
-    sim.bonds.bonds.push_back(b);
+    sim.bonds.push_back(b);
   }
   sim.attach_bonds();
   return {eligible.size(), count};

@@ -110,7 +110,7 @@ PolyData bonds_polydata(const Simulation& sim) {
   const auto push = [](DataArray& a, const Vec3& v) { a.values.insert(a.values.end(), {v.x, v.y, v.z}); };
   // A failure's bond by its pair (the last bond of that pair: a later bond stage may bond it again).
   std::unordered_map<std::uint64_t, double> radius_of;
-  for (const ParallelBond& b : sim.bonds.bonds) radius_of[pair_key(b.id_a, b.id_b)] = b.radius;
+  for (std::size_t k = 0; k < sim.bonds.size(); ++k) radius_of[pair_key(sim.bonds.id_a[k], sim.bonds.id_b[k])] = sim.bonds.radius[k];
   // Vertices first: VTK orders cell data verts, then lines.
   for (const BondBreak& e : sim.bonds.breaks) {
     d.verts.push_back({d.points.size()});

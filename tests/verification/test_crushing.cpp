@@ -248,7 +248,7 @@ BondedCrush crush_bonded_pair(CrushForce force, bool breaks, bool scales) {
   verification::PairSpec ps;
   ps.fix_b = true;
   verification::build_bonded_pair(sim, ps, verification::constant_bond(20e9, 5.0, 1.0, 1e12, 1e12));
-  EXPECT_EQ(sim.bonds.bonds.size(), 1u);
+  EXPECT_EQ(sim.bonds.size(), 1u);
   sim.particles.velocity[1] = -0.1 * verification::unit(ps.normal);
   CrushingSettings s = constant_strength(20e6);  // σ D² = 80 N for D = 2 mm
   s.force = force;
@@ -266,9 +266,9 @@ BondedCrush crush_bonded_pair(CrushForce force, bool breaks, bool scales) {
   out.step = e.step;
   out.f_max = e.sigma_ch * 4.0 * ps.radius * ps.radius;
   out.f_total = dot(sim.contacts.force_on_b.at(0), verification::unit(ps.normal));
-  out.f_bond = sim.bonds.bonds[0].fn;
-  out.bond_state = sim.bonds.bonds[0].state;
-  out.bond_scale = sim.bonds.bonds[0].stiffness_scale;
+  out.f_bond = sim.bonds.bond(0).fn;
+  out.bond_state = sim.bonds.bond(0).state;
+  out.bond_scale = sim.bonds.bond(0).stiffness_scale;
   out.cracks = sim.bonds.breaks.size();
   return out;
 }

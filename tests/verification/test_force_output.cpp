@@ -103,7 +103,7 @@ TEST(verificationForceOutput, BondedPairTableMatchesTheClosedForm) {
   spin_of(sim, 0) = -(wn * n + wt * t);
   spin_of(sim, 1) = wn * n + wt * t;
   sim.cycle(steps);
-  ASSERT_EQ(sim.bonds.bonds[0].state, BondState::intact);
+  ASSERT_EQ(sim.bonds.bond(0).state, BondState::intact);
 
   const BondConstants bc = BondConstants::of(r, r, lambda, cement, kappa);
   const double fn = -bc.kn * bc.area * v * steps * dt;
@@ -134,7 +134,7 @@ TEST(verificationForceOutput, BondedPairTableMatchesTheClosedForm) {
   expect_close(value(b, "tau_max_Pa"), tau, "τ̄_max");
   EXPECT_EQ(value(b, "tensile_strength_Pa"), 1e15);
   // 17 significant digits: the engine's values come back bit for bit.
-  const ParallelBond& stored = sim.bonds.bonds[0];
+  const ParallelBond& stored = sim.bonds.bond(0);
   EXPECT_EQ(value(b, "fn_N"), stored.fn);
   EXPECT_EQ(value(b, "mt_Nm"), stored.mt);
   EXPECT_EQ(mb_vector.x, stored.mb.x);

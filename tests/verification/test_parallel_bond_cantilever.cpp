@@ -127,7 +127,7 @@ void check_chain(const Chain& c, const std::vector<double>& loads, const char* l
   const double w_tip = -(position_of(sim, kN - 1).y - c.y0[kN - 1]);
   // Bond loads against statics (joint j joins ids j−1 and j).
   double worst_v = 0.0, worst_m = 0.0;
-  for (const ParallelBond& b : sim.bonds.bonds) {
+  for (const ParallelBond& b : sim.bonds.records()) {
     ASSERT_EQ(b.state, BondState::intact);
     const int j = static_cast<int>(b.id_b);
     ASSERT_EQ(b.id_a + 1, b.id_b);

@@ -72,7 +72,7 @@ CrackRun run_crack(std::uint64_t seed) {
   sim.cycle(3000);
   CrackRun out;
   out.breaks = sim.bonds.breaks;
-  out.bonds = sim.bonds.bonds;
+  out.bonds = sim.bonds.records();
   out.installed = rep.installed;
   out.eligible = rep.eligible;
   out.position = sim.particles.position;

@@ -147,7 +147,7 @@ TEST(verificationParallelBondOscillator, PreCompressedLinearContactClosed) {
   EXPECT_LT(es.shadow_drift, 1e-9);
   EXPECT_LT(es.engine_drift, 1e-4);
   EXPECT_LT(es.engine_fluct, 2.0 * omega * dt);
-  EXPECT_EQ(sim.bonds.bonds[0].state, BondState::intact);
+  EXPECT_EQ(sim.bonds.bond(0).state, BondState::intact);
 }
 
 TEST(verificationParallelBondOscillator, StretchedLinearContactOpen) {

@@ -51,7 +51,7 @@ TEST(verificationParallelBondRemoval, DeletingABondedBallRemovesItsBonds) {
   sim.cycle(10);
   EXPECT_TRUE(sim.bonds.breaks.empty()) << "a deleted bond is not a broken bond";
   EXPECT_EQ(sim.bonds.intact_count(), 1u);
-  for (const ParallelBond& b : sim.bonds.bonds) {
+  for (const ParallelBond& b : sim.bonds.records()) {
     if (b.id_b == 2) {
       EXPECT_EQ(b.state, BondState::removed);
     } else {
@@ -62,7 +62,7 @@ TEST(verificationParallelBondRemoval, DeletingABondedBallRemovesItsBonds) {
   EXPECT_GE(sim.contacts.bond[0], 0);
   // The remaining bond carries −k̄_n Ā · 20 steps · 1e-11 m.
   const auto bc = BondConstants::of(r, r, 1.0, 20e9, 5.0);
-  const ParallelBond& b01 = sim.bonds.bonds[0].id_b == 1 ? sim.bonds.bonds[0] : sim.bonds.bonds[1];
+  const ParallelBond& b01 = sim.bonds.bond(0).id_b == 1 ? sim.bonds.bond(0) : sim.bonds.bond(1);
   EXPECT_NEAR(b01.fn / (-bc.kn * bc.area * 20 * 1e-11), 1.0, 1e-9);
 }
 

@@ -60,8 +60,8 @@ enum class Axis { normal, perpendicular, oblique };
 void run_rigid_rotation(Axis axis, double magnitude_tol = 1e-9) {
   const SingleThread one_thread;
   Simulation sim = loaded_pair();
-  ASSERT_EQ(sim.bonds.bonds[0].state, BondState::intact);
-  const ParallelBond b0 = sim.bonds.bonds[0];
+  ASSERT_EQ(sim.bonds.bond(0).state, BondState::intact);
+  const ParallelBond b0 = sim.bonds.bond(0);
   ASSERT_GT(norm(b0.fs), 0.0);
   ASSERT_GT(norm(b0.mb), 0.0);
   ASSERT_LT(b0.fn, 0.0);
@@ -93,8 +93,8 @@ void run_rigid_rotation(Axis axis, double magnitude_tol = 1e-9) {
     }
     const Vec3 n = normal_between(sim, 0, 1);
     sim.cycle_once();
-    ASSERT_EQ(sim.bonds.bonds[0].state, BondState::intact);
-    const ParallelBond& b = sim.bonds.bonds[0];
+    ASSERT_EQ(sim.bonds.bond(0).state, BondState::intact);
+    const ParallelBond& b = sim.bonds.bond(0);
     err_fs = std::max(err_fs, std::abs(norm(b.fs) / norm(b0.fs) - 1.0));
     err_mb = std::max(err_mb, std::abs(norm(b.mb) / norm(b0.mb) - 1.0));
     err_fn = std::max(err_fn, std::abs(b.fn / b0.fn - 1.0));
@@ -102,7 +102,7 @@ void run_rigid_rotation(Axis axis, double magnitude_tol = 1e-9) {
     err_f = std::max(err_f, std::abs(norm(sim.contacts.force_on_b[0]) / f0 - 1.0));
     normal_part = std::max(normal_part, std::max(std::abs(dot(b.fs, n)) / norm(b.fs), std::abs(dot(b.mb, n)) / norm(b.mb)));
   }
-  const ParallelBond& b = sim.bonds.bonds[0];
+  const ParallelBond& b = sim.bonds.bond(0);
   const double dir_fs = norm(b.fs - rotate_about(b0.fs, k, total)) / norm(b0.fs);
   const double dir_mb = norm(b.mb - rotate_about(b0.mb, k, total)) / norm(b0.mb);
   const Vec3 k_perp = k - dot(k, n0) * n0;
@@ -151,7 +151,7 @@ TEST(verificationParallelBondRigidMotion, RotationKeepsMagnitudesToRounding) {
 TEST(verificationParallelBondRigidMotion, Translation) {
   const SingleThread one_thread;
   Simulation sim = loaded_pair();
-  const ParallelBond b0 = sim.bonds.bonds[0];
+  const ParallelBond b0 = sim.bonds.bond(0);
   const Vec3 f0 = sim.contacts.force_on_b[0];
   const std::uint64_t rebuilds0 = sim.counters.rebuilds;
   // 30 m/s for 2000 steps of 10 ns: 0.6 mm, several neighbour rebuilds.
@@ -159,7 +159,7 @@ TEST(verificationParallelBondRigidMotion, Translation) {
   velocity_of(sim, 0) = u;
   velocity_of(sim, 1) = u;
   sim.cycle(2000);
-  const ParallelBond& b = sim.bonds.bonds[0];
+  const ParallelBond& b = sim.bonds.bond(0);
   ASSERT_EQ(b.state, BondState::intact);
   const double e_fn = std::abs(b.fn / b0.fn - 1.0), e_fs = norm(b.fs - b0.fs) / norm(b0.fs);
   const double e_mt = std::abs(b.mt / b0.mt - 1.0), e_mb = norm(b.mb - b0.mb) / norm(b0.mb);

@@ -75,14 +75,14 @@ void run(Pair& p, double gap, const Vec3& va, const Vec3& vb, const Vec3& wa, co
   p.xa = position_of(sim, 0);
   p.xb = position_of(sim, 1);
   sim.cycle_once();
-  ASSERT_EQ(sim.bonds.bonds[0].state, BondState::intact);
+  ASSERT_EQ(sim.bonds.bond(0).state, BondState::intact);
 }
 
 /// Force and moment balance on the two balls, checked against the bond state alone (the linear
 /// contact must be open: gap > 0 and no closing motion).
 void check_ball_loads(const Pair& p) {
   const Simulation& sim = p.sim;
-  const ParallelBond& b = sim.bonds.bonds[0];
+  const ParallelBond& b = sim.bonds.bond(0);
   const Vec3 n = unit(p.xb - p.xa);
   const double overlap = kRa + kRb - norm(p.xb - p.xa);
   ASSERT_LT(overlap, 0.0) << "linear contact must stay open";
@@ -109,7 +109,7 @@ TEST(verificationParallelBondStiffness, NormalTension) {
   Pair p;
   const double du = 1e-7, v = du / (kSteps * 1e-8);
   run(p, 1e-9, Vec3{}, v * kNormal, Vec3{}, Vec3{});
-  const ParallelBond& b = p.sim.bonds.bonds[0];
+  const ParallelBond& b = p.sim.bonds.bond(0);
   const double expected = p.bc.kn * p.bc.area * du;
   std::printf("  F_n %.9e N, expected -k_n A dU_n = %.9e N\n", b.fn, -expected);
   EXPECT_NEAR(b.fn / -expected, 1.0, 1e-6);
@@ -127,7 +127,7 @@ TEST(verificationParallelBondStiffness, NormalCompressionInParallelWithLinearCon
   Pair p;
   const double gap = 1e-9, du = -1e-7, v = du / (kSteps * 1e-8);
   run(p, gap, Vec3{}, v * kNormal, Vec3{}, Vec3{});
-  const ParallelBond& b = p.sim.bonds.bonds[0];
+  const ParallelBond& b = p.sim.bonds.bond(0);
   const double expected = -p.bc.kn * p.bc.area * du;  // compression positive
   EXPECT_NEAR(b.fn / expected, 1.0, 1e-6);
   const double kn_linear = 4.0 * 7e9 * kRa * kRb / (kRa + kRb);  // docs/model.md §1.2 (A)
@@ -146,7 +146,7 @@ TEST(verificationParallelBondStiffness, Shear) {
   const double du = 1e-7, v = du / (kSteps * 1e-8);
   const Vec3 t = perpendicular(kNormal);
   run(p, 1e-9, Vec3{}, v * t, Vec3{}, Vec3{});
-  const ParallelBond& b = p.sim.bonds.bonds[0];
+  const ParallelBond& b = p.sim.bonds.bond(0);
   const double expected = p.bc.ks * p.bc.area * du;
   std::printf("  |F_s| %.9e N, expected k_s A dU_s = %.9e N\n", norm(b.fs), expected);
   EXPECT_NEAR(norm(b.fs) / expected, 1.0, 1e-6);
@@ -164,7 +164,7 @@ TEST(verificationParallelBondStiffness, Twist) {
   Pair p;
   const double theta = 1e-4, w = theta / (kSteps * 1e-8);
   run(p, 1e-9, Vec3{}, Vec3{}, Vec3{}, w * kNormal);  // B turns about n
-  const ParallelBond& b = p.sim.bonds.bonds[0];
+  const ParallelBond& b = p.sim.bonds.bond(0);
   const double expected = p.bc.ks * p.bc.polar * theta;
   std::printf("  M_t %.9e N m, expected -k_s J theta_n = %.9e N m\n", b.mt, -expected);
   EXPECT_NEAR(b.mt / -expected, 1.0, 1e-6);
@@ -187,7 +187,7 @@ TEST(verificationParallelBondStiffness, Bending) {
   const double total_rate = theta / (kSteps * 1e-8);
   const double wa = total_rate * arm_b / (arm_a + arm_b), wb = total_rate * arm_a / (arm_a + arm_b);
   run(p, gap, Vec3{}, Vec3{}, wa * b_axis, -(wb * b_axis));
-  const ParallelBond& b = p.sim.bonds.bonds[0];
+  const ParallelBond& b = p.sim.bonds.bond(0);
   const double expected = p.bc.kn * p.bc.inertia * theta;
   std::printf("  |M_b| %.9e N m, expected k_n I theta_s = %.9e N m; |F_s| %.3e N\n", norm(b.mb), expected,
               norm(b.fs));
@@ -213,7 +213,7 @@ TEST(verificationParallelBondStiffness, CombinedModesSuperpose) {
   // turns (α ≈ 3e-5) while the gap grows, coupling the modes at O(α) (e.g. ΔU_n gains
   // ΔU_s²/(2d) ≈ 1.4e-5 relative); M̄_t and M̄_b are unaffected to O(α²).
   run(p, 1e-9, Vec3{}, (dun / h) * kNormal + (dus / h) * t, Vec3{}, (th_n / h) * kNormal - (th_s / h) * b_axis);
-  const ParallelBond& b = p.sim.bonds.bonds[0];
+  const ParallelBond& b = p.sim.bonds.bond(0);
   const double arm_b = kRb + 0.5 * (1e-9 + 0.5 * dun);  // mean arm while the gap grows by dun
   const Vec3 us = dus * t + cross(-th_s * b_axis, -arm_b * kNormal);
   const double fs_expected = p.bc.ks * p.bc.area * norm(us);

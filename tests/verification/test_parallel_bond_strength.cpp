@@ -50,16 +50,16 @@ struct FailureRun {
 FailureRun run_to_failure(Simulation& sim, int max_cycles) {
   FailureRun r;
   for (int k = 0; k < max_cycles; ++k) {
-    const ParallelBond before = sim.bonds.bonds[0];
+    const ParallelBond before = sim.bonds.bond(0);
     const Vec3 xa = position_of(sim, 0), xb = position_of(sim, 1);
     const std::uint64_t step = sim.step;
     sim.cycle_once();
-    if (sim.bonds.bonds[0].state != BondState::intact) {
+    if (sim.bonds.bond(0).state != BondState::intact) {
       r.broke = true;
       r.cycles = k + 1;
       r.failing_step = step;
       r.last_intact = before;
-      r.failed = sim.bonds.bonds[0];
+      r.failed = sim.bonds.bond(0);
       r.force_on_b_at_failure = sim.contacts.force_on_b[0];
       r.force_b_at_failure = sim.particles.force[slot_of(sim, 1)];
       const Vec3 n = unit(xb - xa);
@@ -121,7 +121,7 @@ TEST(verificationParallelBondStrength, PureTension) {
   const SingleThread one_thread;
   const double lambda = 0.8, sigma_c = 5e6;
   Simulation sim = make_pair(constant_bond(kCement, kKappa, lambda, sigma_c, kHuge));
-  ASSERT_EQ(sim.bonds.bonds.size(), 1u);
+  ASSERT_EQ(sim.bonds.size(), 1u);
   const auto bc = BondConstants::of(kR, kR, lambda, kCement, kKappa);
   const double dt = sim.integration.fixed_timestep;
   // Separation at failure σ̄_c/k̄_n, reached after kStepsToFail increments v Δt.
@@ -143,7 +143,7 @@ TEST(verificationParallelBondStrength, PureShear) {
   const SingleThread one_thread;
   const double lambda = 0.8, tau_c = 2e6;
   Simulation sim = make_pair(constant_bond(kCement, kKappa, lambda, kHuge, tau_c));
-  ASSERT_EQ(sim.bonds.bonds.size(), 1u);
+  ASSERT_EQ(sim.bonds.size(), 1u);
   const auto bc = BondConstants::of(kR, kR, lambda, kCement, kKappa);
   const double dt = sim.integration.fixed_timestep;
   // B slides along t ⊥ n without spin; the shear displacement at failure is τ̄_c/k̄_s = 1e-6 m
@@ -167,7 +167,7 @@ void run_coulomb(double sigma_pre) {
   const SingleThread one_thread;
   const double lambda = 0.7, cohesion = 4e6, phi_deg = 30.0;
   Simulation sim = make_pair(constant_bond(kCement, kKappa, lambda, kHuge, cohesion, 1.0, phi_deg));
-  ASSERT_EQ(sim.bonds.bonds.size(), 1u);
+  ASSERT_EQ(sim.bonds.size(), 1u);
   const auto bc = BondConstants::of(kR, kR, lambda, kCement, kKappa);
   const double dt = sim.integration.fixed_timestep;
   const double tan_phi = std::tan(phi_deg * std::numbers::pi / 180.0);
@@ -178,8 +178,8 @@ void run_coulomb(double sigma_pre) {
   sim.cycle(pre_steps);
   velocity_of(sim, 1) = Vec3{};
   sim.cycle_once();
-  ASSERT_EQ(sim.bonds.bonds[0].state, BondState::intact);
-  const double sigma_now = -sim.bonds.bonds[0].fn / bc.area;
+  ASSERT_EQ(sim.bonds.bond(0).state, BondState::intact);
+  const double sigma_now = -sim.bonds.bond(0).fn / bc.area;
   EXPECT_NEAR(sigma_now / sigma_pre, 1.0, 1e-9);
   const double strength = cohesion - sigma_pre * tan_phi;
   // Phase 2: shear to failure.
@@ -212,7 +212,7 @@ void run_bending(double beta) {
   const SingleThread one_thread;
   const double lambda = 0.3, sigma_c = 5e6;
   Simulation sim = make_pair(constant_bond(kCement, kKappa, lambda, sigma_c, kHuge, beta));
-  ASSERT_EQ(sim.bonds.bonds.size(), 1u);
+  ASSERT_EQ(sim.bonds.size(), 1u);
   const auto bc = BondConstants::of(kR, kR, lambda, kCement, kKappa);
   const double dt = sim.integration.fixed_timestep;
   const double m_fail = sigma_c * bc.inertia / (beta * bc.rbar);  // |M̄_b| = σ̄_c Ī/(β R̄)
@@ -241,7 +241,7 @@ void run_twist(double beta) {
   const SingleThread one_thread;
   const double lambda = 0.6, tau_c = 3e6;
   Simulation sim = make_pair(constant_bond(kCement, kKappa, lambda, kHuge, tau_c, beta));
-  ASSERT_EQ(sim.bonds.bonds.size(), 1u);
+  ASSERT_EQ(sim.bonds.size(), 1u);
   const auto bc = BondConstants::of(kR, kR, lambda, kCement, kKappa);
   const double dt = sim.integration.fixed_timestep;
   const double m_fail = tau_c * bc.polar / (beta * bc.rbar);  // |M̄_t| = τ̄_c J̄/(β R̄)
@@ -271,7 +271,7 @@ void run_single_ball_rotation(double lambda, BondState expected_mode) {
   const SingleThread one_thread;
   const double strength = 5e6, gap = 1e-9;
   Simulation sim = make_pair(constant_bond(kCement, kKappa, lambda, strength, strength), gap);
-  ASSERT_EQ(sim.bonds.bonds.size(), 1u);
+  ASSERT_EQ(sim.bonds.size(), 1u);
   const auto bc = BondConstants::of(kR, kR, lambda, kCement, kKappa);
   const double dt = sim.integration.fixed_timestep;
   const double arm = kR + 0.5 * gap;  // |x_c − x_B|
@@ -338,14 +338,14 @@ TEST(verificationParallelBondStrength, PureTensionAcrossPeriodicBoundary) {
   velocity_of(sim, 1) = v * kNormal;
   ParallelBond last{};
   int cycles = 0;
-  while (sim.bonds.bonds[0].state == BondState::intact && cycles < 10000) {
-    last = sim.bonds.bonds[0];
+  while (sim.bonds.bond(0).state == BondState::intact && cycles < 10000) {
+    last = sim.bonds.bond(0);
     sim.cycle_once();
     ++cycles;
   }
   ASSERT_EQ(sim.bonds.breaks.size(), 1u);
   EXPECT_EQ(sim.bonds.breaks[0].mode, BondState::broken_tension);
-  check_load("periodic tension -Fn [N]", -last.fn, -sim.bonds.bonds[0].fn, sigma_c * bc.area);
+  check_load("periodic tension -Fn [N]", -last.fn, -sim.bonds.bond(0).fn, sigma_c * bc.area);
   EXPECT_NEAR(cycles, std::ceil(kStepsToFail), 1.0);
 }
 
