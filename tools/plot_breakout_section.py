@@ -38,7 +38,7 @@ lo_y, hi_y = max(ext[1], y0 - reach), min(ext[3], y0 + reach)
 fig, ax = plt.subplots(figsize=(7.5, 8.2))
 intact, crushed = [], []
 for r in csv.DictReader(open(os.path.join(folder, files["cross_section"]))):
-    x, y, z, rad = (float(r[k]) for k in ("x", "y", "z", "radius"))
+    x, y, z, rad = (float(r[k]) for k in ("x_m", "y_m", "z_m", "radius_m"))
     if not (lo_x - rad <= x <= hi_x + rad and lo_y - rad <= y <= hi_y + rad):
         continue
     cut = math.sqrt(max(rad * rad - (z - z_cut) ** 2, 0.0))
@@ -73,8 +73,8 @@ if segments:
 marks = {"tension": ([], [], "red", "bond break, tension"), "shear": ([], [], "blue", "bond break, shear")}
 for r in csv.DictReader(open(os.path.join(folder, files["damage"]))):
     if r["kind"] in marks:
-        marks[r["kind"]][0].append((float(r["x"]) - x0) * mm)
-        marks[r["kind"]][1].append((float(r["y"]) - y0) * mm)
+        marks[r["kind"]][0].append((float(r["x_m"]) - x0) * mm)
+        marks[r["kind"]][1].append((float(r["y_m"]) - y0) * mm)
 for xs, ys, colour, label in marks.values():
     ax.plot(xs, ys, "x", color=colour, markersize=3.5, markeredgewidth=1.0, label=f"{label} ({len(xs)})")
 

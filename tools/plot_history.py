@@ -19,10 +19,10 @@ if not rows:
     sys.exit(f"{sys.argv[1]}: no history rows")
 title = sys.argv[3] if len(sys.argv) > 3 else ""
 step = [int(r["step"]) for r in rows]
-walls = [k for k in rows[0] if k.startswith("stress_")]
+walls = [k for k in rows[0] if k.startswith("stress_") and k.endswith("_Pa")]
 axes_of = {}
 for w in walls:
-    name = w[len("stress_"):]
+    name = w[len("stress_"):-len("_Pa")]
     axis = name[0] if name[:1] in "xyz" and name[1:] in ("min", "max") else name
     axes_of.setdefault(axis, []).append(w)
 

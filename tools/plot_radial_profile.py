@@ -24,16 +24,16 @@ fig, ax = plt.subplots(figsize=(9, 4.5))
 for key, label, colour, marker in (("st", r"$\sigma_\theta$", "tab:red", "o"),
                                    ("sr", r"$\sigma_r$", "tab:green", "^"),
                                    ("sz", r"$\sigma_z$", "tab:blue", "s")):
-    ax.errorbar(r, [float(x[key + "_dem"]) for x in rows], xerr=half, fmt=marker, color=colour,
+    ax.errorbar(r, [float(x[key + "_dem_MPa"]) for x in rows], xerr=half, fmt=marker, color=colour,
                 capsize=2, label=label + " DEM (ring mean)")
-    if key + "_analytic" in rows[0]:
-        ax.plot(r, [float(x[key + "_analytic"]) for x in rows], marker, mfc="none", color=colour, alpha=0.6,
+    if key + "_analytic_MPa" in rows[0]:
+        ax.plot(r, [float(x[key + "_analytic_MPa"]) for x in rows], marker, mfc="none", color=colour, alpha=0.6,
                 label="analytic (ring mean)" if key == "st" else None)
     if curve:
-        ax.plot([float(c["r_mm"]) for c in curve], [float(c[key]) for c in curve], "-", color=colour,
+        ax.plot([float(c["r_mm"]) for c in curve], [float(c[key + "_MPa"]) for c in curve], "-", color=colour,
                 label=label + " Risnes")
 if curve:
-    st = [float(c["st"]) for c in curve]
+    st = [float(c["st_MPa"]) for c in curve]
     rc = float(curve[st.index(max(st))]["r_mm"])
     ax.axvline(rc, color="grey", ls="--", lw=1)
     ax.annotate(f"$R_c$ = {rc:.2f} mm", (rc, max(st)), xytext=(6, -12), textcoords="offset points",

@@ -17,9 +17,9 @@ fig, ax = plt.subplots(figsize=(9, 4.5))
 for key, label, colour, marker in (("stt", r"$\sigma_{\theta\theta}$", "tab:red", "o"),
                                    ("szz", r"$\sigma_{zz}$", "tab:blue", "s"),
                                    ("srr", r"$\sigma_{rr}$", "tab:green", "^")):
-    ax.plot(theta, [float(r[key + "_dem"]) for r in rows], marker, color=colour, label=label + " DEM")
-    if key + "_analytic" in rows[0]:
-        ax.plot(theta, [float(r[key + "_analytic"]) for r in rows], "-", color=colour,
+    ax.plot(theta, [float(r[key + "_dem_MPa"]) for r in rows], marker, color=colour, label=label + " DEM")
+    if key + "_analytic_MPa" in rows[0]:
+        ax.plot(theta, [float(r[key + "_analytic_MPa"]) for r in rows], "-", color=colour,
                 label=label + " Kirsch (sector mean)")
 r_in, r_out = float(rows[0]["r_inner_m"]) * 1e3, float(rows[0]["r_outer_m"]) * 1e3
 ax.set_xlabel(r"$\theta$ from $\sigma_H$ (x) [deg]")

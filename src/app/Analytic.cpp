@@ -71,7 +71,7 @@ void print_kirsch(const KirschOptions& o) {
 
   // θ from 0 to 180° inclusive; the tolerance keeps 180 when the step divides it in floating point.
   const auto steps = static_cast<long>(std::floor(180.0 / step + 1e-9));
-  std::string out = "theta_deg,r_over_a,srr,stt,srt,szz\n";
+  std::string out = "theta_deg,r_over_a,srr_MPa,stt_MPa,srt_MPa,szz_MPa\n";
   for (const double ratio : radii)
     for (long k = 0; k <= steps; ++k) {
       const double theta_deg = static_cast<double>(k) * step;
@@ -109,7 +109,7 @@ void print_risnes(const RisnesOptions& o) {
     std::fputs(fmt::format("{:.6f}\n", cylinder.plastic_radius() * 1e3).c_str(), stdout);
     return;
   }
-  std::string out = "r_mm,sr,st,sz\n";
+  std::string out = "r_mm,sr_MPa,st_MPa,sz_MPa\n";
   for (int k = 0; k < o.points; ++k) {
     // std::lerp is exact at t = 1, so the last row sits on R_o.
     const double r = std::lerp(p.inner_radius, p.outer_radius, static_cast<double>(k) / (o.points - 1));

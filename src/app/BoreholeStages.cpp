@@ -382,10 +382,10 @@ class MeasureStage final : public Stage {
     const Simulation& sim = ctx.sim;
     const double width = sector_width_deg > 0.0 ? sector_width_deg : 360.0 / static_cast<double>(sectors);
     // The Kirsch columns (if any) follow the DEM ones in the order the comparison reads.
-    std::string out = "theta_deg,srr_dem,stt_dem,szz_dem";
-    if (kirsch) out += ",srr_analytic,stt_analytic,szz_analytic";
-    out += ",srt_dem";
-    if (kirsch) out += ",srt_analytic";
+    std::string out = "theta_deg,srr_dem_MPa,stt_dem_MPa,szz_dem_MPa";
+    if (kirsch) out += ",srr_analytic_MPa,stt_analytic_MPa,szz_analytic_MPa";
+    out += ",srt_dem_MPa";
+    if (kirsch) out += ",srt_analytic_MPa";
     out += ",r_inner_m,r_outer_m,particles,porosity,coordination_number,sliding_fraction\n";
     const std::uint64_t bins = fold ? sectors / 2 : sectors;
     double max_stt = 0.0;
@@ -438,9 +438,9 @@ class MeasureStage final : public Stage {
     std::optional<RisnesCylinder> cyl;
     if (risnes) cyl.emplace(*risnes);
     const bool analytic = kirsch || risnes;
-    std::string out = "r_mm,sr_dem,st_dem,sz_dem";
-    if (analytic) out += ",sr_analytic,st_analytic,sz_analytic";
-    out += ",srt_dem,r_inner_m,r_outer_m,particles,porosity,coordination_number,sliding_fraction\n";
+    std::string out = "r_mm,sr_dem_MPa,st_dem_MPa,sz_dem_MPa";
+    if (analytic) out += ",sr_analytic_MPa,st_analytic_MPa,sz_analytic_MPa";
+    out += ",srt_dem_MPa,r_inner_m,r_outer_m,particles,porosity,coordination_number,sliding_fraction\n";
     double peak_st = -INFINITY, peak_r = 0.0, peak_r0 = 0.0, peak_r1 = 0.0, worst_far = 0.0;
     nlohmann::json far = nlohmann::json::array();
     for (std::size_t k = 0; k + 1 < ring_edges.size(); ++k) {
@@ -480,7 +480,7 @@ class MeasureStage final : public Stage {
       // The continuous profile for the figure, beside the ring averages.
       const std::filesystem::path f(file);
       curve_file = (f.parent_path() / (f.stem().string() + "_analytic" + f.extension().string())).string();
-      std::string curve = "r_mm,sr,st,sz\n";
+      std::string curve = "r_mm,sr_MPa,st_MPa,sz_MPa\n";
       constexpr int points = 400;
       std::vector<double> radii{cyl->plastic_radius()};  // exactly on R_c, where σ_θ peaks
       for (int q = 0; q <= points; ++q)
@@ -516,7 +516,7 @@ class MeasureStage final : public Stage {
     const Simulation& sim = ctx.sim;
     const bool spheres = set == RegionSet::spheres;
     std::string out = spheres ? "x_m,y_m,z_m,radius_m" : "x_lo_m,y_lo_m,x_hi_m,y_hi_m";
-    out += ",sxx,syy,szz,sxy,sxz,syz,particles,porosity,coordination_number\n";
+    out += ",sxx_MPa,syy_MPa,szz_MPa,sxy_MPa,sxz_MPa,syz_MPa,particles,porosity,coordination_number\n";
     double mean_porosity = 0.0;
     for (const Region& r : regions) {
       const RegionMeasurement m = measure_region(sim, r);

@@ -292,7 +292,7 @@ class BreakoutStage final : public Stage {
   void write_section(const StageContext& ctx, const breakout::BreakoutInput& in, double z_section) const {
     std::unordered_set<std::uint64_t> crushed;
     for (const auto& e : in.crushing) crushed.insert(e.particle_id);
-    std::string out = "id,x,y,z,radius,crushed\n";
+    std::string out = "id,x_m,y_m,z_m,radius_m,crushed\n";
     for (const auto& p : in.final_state.particles)
       if (std::abs(p.position.z - z_section) < p.radius)
         fmt::format_to(std::back_inserter(out), "{},{:.9e},{:.9e},{:.9e},{:.9e},{}\n", p.id, p.position.x, p.position.y,
@@ -303,7 +303,7 @@ class BreakoutStage final : public Stage {
   /// The damage after P: bond failures at their contact points and crushed grains at their centroids,
   /// each with its cycle as history.csv counts steps (so every row's step exceeds P's).
   void write_damage(const StageContext& ctx, const breakout::BreakoutInput& in) const {
-    std::string out = "step,stage,kind,x,y,z\n";
+    std::string out = "step,stage,kind,x_m,y_m,z_m\n";
     for (const auto& e : in.bond_breaks)
       if (e.step >= in.pre_drill_step)
         fmt::format_to(std::back_inserter(out), "{},{},{},{:.9e},{:.9e},{:.9e}\n", reported_step(e.step), in.stage_names.at(e.stage),

@@ -63,6 +63,10 @@ struct Target {
   std::string label() const {
     return sigma3 ? fmt::format("{}@{:g}MPa", info.name, *sigma3 / 1e6) : std::string(info.name);
   }
+  /// Its column in calibration.csv: the summary key, so with its unit (`peak_sigma1_Pa@2MPa`).
+  std::string column() const {
+    return sigma3 ? fmt::format("{}@{:g}MPa", info.key, *sigma3 / 1e6) : std::string(info.key);
+  }
 };
 
 struct CalibrationFile {
@@ -199,7 +203,7 @@ void write_outputs(const CalibrationFile& c, const std::filesystem::path& out, c
                    const std::vector<std::string>& moved, bool met) {
   std::string csv = "iteration";
   for (const Target& t : c.targets) csv += fmt::format(",{}", t.parameter);
-  for (const Target& t : c.targets) csv += fmt::format(",{}", t.label());
+  for (const Target& t : c.targets) csv += fmt::format(",{}", t.column());
   csv += ",max_relative_miss,moved_next\n";
   std::size_t best = 0;
   for (std::size_t k = 0; k < history.size(); ++k) {

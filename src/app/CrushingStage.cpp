@@ -65,7 +65,7 @@ void parse_crushing(Config cfg, CrushingSettings& s) {
 }
 
 void write_crushing_log(const std::filesystem::path& path, const Simulation& sim) {
-  std::string out = "step,stage,particle_id,x,y,z,radius,sigma_ch,strength\n";
+  std::string out = "step,stage,particle_id,x_m,y_m,z_m,radius_m,sigma_ch_Pa,strength_Pa\n";
   // The cycle of the crushing as history.csv counts it; σ_ch and σ_crush in full double precision
   // (a row holds σ_ch ≥ σ_crush, docs/model.md §6.1).
   for (const CrushEvent& e : sim.crushing.events)

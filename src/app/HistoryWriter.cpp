@@ -7,8 +7,8 @@
 namespace dembreak {
 
 HistoryWriter::HistoryWriter(std::filesystem::path path, const Simulation& sim) : path_(std::move(path)) {
-  text_ = "step,time,stage,kinetic_energy,unbalanced_ratio,contacts,dt";
-  for (const auto& w : sim.walls) text_ += ",stress_" + w.name;
+  text_ = "step,time_s,stage,kinetic_energy_J,unbalanced_ratio,contacts,dt_s";
+  for (const auto& w : sim.walls) text_ += ",stress_" + w.name + "_Pa";
   text_ += ",crushed,broken_bonds\n";
 }
 
@@ -19,6 +19,12 @@ void HistoryWriter::record(const Simulation& sim, const std::string& stage, doub
   for (std::size_t w = 0; w < sim.walls.size(); ++w) fmt::format_to(std::back_inserter(text_), ",{:.10e}", sim.wall_stress(w));
   // Damage so far: grains crushed (the crushing log) and bonds broken (the crack log).
   fmt::format_to(std::back_inserter(text_), ",{},{}\n", sim.crushing.events.size(), sim.bonds.breaks.size());
+}
+
+void HistoryWriter::restore(std::string text) {
+  const std::size_t old_end = text.find('\n'), new_end = text_.find('\n');
+  if (old_end != std::string::npos && new_end != std::string::npos) text.replace(0, old_end, text_, 0, new_end);
+  text_ = std::move(text);
 }
 
 void HistoryWriter::flush_partial() const {

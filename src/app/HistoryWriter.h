@@ -1,6 +1,6 @@
 #pragma once
-// history.csv: step, time, stage, kinetic_energy, unbalanced_ratio, contacts, dt, then one
-// stress column per wall (compression positive, Pa), then the damage so far: grains crushed and
+// history.csv: step, time_s, stage, kinetic_energy_J, unbalanced_ratio, contacts, dt_s, then one
+// stress_<wall>_Pa column per wall (compression positive), then the damage so far: grains crushed and
 // bonds broken over the whole run. Rows are kept in memory; while the run is
 // going (checkpoints, failures) they are written to history.csv.part, and history.csv appears
 // only when the run has finished.
@@ -22,8 +22,9 @@ class HistoryWriter {
   /// Writes the finished file and removes the ".part" one.
   void commit() const;
   const std::string& text() const { return text_; }
-  /// Continues from the rows of an earlier run (resume from a checkpoint).
-  void restore(std::string text) { text_ = std::move(text); }
+  /// Continues from the rows of an earlier run (resume from a checkpoint), under this writer's
+  /// header (a checkpoint written before the columns carried their units holds the old names).
+  void restore(std::string text);
 
  private:
   std::filesystem::path path_;

@@ -61,7 +61,7 @@ void parse_material(Config cfg, Simulation& sim, MaterialDefaults& defaults) {
 }
 
 void write_crack_log(const std::filesystem::path& path, const Simulation& sim) {
-  std::string out = "step,time,stage,mode,x,y,z,id_a,id_b,radius_multiplier,sigma_max,tau_max\n";
+  std::string out = "step,time_s,stage,mode,x_m,y_m,z_m,id_a,id_b,radius_multiplier,sigma_max_Pa,tau_max_Pa\n";
   for (const BondBreak& e : sim.bonds.breaks)
     // The cycle of the failure as history.csv counts it, at the time its cycle began; λ̄ and the
     // stresses at the failure in full double precision (they are compared with σ̄_c, c̄).
@@ -109,8 +109,8 @@ nlohmann::json prescribed_summary(const Simulation& sim) {
     if (balls.size() < 100)
       balls.push_back({{"id", id},
                        {"position_m", triple(p.position[i])},
-                       {"velocity_m_s", triple(p.velocity[i])},
-                       {"spin_rad_s", triple(p.angular_velocity[i])},
+                       {"velocity_m_per_s", triple(p.velocity[i])},
+                       {"spin_rad_per_s", triple(p.angular_velocity[i])},
                        {"force_N", triple(p.force[i])},
                        {"torque_Nm", triple(p.torque[i])}});
   }
@@ -619,6 +619,7 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
     walls[wall.name] = std::move(entry);
   }
   nlohmann::json summary{
+      {"format_version", summary_format_version},
       {"dembreak_version", build::version},
       {"build", {{"git_revision", build::git_revision}, {"build_type", build::build_type}, {"compiler", build::compiler},
                  {"flags", build::flags}}},

@@ -116,6 +116,11 @@ struct RunInterrupted {
 /// compares a folder's file with it to tell whether the folder holds this run.
 std::string resolved_scenario_text(const Scenario& scenario);
 
+/// summary.json's `format_version` (docs/user-guide.md, "Output format changes"): 2 since every
+/// dimensioned output column and summary key carries its unit (2026-12-22); files without the key
+/// are format 1.
+inline constexpr int summary_format_version = 2;
+
 /// Runs every stage; writes summary.json, history.csv and scenario.resolved.toml to out_dir.
 nlohmann::json run_scenario(Scenario& scenario, const RunOptions& options);
 

@@ -48,7 +48,7 @@ std::unique_ptr<Stage> make_triaxial_stage(const std::string& type, Config& cfg,
 std::unique_ptr<Stage> make_crushing_stage(const std::string& type, Config& cfg);
 /// The [crushing] table (docs/model.md §6); every key has a default.
 void parse_crushing(Config cfg, CrushingSettings& settings);
-/// crushing.csv: one row per crushing event (step,stage,particle_id,x,y,z,radius,sigma_ch,strength; SI).
+/// crushing.csv: one row per crushing event (step,stage,particle_id,x_m,y_m,z_m,radius_m,sigma_ch_Pa,strength_Pa).
 void write_crushing_log(const std::filesystem::path& path, const Simulation& sim);
 nlohmann::json crushing_summary(const Simulation& sim);
 

@@ -71,7 +71,7 @@ for r in reports:
     check(all(c["band"] == "0" or float(c["delta_phi"]) >= b["threshold"] for c in cells),
           f"{name}: every band cell is compacted at the threshold")
     section = list(csv.reader(open(os.path.join(out, files["cross_section"]))))
-    check(section[0] == ["id", "x", "y", "z", "radius", "crushed"] and len(section) > 50, f"{name}: cross-section particles")
+    check(section[0] == ["id", "x_m", "y_m", "z_m", "radius_m", "crushed"] and len(section) > 50, f"{name}: cross-section particles")
 for png in ("breakout_section.png", "breakout_section_th0015.png", "bond_density_th0015.png"):
     path = os.path.join(out, png)
     check(os.path.exists(path) and os.path.getsize(path) > 10000, f"figure {png} written")

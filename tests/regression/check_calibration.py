@@ -30,7 +30,7 @@ table_path = out / "calibration.csv"
 rows = list(csv.DictReader(open(table_path)))
 expect(2 <= len(rows) <= 6, f"{len(rows)} iterations (at most max_iterations = 6, more than the start)")
 last = rows[-1]
-miss = abs(float(last["peak_sigma1@2MPa"]) / 15e6 - 1)
+miss = abs(float(last["peak_sigma1_Pa@2MPa"]) / 15e6 - 1)
 expect(miss <= 0.10, f"last iteration within 10 % of the 15 MPa target ({miss:.3%})")
 expect(float(last["max_relative_miss"]) <= 0.05, "the last iteration meets the file's 5 % tolerance")
 expect(all(0.2 <= float(r["stages.0.friction"]) <= 3.0 for r in rows), "every friction within its bounds")

@@ -36,7 +36,7 @@ def onset_from_history(run: str, fraction: float, grains: int):
     history rows that bracket it: an independent reading of what the crushing_onset stage reports."""
     import csv
     rows = list(csv.DictReader(open(pathlib.Path(run) / "history.csv")))
-    stress_columns = [k for k in rows[0] if k.startswith("stress_")]
+    stress_columns = [k for k in rows[0] if k.startswith("stress_") and k.endswith("_Pa")]
     target = fraction * grains
     previous = None
     for r in rows:

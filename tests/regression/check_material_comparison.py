@@ -32,8 +32,8 @@ if "kirsch" in stage:
     amp = k["szz_cos2theta_amplitude_analytic_MPa"]
     expect(abs(amp - old_amp * nu / old_nu) < 1e-9 * abs(old_amp) + 1e-12,
            f"analytic σzz cos 2θ amplitude {amp:.4f} MPa = {old_amp:.4f} × {nu:.4f}/{old_nu} (linear in ν)")
-    dem = ("theta_deg", "srr_dem", "stt_dem", "szz_dem", "particles", "porosity")
-    changed = "szz_analytic"
+    dem = ("theta_deg", "srr_dem_MPa", "stt_dem_MPa", "szz_dem_MPa", "particles", "porosity")
+    changed = "szz_analytic_MPa"
     note = f"ν = {nu:.3f}: σzz amplitude DEM {stage['szz_cos2theta_amplitude_MPa']:.2f} MPa, Kirsch {amp:.2f} MPa"
 else:
     r = stage["risnes"]
@@ -46,8 +46,8 @@ else:
          f"{tri['cohesion_Pa']!r} Pa", "--friction-angle", repr(tri["friction_angle_deg"]), "--nu", repr(nu),
          "--outer-stress", "50 MPa", "--plastic-radius"], check=True, capture_output=True, text=True).stdout)
     expect(abs(r["plastic_radius_m"] * 1e3 - rc) < 1e-5, f"R_c = {r['plastic_radius_m'] * 1e3:.4f} mm = analytic {rc:.4f} mm")
-    dem = ("r_mm", "sr_dem", "st_dem", "sz_dem", "particles", "porosity")
-    changed = "st_analytic"
+    dem = ("r_mm", "sr_dem_MPa", "st_dem_MPa", "sz_dem_MPa", "particles", "porosity")
+    changed = "st_analytic_MPa"
     note = (f"C = {tri['cohesion_Pa'] / 1e6:.3f} MPa, φ = {tri['friction_angle_deg']:.2f}°, ν = {nu:.3f}: R_c = {rc:.2f} mm; "
             f"DEM σθ peak at {stage['peak_st_radius_m'] * 1e3:.1f} mm "
             f"(ring {r['peak_st_ring_m'][0] * 1e3:.0f}-{r['peak_st_ring_m'][1] * 1e3:.0f} mm)")

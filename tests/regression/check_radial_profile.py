@@ -21,23 +21,23 @@ stage = [st for st in s["stages"] if st["type"] == "measure" and st.get("regions
 
 
 inner_m = float(rows[0]["r_inner_m"])
-outer_stress = max(float(r["sr_analytic"]) for r in rows)
-sr = [float(r["sr_dem"]) for r in rows]
+outer_stress = max(float(r["sr_analytic_MPa"]) for r in rows)
+sr = [float(r["sr_dem_MPa"]) for r in rows]
 expect(sr[0] < 0.3 * outer_stress, f"σr in the innermost ring {sr[0]:.2f} MPa < 0.3 × {outer_stress:.1f} MPa")
-expect(abs(sr[-1] - float(rows[-1]["sr_analytic"])) <= tolerance * float(rows[-1]["sr_analytic"]),
-       f"σr in the outermost ring {sr[-1]:.2f} MPa near Risnes {float(rows[-1]['sr_analytic']):.2f} MPa")
+expect(abs(sr[-1] - float(rows[-1]["sr_analytic_MPa"])) <= tolerance * float(rows[-1]["sr_analytic_MPa"]),
+       f"σr in the outermost ring {sr[-1]:.2f} MPa near Risnes {float(rows[-1]['sr_analytic_MPa']):.2f} MPa")
 expect(all(b >= a - 0.05 * outer_stress for a, b in zip(sr, sr[1:])), "σr rises outward (within 5 % noise)")
 worst = 0.0
 for r in rows:
     if float(r["r_inner_m"]) < 2 * inner_m - 1e-12:
         continue
     for key in ("sr", "st"):
-        d, a = float(r[key + "_dem"]), float(r[key + "_analytic"])
+        d, a = float(r[key + "_dem_MPa"]), float(r[key + "_analytic_MPa"])
         worst = max(worst, abs(d - a) / abs(a))
 expect(worst <= tolerance, f"beyond 2 R_i, max |DEM − Risnes| / Risnes of σr and σθ = {worst:.3f} <= {tolerance}")
 expect(abs(stage["risnes"]["max_relative_difference_beyond_2Ri"] - worst) < 1e-4,
        "the measure stage reports the same difference in summary.json")
-st = [float(r["st_dem"]) for r in rows]
+st = [float(r["st_dem_MPa"]) for r in rows]
 k = st.index(max(st))
 rc = stage["risnes"]["plastic_radius_m"] * 1e3
 print(f"     σθ peaks at {max(st):.1f} MPa in the ring {float(rows[k]['r_inner_m']) * 1e3:.1f}-"

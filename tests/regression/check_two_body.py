@@ -223,7 +223,7 @@ def failure(name, extra, mode, rate, strength, stress_per_rad, bending):
     # The event carries the number of the cycle it happened in, as history.csv counts (docs/user-guide.md).
     expect(int(row["step"]) == k_star, f"{name}: fails in cycle {int(row['step'])}, closed form {k_star} "
                                            f"(strength / increment = {ratio:.4f})")
-    stress = float(row["sigma_max" if mode == "tension" else "tau_max"])
+    stress = float(row["sigma_max_Pa" if mode == "tension" else "tau_max_Pa"])
     want = per_step * k_star
     expect(close(stress, want), f"{name}: stress at failure {stress:.9e} = {want:.9e} Pa")
     h = held(s)
@@ -321,8 +321,8 @@ if s:
     expect(s["prescribed"]["count"] == 1 and set(h) == {0}, "still held: ball 0 only")
     expect(close(h[0]["force_N"], scale(mass, G), tol=1e-12) and close(s["prescribed"]["force_N"], scale(mass, G), tol=1e-12),
            f"still held: the reaction is m g = {fmt(scale(mass, G))} N for the ball's own density ({fmt(h[0]['force_N'])})")
-    expect(close(h[0]["position_m"], add(X0[0], scale(500 * DT_R, V_HELD)), 1.0, 1e-15) and close(h[0]["velocity_m_s"], V_HELD, tol=1e-15),
-           f"still held: at x0 + v t {fmt(h[0]['position_m'])}, velocity {h[0]['velocity_m_s']}")
+    expect(close(h[0]["position_m"], add(X0[0], scale(500 * DT_R, V_HELD)), 1.0, 1e-15) and close(h[0]["velocity_m_per_s"], V_HELD, tol=1e-15),
+           f"still held: at x0 + v t {fmt(h[0]['position_m'])}, velocity {h[0]['velocity_m_per_s']}")
 
 print("\n| case | DEM | closed form | relative difference |")
 for name, got, want in results:

@@ -94,7 +94,7 @@ def check_run(out, label, rel):
     expect(not failed and files, f"{label}: all {len(files)} .vtp files read by vtkXMLPolyDataReader without error {failed[:3]}")
 
     # Frames: every vtk_interval steps, at the history's time of that step.
-    history = {int(r["step"]): float(r["time"]) for r in csv.DictReader(open(out / "history.csv"))}
+    history = {int(r["step"]): float(r["time_s"]) for r in csv.DictReader(open(out / "history.csv"))}
     steps = list(range(interval, summary["steps"] + 1, interval))
     stage_times = {t for t, _, f in entries if not pathlib.Path(f).name.startswith("step-")}
     missing, untimed, unlisted = [], [], []
@@ -140,7 +140,7 @@ def check_run(out, label, rel):
     expect(sorted(ba["state"][:verts].tolist()) == sorted(1 if r["mode"] == "tension" else 2 for r in cracks)
            and all(ba["state"][verts:] == 0), f"{label}: bonds: state 1/2 per failure mode, 0 per line")
     sigma = ba["sigma_max"][:verts]
-    expect(all(close(sigma[k], float(r["sigma_max"]), rel, abs(float(r["sigma_max"])) + 1.0) for k, r in enumerate(cracks)),
+    expect(all(close(sigma[k], float(r["sigma_max_Pa"]), rel, abs(float(r["sigma_max_Pa"])) + 1.0) for k, r in enumerate(cracks)),
            f"{label}: bonds: a failure's sigma_max is cracks.csv's")
     for name in ("bond_radius", "fn", "shear_force", "twisting_moment", "bending_moment", "tau_max"):
         expect(name in ba and ba[name].shape[0] == verts + b.GetNumberOfLines(), f"{label}: bonds: {name} per cell")

@@ -26,8 +26,8 @@ s = json.loads((out / "summary.json").read_text())
 
 
 theta = [float(r["theta_deg"]) for r in rows]
-dem = [float(r["stt_dem"]) for r in rows]
-kir = [float(r["stt_analytic"]) for r in rows]
+dem = [float(r["stt_dem_MPa"]) for r in rows]
+kir = [float(r["stt_analytic_MPa"]) for r in rows]
 n = len(rows)
 rms = math.sqrt(sum((a - b) ** 2 for a, b in zip(dem, kir)) / n)
 md, mk = sum(dem) / n, sum(kir) / n
@@ -48,14 +48,14 @@ def cos2(f):
     return sum((a - mc) * (b - mf) for a, b in zip(c, f)) / sum((a - mc) ** 2 for a in c)
 
 
-szz = [float(r["szz_dem"]) for r in rows]
-amp, amp_k = cos2(szz), cos2([float(r["szz_analytic"]) for r in rows])
+szz = [float(r["szz_dem_MPa"]) for r in rows]
+amp, amp_k = cos2(szz), cos2([float(r["szz_analytic_MPa"]) for r in rows])
 expect(amp < 0, f"σzz cos 2θ amplitude {amp:.2f} MPa < 0 (highest near 90°, lowest near 0°; Kirsch {amp_k:.2f})")
 near90 = [v for t, v in zip(theta, szz) if abs(t - 90) <= 30]
 near0 = [v for t, v in zip(theta, szz) if t <= 30 or t >= 150]
 expect(sum(near90) / len(near90) > sum(near0) / len(near0),
        f"σzz near 90° ({sum(near90) / len(near90):.2f}) > near 0°/180° ({sum(near0) / len(near0):.2f}) MPa")
-expect(all(float(r["stt_dem"]) > float(r["srr_dem"]) for r in rows), "σθθ > σrr in every sector")
+expect(all(float(r["stt_dem_MPa"]) > float(r["srr_dem_MPa"]) for r in rows), "σθθ > σrr in every sector")
 b = s["bonds"]
 expect(b["broken_tension"] + b["broken_shear"] == 0, "no bond broke")
 drill = [st for st in s["stages"] if st["type"] == "drill"][0]
@@ -70,7 +70,7 @@ if whole.exists():
     walls = {k: v["stress_Pa"] / 1e6 for k, v in far["walls"].items()}
     spec = list(csv.DictReader(open(whole)))[0]
     for axis in "xyz":
-        lw = float(spec["s" + axis * 2])
+        lw = float(spec["s" + axis * 2 + "_MPa"])
         wall = 0.5 * (walls[axis + "min"] + walls[axis + "max"])
         expect(abs(lw - wall) <= 0.03 * wall,
                f"Love–Weber σ{axis}{axis} of the whole specimen {lw:.3f} MPa within 3 % of the {axis} walls' "
@@ -79,6 +79,6 @@ if whole.exists():
     if interior.exists():
         cols = list(csv.DictReader(open(interior)))
         w = [int(c["particles"]) for c in cols]
-        means = [sum(float(c["s" + a * 2]) * n for c, n in zip(cols, w)) / sum(w) for a in "xyz"]
+        means = [sum(float(c["s" + a * 2 + "_MPa"]) * n for c, n in zip(cols, w)) / sum(w) for a in "xyz"]
         print("     interior columns: σxx, σyy, σzz = " + ", ".join(f"{m:.2f}" for m in means) + " MPa")
 finish()

@@ -124,13 +124,15 @@ fi
 for sc in small periodic; do
   dir="$WORK/$sc.t2a"
   [[ -s "$dir/history.csv" ]] || continue
-  check "$sc: history.csv header starts with step,time,stage,kinetic_energy,unbalanced_ratio" \
-    bash -c 'head -n1 "$1" | grep -q "^step,time,stage,kinetic_energy,unbalanced_ratio,"' _ "$dir/history.csv"
+  check "$sc: history.csv header starts with step,time_s,stage,kinetic_energy_J,unbalanced_ratio,contacts,dt_s" \
+    bash -c 'head -n1 "$1" | grep -q "^step,time_s,stage,kinetic_energy_J,unbalanced_ratio,contacts,dt_s,"' _ "$dir/history.csv"
   walls=$(grep -c '"stress_Pa"' "$dir/summary.json")
-  cols=$(head -n1 "$dir/history.csv" | tr ',' '\n' | grep -c '^stress_')
+  cols=$(head -n1 "$dir/history.csv" | tr ',' '\n' | grep -c '^stress_.*_Pa$')
   check "$sc: history.csv has one stress column per wall ($cols columns, $walls walls)" \
     bash -c '[[ $1 -gt 0 && $1 -eq $2 ]] && for w in $(python3 -c "import json,sys; print(*json.load(open(sys.argv[1]))[\"walls\"])" "$3/summary.json"); do
-               head -n1 "$3/history.csv" | tr "," "\n" | grep -qx "stress_$w" || exit 1; done' _ "$cols" "$walls" "$dir"
+               head -n1 "$3/history.csv" | tr "," "\n" | grep -qx "stress_${w}_Pa" || exit 1; done' _ "$cols" "$walls" "$dir"
+  check "$sc: summary.json has format_version 2 (docs/user-guide.md, \"Output format changes\")" \
+    python3 -c 'import json, sys; sys.exit(json.load(open(sys.argv[1])).get("format_version") != 2)' "$dir/summary.json"
   check "$sc: every history.csv row has as many fields as the header, and there are data rows" \
     awk -F, 'NR == 1 { n = NF } NF != n { bad = 1 } END { exit (bad || NR < 2) }' "$dir/history.csv"
   if run_ok "$sc.rerun" "$dir/scenario.resolved.toml" --threads 2; then
@@ -254,7 +256,7 @@ if run_ok bonded.a "$BONDED" --threads 2 --set output.history_interval=1; then
   check "bonded packing loaded past failure: cracks.csv counts match summary.json (by mode and stage)" \
     crack_log_matches_summary "$WORK/bonded.a"
   check "cracks.csv has a header row naming its columns" \
-    bash -c 'head -1 "$1/cracks.csv" | grep -q "^step,time,stage,mode,x,y,z,id_a,id_b,radius_multiplier,sigma_max,tau_max$"' _ "$WORK/bonded.a"
+    bash -c 'head -1 "$1/cracks.csv" | grep -q "^step,time_s,stage,mode,x_m,y_m,z_m,id_a,id_b,radius_multiplier,sigma_max_Pa,tau_max_Pa$"' _ "$WORK/bonded.a"
   check "cracks.csv counts steps as history.csv does: the row of step N counts the failures of steps <= N" \
     events_match_history "$WORK/bonded.a" cracks.csv broken_bonds
   if run_ok bonded.b "$BONDED" --threads 1; then
@@ -276,13 +278,13 @@ rows = list(csv.DictReader(open(sys.argv[1] + "/crushing.csv")))
 s = json.load(open(sys.argv[1] + "/summary.json"))["crushing"]
 assert s["crushed"] == len(rows) > 0, (s, len(rows))
 assert len({r["particle_id"] for r in rows}) == len(rows), "a grain crushed twice"
-assert all(float(r["sigma_ch"]) >= float(r["strength"]) > 0 for r in rows)
+assert all(float(r["sigma_ch_Pa"]) >= float(r["strength_Pa"]) > 0 for r in rows)
 assert sum(s["crushed_by_stage"].values()) == len(rows)
 PY
 }
 if run_ok crushing.a "$CRUSHING" --threads 2 --set output.history_interval=1; then
-  check "crushing.csv has the header step,stage,particle_id,x,y,z,radius,sigma_ch,strength" \
-    bash -c 'head -1 "$1/crushing.csv" | grep -qx "step,stage,particle_id,x,y,z,radius,sigma_ch,strength"' _ "$WORK/crushing.a"
+  check "crushing.csv has the header step,stage,particle_id,x_m,y_m,z_m,radius_m,sigma_ch_Pa,strength_Pa" \
+    bash -c 'head -1 "$1/crushing.csv" | grep -qx "step,stage,particle_id,x_m,y_m,z_m,radius_m,sigma_ch_Pa,strength_Pa"' _ "$WORK/crushing.a"
   check "crushing run: crushing.csv rows match summary.json, each grain once, sigma_ch >= strength" \
     crushing_log_matches_summary "$WORK/crushing.a"
   check "crushing.csv counts steps as history.csv does: the row of step N counts the grains crushed in steps <= N" \
@@ -298,7 +300,7 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 assert s["crushing"]["crushed"] == 0 and not s["crushing"]["enabled"], s["crushing"]
 assert s["bonds"]["broken_tension"] == 0 and s["bonds"]["broken_shear"] == 0, s["bonds"]
-assert open(sys.argv[2]).read() == "step,stage,particle_id,x,y,z,radius,sigma_ch,strength\n"' \
+assert open(sys.argv[2]).read() == "step,stage,particle_id,x_m,y_m,z_m,radius_m,sigma_ch_Pa,strength_Pa\n"' \
       "$OUT/summary.json" "$OUT/crushing.csv"
   fi
 fi
@@ -378,8 +380,11 @@ assert st["load"]["inertial_number_max"] < 1e-3 and "warnings" not in st["load"]
   V5="$HERE/../verification/data/resume-v5.toml"
   if run_ok v5.straight "$V5" --threads 1 && run_ok v5.resume "$V5" --threads 1 \
        --resume "$HERE/../verification/data/resume-v5.ckpt"; then
-    check "format-5 checkpoint: resumed by this dembreak to the end, history at the straight run's steps" \
+    # Its history rows came with the old header (before the columns carried their units): the
+    # resumed history.csv has this dembreak's header.
+    check "format-5 checkpoint: resumed by this dembreak to the end, history at the straight run's steps, today's header" \
       bash -c "cmp -s <(cut -d, -f1 '$WORK/v5.straight/history.csv') <(cut -d, -f1 '$WORK/v5.resume/history.csv') &&
+               cmp -s <(head -n1 '$WORK/v5.straight/history.csv') <(head -n1 '$WORK/v5.resume/history.csv') &&
                [[ -s '$WORK/v5.resume/specimen.ckpt' ]]"
   fi
   expect_input_error resume_other_settings "written under another scenario \(there .friction = 0\.0., here .friction = 0\.2" \
@@ -502,7 +507,7 @@ RISNES=(risnes --inner-radius "8 mm" --outer-radius 0.08 --cohesion "4.3 MPa" --
         --outer-stress "50 MPa")
 analytic "${KIRSCH[@]}"
 check "analytic kirsch: exit 0, exact header, 37 rows (0..180 deg every 5) at the wall" \
-  bash -c '[[ $1 -eq 0 && "$(head -n1 "$2")" == "theta_deg,r_over_a,srr,stt,srt,szz" && $(wc -l <"$2") -eq 38 ]]' _ "$RC" "$AOUT"
+  bash -c '[[ $1 -eq 0 && "$(head -n1 "$2")" == "theta_deg,r_over_a,srr_MPa,stt_MPa,srt_MPa,szz_MPa" && $(wc -l <"$2") -eq 38 ]]' _ "$RC" "$AOUT"
 # docs/model.md §8a: σ_θθ(90°) = 3σH − σh = 100 MPa, σ_zz = 38 MPa; σ_θθ(0°) = 20, σ_zz = 22.
 check "analytic kirsch: wall rows at 0 and 90 deg are the docs/model.md worked example" \
   bash -c 'grep -qx "0,1,0.000000,20.000000,0.000000,22.000000" "$1" &&
@@ -520,7 +525,7 @@ check "analytic risnes --plastic-radius: R_c = 10.239570 mm (analytical.py 10.24
   bash -c '[[ $1 -eq 0 && "$(cat "$2")" == "10.239570" ]]' _ "$RC" "$AOUT"
 analytic "${RISNES[@]}" --points 100
 check "analytic risnes: exact header, 100 rows from 8 to 80 mm, sr(R_i) = 0 and sr(R_o) = 50 MPa" \
-  bash -c '[[ $1 -eq 0 && "$(head -n1 "$2")" == "r_mm,sr,st,sz" && $(wc -l <"$2") -eq 101 ]] &&
+  bash -c '[[ $1 -eq 0 && "$(head -n1 "$2")" == "r_mm,sr_MPa,st_MPa,sz_MPa" && $(wc -l <"$2") -eq 101 ]] &&
            sed -n 2p "$2" | grep -qx "8.000000,0.000000,21.556070,4.311214" &&
            tail -n1 "$2" | grep -q "^80.000000,50.000000,"' _ "$RC" "$AOUT"
 # expect_analytic_error NAME PATTERN ARGS...: exit code exactly 2, stderr matching PATTERN.
