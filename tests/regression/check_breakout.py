@@ -125,5 +125,14 @@ w = piece(os.path.join(out, final_stage["files"]["walls"]))
 check(w.GetNumberOfPolys() == 6 and w.GetNumberOfPoints() == 24, "walls: six quads")
 c = piece(os.path.join(out, final_stage["files"]["contacts"]))
 check(c.GetNumberOfLines() == summary["contacts"], f"contacts: one line per contact ({summary['contacts']})")
+
+# Every CSV of the run (history, crack and crushing logs, the breakout files) names its units.
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import unitless_columns  # noqa: E402
+
+for f in sorted(x for x in os.listdir(out) if x.endswith(".csv")):
+    header = next(csv.reader(open(os.path.join(out, f))), [])
+    bad = unitless_columns(header)
+    check(header and not bad, f"{f}: every column carries a unit or is dimensionless" + (f"; not: {bad}" if bad else ""))
 print(f"{len(failures)} failed")
 sys.exit(1 if failures else 0)

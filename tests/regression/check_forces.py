@@ -20,7 +20,7 @@ import pathlib
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from checks import expect, finish  # noqa: E402
+from checks import expect, expect_unit_columns_in, finish  # noqa: E402
 
 out = pathlib.Path(sys.argv[1])
 summary = json.loads((out / "summary.json").read_text())
@@ -133,4 +133,5 @@ first = forces[0]
 loaded = list(csv.DictReader(open(out / first["files"]["bonds"])))
 expect(len(loaded) == len(bonds) and [b["id_a"] for b in loaded] == [b["id_a"] for b in bonds],
        "both tables list the bonds in the same order")
+expect_unit_columns_in(out)
 finish()

@@ -17,7 +17,7 @@ import re
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from checks import expect, finish  # noqa: E402
+from checks import expect, expect_unit_columns_in, finish  # noqa: E402
 
 out = pathlib.Path(sys.argv[1])
 vtp = pathlib.Path(sys.argv[2]).read_text()
@@ -138,4 +138,5 @@ if sampling:
     mean_v = sum(4 / 3 * math.pi * c for c in cubes) / n
     expect(abs(mean_v / law["mean_particle_volume_m3"] - 1) < 0.05,
            f"mean grain volume {mean_v * 1e9:.3f} mm³, the law's {law['mean_particle_volume_m3'] * 1e9:.3f} mm³")
+expect_unit_columns_in(out)
 finish()

@@ -11,7 +11,7 @@ import pathlib
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from checks import expect, finish  # noqa: E402
+from checks import expect, expect_unit_columns_in, finish  # noqa: E402
 
 out = pathlib.Path(sys.argv[1])
 tolerance = float(sys.argv[2])
@@ -44,4 +44,5 @@ print(f"     σθ peaks at {max(st):.1f} MPa in the ring {float(rows[k]['r_inner
       f"{float(rows[k]['r_outer_m']) * 1e3:.1f} mm; Risnes R_c = {rc:.2f} mm")
 b = s["bonds"]
 print(f"     bonds broken: {b['broken_tension']} tension, {b['broken_shear']} shear")
+expect_unit_columns_in(out)
 finish()

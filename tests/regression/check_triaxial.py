@@ -10,7 +10,7 @@ import pathlib
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from checks import expect, finish  # noqa: E402
+from checks import expect, expect_unit_columns_in, finish  # noqa: E402
 
 out = pathlib.Path(sys.argv[1])
 sigma3 = [float(v) * 1e6 for v in sys.argv[2:]]
@@ -84,4 +84,5 @@ if len(peaks) >= 2:
     expect(peaks[-1]["peak_sigma1_Pa"] > peaks[0]["peak_sigma1_Pa"], "confinement raises the peak")
 png = out / "triaxial.png"
 expect(png.exists() and png.stat().st_size > 10000, "triaxial.png written")
+expect_unit_columns_in(out)
 finish()

@@ -16,7 +16,7 @@ import pathlib
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from checks import expect, finish  # noqa: E402
+from checks import expect, expect_unit_columns_in, finish  # noqa: E402
 
 out = pathlib.Path(sys.argv[1])
 rms_max = float(sys.argv[2])
@@ -81,4 +81,5 @@ if whole.exists():
         w = [int(c["particles"]) for c in cols]
         means = [sum(float(c["s" + a * 2 + "_MPa"]) * n for c, n in zip(cols, w)) / sum(w) for a in "xyz"]
         print("     interior columns: σxx, σyy, σzz = " + ", ".join(f"{m:.2f}" for m in means) + " MPa")
+expect_unit_columns_in(out)
 finish()

@@ -528,6 +528,12 @@ check "analytic risnes: exact header, 100 rows from 8 to 80 mm, sr(R_i) = 0 and 
   bash -c '[[ $1 -eq 0 && "$(head -n1 "$2")" == "r_mm,sr_MPa,st_MPa,sz_MPa" && $(wc -l <"$2") -eq 101 ]] &&
            sed -n 2p "$2" | grep -qx "8.000000,0.000000,21.556070,4.311214" &&
            tail -n1 "$2" | grep -q "^80.000000,50.000000,"' _ "$RC" "$AOUT"
+check "analytic kirsch and risnes: every column has a unit suffix or is dimensionless (checks.py)" \
+  python3 -c 'import csv, sys
+sys.path.insert(0, sys.argv[1])
+from checks import unitless_columns
+bad = [(f, unitless_columns(next(csv.reader(open(f))))) for f in sys.argv[2:]]
+sys.exit(1 if any(b for _, b in bad) else 0)' "$HERE" "$WORK/kirsch_list.csv" "$AOUT"
 # expect_analytic_error NAME PATTERN ARGS...: exit code exactly 2, stderr matching PATTERN.
 expect_analytic_error() {
   local name=$1 pattern=$2; shift 2
