@@ -59,13 +59,23 @@ struct Target {
   std::optional<double> sigma3;  ///< confinement of a per-confinement property (default: the first)
   double tolerance = 0.05;       ///< relative
   std::string parameter;         ///< a --set path of the base scenario
+  Dimension parameter_dimension = Dimension::dimensionless;  ///< of its value (min, max, start)
   double min = 0.0, max = 0.0, start = 0.0;
   std::string label() const {
     return sigma3 ? fmt::format("{}@{:g}MPa", info.name, *sigma3 / 1e6) : std::string(info.name);
   }
-  /// Its column in calibration.csv: the summary key, so with its unit (`peak_sigma1_Pa@2MPa`).
+  /// Its property's column in calibration.csv: the summary key, so with its unit (`peak_sigma1_Pa@2MPa`).
   std::string column() const {
     return sigma3 ? fmt::format("{}@{:g}MPa", info.key, *sigma3 / 1e6) : std::string(info.key);
+  }
+  /// Its parameter's column: the --set path with the unit of its SI value (`…tensile_strength_Pa`).
+  std::string parameter_column() const {
+    switch (parameter_dimension) {
+      case Dimension::stress: return parameter + "_Pa";
+      case Dimension::length: return parameter + "_m";
+      case Dimension::angle: return parameter + "_deg";
+      default: return parameter;
+    }
   }
 };
 
@@ -109,6 +119,7 @@ CalibrationFile parse_calibration(const std::filesystem::path& file) {
                           : dim_name == "length" ? Dimension::length
                           : dim_name == "angle"  ? Dimension::angle
                                                  : Dimension::dimensionless;
+    g.parameter_dimension = dim;
     g.min = t.quantity("min", dim, std::nullopt);
     g.max = t.quantity("max", dim, std::nullopt);
     if (!(g.max > g.min)) t.fail("max", fmt::format("{} must exceed min = {}", g.max, g.min));
@@ -202,7 +213,7 @@ Evaluation evaluate(const CalibrationFile& c, const std::filesystem::path& out, 
 void write_outputs(const CalibrationFile& c, const std::filesystem::path& out, const std::vector<Evaluation>& history,
                    const std::vector<std::string>& moved, bool met) {
   std::string csv = "iteration";
-  for (const Target& t : c.targets) csv += fmt::format(",{}", t.parameter);
+  for (const Target& t : c.targets) csv += fmt::format(",{}", t.parameter_column());
   for (const Target& t : c.targets) csv += fmt::format(",{}", t.column());
   csv += ",max_relative_miss,moved_next\n";
   std::size_t best = 0;
