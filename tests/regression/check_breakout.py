@@ -71,7 +71,7 @@ for r in reports:
     check(all(c["band"] == "0" or float(c["delta_phi"]) >= b["threshold"] for c in cells),
           f"{name}: every band cell is compacted at the threshold")
     section = list(csv.reader(open(os.path.join(out, files["cross_section"]))))
-    check(section[0] == ["id", "x", "y", "z", "radius", "crushed"] and len(section) > 50, f"{name}: cross-section particles")
+    check(section[0] == ["id", "x_m", "y_m", "z_m", "radius_m", "crushed"] and len(section) > 50, f"{name}: cross-section particles")
 for png in ("breakout_section.png", "breakout_section_th0015.png", "bond_density_th0015.png"):
     path = os.path.join(out, png)
     check(os.path.exists(path) and os.path.getsize(path) > 10000, f"figure {png} written")
@@ -125,5 +125,14 @@ w = piece(os.path.join(out, final_stage["files"]["walls"]))
 check(w.GetNumberOfPolys() == 6 and w.GetNumberOfPoints() == 24, "walls: six quads")
 c = piece(os.path.join(out, final_stage["files"]["contacts"]))
 check(c.GetNumberOfLines() == summary["contacts"], f"contacts: one line per contact ({summary['contacts']})")
+
+# Every CSV of the run (history, crack and crushing logs, the breakout files) names its units.
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import unitless_columns  # noqa: E402
+
+for f in sorted(x for x in os.listdir(out) if x.endswith(".csv")):
+    header = next(csv.reader(open(os.path.join(out, f))), [])
+    bad = unitless_columns(header)
+    check(header and not bad, f"{f}: every column carries a unit or is dimensionless" + (f"; not: {bad}" if bad else ""))
 print(f"{len(failures)} failed")
 sys.exit(1 if failures else 0)
