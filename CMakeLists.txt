@@ -56,6 +56,7 @@ add_library(dembreak_lib
   src/specimen/PlacedBalls.cpp
   src/io/Units.cpp
   src/io/Config.cpp
+  src/io/ParameterTable.cpp
   src/io/AtomicFile.cpp
   src/io/JsonFile.cpp
   src/io/PackingFile.cpp
@@ -69,6 +70,7 @@ add_library(dembreak_lib
   src/app/GenesisStages.cpp
   src/app/BoreholeStages.cpp
   src/app/CrushingStage.cpp
+  src/app/ParameterReference.cpp
   src/app/Bench.cpp
   src/app/Analytic.cpp
   src/analytic/Kirsch.cpp

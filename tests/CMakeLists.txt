@@ -32,6 +32,13 @@ add_test(NAME architecture.include_layering_self_test
 set_tests_properties(architecture.include_layering architecture.include_layering_self_test PROPERTIES
                      TIMEOUT 60 LABELS unit)
 
+# The scenario reference's parameter table in docs/user-guide.md is `dembreak describe-parameters`
+# between its markers: a description changed without the docs (or the reverse) fails here.
+add_test(NAME docs.parameter_reference
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check_parameter_docs.py $<TARGET_FILE:dembreak>
+                 ${PROJECT_SOURCE_DIR}/docs/user-guide.md)
+set_tests_properties(docs.parameter_reference PROPERTIES TIMEOUT 60 LABELS unit)
+
 # The checks that read VTK files with VTK's reader run on Debian's Python, where python3-vtk9 installs
 # (the figure stage's rule); another Python with the vtk module may be given.
 if(EXISTS /usr/bin/python3)

@@ -12,9 +12,11 @@
 #include "app/DamageEvents.h"
 #include "app/Stages.h"
 #include "breakout/BreakoutAnalysis.h"
+#include "breakout/BreakoutParameterTable.h"
 #include "checkpoint/Checkpoint.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
+#include "io/ParameterReader.h"
 #include "io/JsonFile.h"
 #include "measure/Measurement.h"
 #include "specimen/SpecimenMetrics.h"
@@ -334,9 +336,10 @@ std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg,
   if (cfg.has("section_z")) s->section_z = cfg.quantity("section_z", Dimension::length, std::nullopt);
   // The §9 table.
   auto& p = s->params;
-  p.cell_size = cfg.quantity("cell_size", Dimension::length, 1e-3, Range::positive());
-  p.smoothing_radius = cfg.quantity("smoothing_radius", Dimension::length, 2e-3, Range::non_negative());
-  p.threshold = cfg.number("threshold", 0.005, Range::positive());
+  ParameterReader read(cfg, breakout::breakout_parameters, p);
+  read("cell_size");
+  read("smoothing_radius");
+  read("threshold");
   // §9 step 2: Δφ_th ≥ control_factor × the control run's largest Δφ in the window.
   if (cfg.has("control")) {
     if (cfg.string("control", std::nullopt).empty())
@@ -346,18 +349,18 @@ std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg,
   } else if (cfg.has("control_factor")) {
     cfg.fail("control_factor", "applies only with control");
   }
-  p.window_half_width_deg = cfg.quantity("window", Dimension::angle, 30.0, {0.0, 90.0, true, false});
-  p.station_spacing = cfg.quantity("station_spacing", Dimension::length, 1e-3, Range::positive());
-  p.station_first_offset = cfg.quantity("station_from_wall", Dimension::length, 2e-3, Range::non_negative());
-  p.station_last_offset = cfg.quantity("station_before_tip", Dimension::length, 2e-3, Range::non_negative());
-  p.arc_sampling = cfg.quantity("arc_sampling", Dimension::length, 1e-4, Range::positive());
-  p.bin_width = cfg.quantity("bin_width", Dimension::length, 2.5e-3, Range::positive());
+  read("window");
+  read("station_spacing");
+  read("station_from_wall");
+  read("station_before_tip");
+  read("arc_sampling");
+  read("bin_width");
   p.band_rule = cfg.choice("band_rule", "porosity", {"porosity", "porosity_or_crushed"}) == "porosity"
                     ? breakout::BandRule::porosity
                     : breakout::BandRule::porosity_or_crushed;
-  p.wall_touch_distance = cfg.quantity("wall_touch", Dimension::length, 3e-3, Range::non_negative());
+  read("wall_touch");
   p.exclude_cells_overlapping_hole = cfg.choice("hole_cells", "centre", {"centre", "overlap"}) == "overlap";
-  p.lattice_spacing = cfg.quantity("lattice_spacing", Dimension::length, 1e-4, Range::positive());
+  read("lattice_spacing");
   // The column partition samples every cell on (h / δ)² columns: bounded before any allocation.
   if (p.cell_size / p.lattice_spacing > 1000.0)
     cfg.fail("lattice_spacing", fmt::format("{} m would sample each {} m cell on about {:.3g} columns; it must be at "

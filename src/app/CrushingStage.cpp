@@ -9,20 +9,23 @@
 #include "app/HistoryWriter.h"
 #include "app/Stages.h"
 #include "core/Error.h"
+#include "crushing/CrushingParameters.h"
+#include "io/ParameterReader.h"
 #include "io/AtomicFile.h"
 
 namespace dembreak {
 
 void parse_crushing(Config cfg, CrushingSettings& s) {
+  ParameterReader read(cfg, crushing_parameters, s);
   s.enabled = cfg.boolean("enabled", false);
   const std::string dist = cfg.choice("strength_distribution", "weibull", {"weibull", "constant", "normal"});
   s.distribution = dist == "weibull"    ? CrushStrengthDistribution::weibull
                    : dist == "constant" ? CrushStrengthDistribution::constant
                                         : CrushStrengthDistribution::normal;
-  s.mean_strength = cfg.quantity("mean_strength", Dimension::stress, 60e6, Range::positive());
-  s.weibull_modulus = cfg.number("weibull_modulus", 3.0, Range::positive());
-  s.strength_sd = cfg.quantity("strength_sd", Dimension::stress, 15e6, Range::non_negative());
-  s.strength_min = cfg.quantity("strength_min", Dimension::stress, 5e6, Range::non_negative());
+  read("mean_strength");
+  read("weibull_modulus");
+  read("strength_sd");
+  read("strength_min");
   if (s.distribution == CrushStrengthDistribution::normal && !(s.strength_min < s.mean_strength))
     cfg.fail("strength_min", fmt::format("{} Pa must lie below mean_strength = {} Pa (the normal distribution is "
                                          "truncated there)",
@@ -30,23 +33,23 @@ void parse_crushing(Config cfg, CrushingSettings& s) {
   s.size_effect = cfg.boolean("size_effect", false);
   if (s.size_effect && s.distribution != CrushStrengthDistribution::weibull)
     cfg.fail("size_effect", fmt::format("applies to strength_distribution = \"weibull\" only, not \"{}\"", dist));
-  s.reference_diameter = cfg.quantity("reference_diameter", Dimension::length, 1.7e-3, Range::positive());
+  read("reference_diameter");
   s.force = cfg.choice("crush_force", "total", {"total", "linear_only"}) == "total" ? CrushForce::total
                                                                                   : CrushForce::linear_only;
-  s.crushed_stiffness_factor = cfg.number("crushed_stiffness_factor", 0.5, {0.0, 1.0, true, false});
-  s.crushed_radius_factor = cfg.number("crushed_radius_factor", 1.0, {0.0, 1.0, true, false});
+  read("crushed_stiffness_factor");
+  read("crushed_radius_factor");
   const std::string recovery = cfg.choice("recovery", "relative", {"relative", "absolute", "none"});
   s.recovery = recovery == "relative"   ? CrushRecovery::relative
                : recovery == "absolute" ? CrushRecovery::absolute
                                         : CrushRecovery::none;
-  s.recovery_porosity_drop = cfg.number("recovery_porosity_drop", 0.015, {0.0, 1.0, true, false});
-  s.recovery_porosity_initial = cfg.number("recovery_porosity_initial", 0.34, {0.0, 1.0, true, true});
-  s.recovery_porosity_min = cfg.number("recovery_porosity_min", 0.325, {0.0, 1.0, false, true});
+  read("recovery_porosity_drop");
+  read("recovery_porosity_initial");
+  read("recovery_porosity_min");
   if (s.recovery == CrushRecovery::absolute && !(s.recovery_porosity_min < s.recovery_porosity_initial))
     cfg.fail("recovery_porosity_min", fmt::format("{} must lie below recovery_porosity_initial = {}",
                                                   s.recovery_porosity_min, s.recovery_porosity_initial));
-  s.local_porosity_radius = cfg.quantity("local_porosity_radius", Dimension::length, 3e-3, Range::positive());
-  s.lattice_spacing = cfg.quantity("lattice_spacing", Dimension::length, 1e-4, Range::positive());
+  read("local_porosity_radius");
+  read("lattice_spacing");
   if (!(s.lattice_spacing < s.local_porosity_radius))
     cfg.fail("lattice_spacing", fmt::format("{} m must be below local_porosity_radius = {} m", s.lattice_spacing,
                                             s.local_porosity_radius));
@@ -58,7 +61,7 @@ void parse_crushing(Config cfg, CrushingSettings& s) {
                                             s.lattice_spacing,
                                             std::pow(2.0 * s.local_porosity_radius / s.lattice_spacing, 2),
                                             s.local_porosity_radius / 1000.0));
-  s.check_interval = static_cast<std::uint64_t>(cfg.integer("check_interval", 500, 1, std::int64_t{1} << 40));
+  read("check_interval");
   s.scales_bonds = cfg.boolean("crush_scales_bonds", false);
   s.breaks_bonds = cfg.boolean("crush_breaks_bonds", false);
   cfg.finish();

@@ -8,8 +8,10 @@
 
 #include "app/Progress.h"
 #include "app/StageProgress.h"
+#include "app/StageParameters.h"
 #include "app/Stages.h"
 #include "core/Error.h"
+#include "io/ParameterReader.h"
 #include "region/Region.h"
 #include "specimen/PlacedBalls.h"
 #include "specimen/SpecimenMetrics.h"
@@ -93,10 +95,10 @@ std::uint64_t equilibrate(StageContext& ctx, const EquilibriumCriteria& eq, std:
 
 EquilibriumCriteria read_equilibrium(Config& cfg, std::uint64_t default_max_cycles) {
   EquilibriumCriteria eq;
-  eq.tolerance = cfg.number("tolerance", 0.005, {0.0, 1.0, true, false});
-  eq.until_ratio = cfg.number("until_ratio", 0.01, Range::positive());
-  eq.max_cycles = static_cast<std::uint64_t>(
-      cfg.integer("max_cycles", static_cast<std::int64_t>(default_max_cycles), 1, std::int64_t{1} << 40));
+  ParameterReader read(cfg, equilibrium_parameters, eq);
+  read("tolerance");
+  read("until_ratio");
+  read("max_cycles", static_cast<double>(default_max_cycles));
   return eq;
 }
 
@@ -110,8 +112,7 @@ class ServoStage final : public Stage {
   };
   std::vector<Target> targets;
   std::vector<std::size_t> fixed;
-  std::uint64_t ramp_cycles = 0;
-  double relaxation = 0.5, max_step_fraction = 1e-3, max_speed = 0.0;
+  ServoControl gains;  ///< ramp_cycles, relaxation, max_step_fraction, max_speed (servo_parameters)
   bool hold = true;
   EquilibriumCriteria eq;
 
@@ -129,13 +130,13 @@ class ServoStage final : public Stage {
         // The ramp starts from the current target if the wall is already servoed, otherwise from
         // the stress it carries now, so that loading is a proportional path (docs/model.md §5.1 step 8).
         const double from = wall.servo.active ? wall.servo.target : sim.wall_stress(t.wall);
-        wall.servo.relaxation = relaxation;
-        wall.servo.max_step_fraction = max_step_fraction;
-        wall.servo.max_speed = max_speed;
-        wall.servo.start_ramp(from, t.stress, ramp_cycles);
+        wall.servo.relaxation = gains.relaxation;
+        wall.servo.max_step_fraction = gains.max_step_fraction;
+        wall.servo.max_speed = gains.max_speed;
+        wall.servo.start_ramp(from, t.stress, gains.ramp_cycles);
       }
     }
-    ctx.progress.begin_stage(ctx.stage_name, ramp_cycles);
+    ctx.progress.begin_stage(ctx.stage_name, gains.ramp_cycles);
     const std::uint64_t cycles = equilibrate(ctx, eq, 0);
     ctx.progress.end_stage();
     nlohmann::json report{{"cycles", cycles}, {"unbalanced_ratio", sim.unbalanced_force_ratio()},
@@ -462,11 +463,7 @@ std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, 
         }
       }
       if (members.empty()) t.fail(key, "no wall belongs to this group");
-      const double stress = t.quantity(key, Dimension::stress, std::nullopt);
-      if (stress < 0.0)
-        t.fail(key, fmt::format("{} Pa is tensile: stresses are compression positive and a servo wall cannot pull; "
-                                "give a value >= 0",
-                                stress));
+      const double stress = read_parameter(t, key, servo_target_parameter, std::nullopt);
       for (const std::size_t w : members) {
         if (seen[w]) t.fail(key, fmt::format("wall '{}' is already targeted by '{}'", sim.walls[w].name, owner[w]));
         seen[w] = 1;
@@ -486,12 +483,13 @@ std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, 
       s->fixed.push_back(w);
     }
     if (s->targets.empty()) cfg.fail("targets", "give at least one target stress, e.g. targets = { all = \"0.2 MPa\" }");
-    s->ramp_cycles = static_cast<std::uint64_t>(cfg.integer("ramp_cycles", 0, 0, std::int64_t{1} << 40));
-    s->relaxation = cfg.number("relaxation", 0.5, {0.0, 1.0, true, false});
-    s->max_step_fraction = cfg.number("max_step_fraction", 1e-3, {0.0, 0.5, true, false});
-    s->max_speed = cfg.quantity("max_speed", Dimension::velocity, 0.0, Range::non_negative());
+    ParameterReader read(cfg, servo_parameters, s->gains);
+    read("ramp_cycles");
+    read("relaxation");
+    read("max_step_fraction");
+    read("max_speed");
     s->hold = cfg.boolean("hold", true);
-    s->eq = read_equilibrium(cfg, s->ramp_cycles + 200'000);
+    s->eq = read_equilibrium(cfg, s->gains.ramp_cycles + 200'000);
     return s;
   }
   if (type == "remove_floaters") {

@@ -13,12 +13,15 @@
 
 #include "app/HistoryWriter.h"
 #include "app/Interrupt.h"
+#include "app/MaterialParameters.h"
 #include "app/Progress.h"
 #include "Version.h"
 #include "app/Stages.h"
 #include "checkpoint/Checkpoint.h"
 #include "core/Error.h"
+#include "engine/EngineParameters.h"
 #include "io/AtomicFile.h"
+#include "io/ParameterReader.h"
 #include "measure/InertialNumber.h"
 #include "specimen/SizeDistribution.h"
 #include "specimen/SpecimenMetrics.h"
@@ -29,14 +32,16 @@ namespace {
 
 void parse_material(Config cfg, Simulation& sim, MaterialDefaults& defaults) {
   auto& law = sim.contact_law;
-  defaults.density = cfg.quantity("density", Dimension::density, 2650.0, Range::positive());
+  MaterialSettings m;
+  ParameterReader read(cfg, material_parameters, m);
+  defaults.density = read("density");
   const std::string model = cfg.choice("contact_law", "linear", {"linear", "hertz_mindlin"});
   if (model == "hertz_mindlin") {
     // docs/model.md §1.4: the grains' G and ν; ν = 0.5 would make K_n infinite.
     law.model = ContactModel::hertz_mindlin;
-    law.hertz.shear_modulus = cfg.quantity("shear_modulus", Dimension::stress, std::nullopt, Range::positive());
-    law.hertz.poisson_ratio = cfg.number("poisson_ratio", std::nullopt, Range{0.0, 0.5, false, true});
-    law.hertz.timestep_overlap = cfg.number("timestep_overlap", 0.05, Range{0.0, 0.5, true, false});
+    law.hertz.shear_modulus = read("shear_modulus");
+    law.hertz.poisson_ratio = read("poisson_ratio");
+    law.hertz.timestep_overlap = read("timestep_overlap");
   } else {
     auto& linear = law.linear;
     const std::string conv = cfg.choice("stiffness_convention", "pfc4", {"pfc4", "pfc5", "constant"});
@@ -44,18 +49,18 @@ void parse_material(Config cfg, Simulation& sim, MaterialDefaults& defaults) {
                         : conv == "pfc5" ? StiffnessConvention::pfc5
                                          : StiffnessConvention::constant;
     if (linear.convention == StiffnessConvention::constant) {
-      linear.kn = cfg.quantity("kn", Dimension::stiffness, std::nullopt, Range::positive());
-      linear.ks = cfg.quantity("ks", Dimension::stiffness, linear.kn / 5.0, Range::non_negative());
+      linear.kn = read("kn");
+      linear.ks = read("ks", linear.kn / 5.0);
       linear.kn_over_ks = linear.ks > 0.0 ? linear.kn / linear.ks : 0.0;
     } else {
-      linear.modulus = cfg.quantity("contact_modulus", Dimension::stress, std::nullopt, Range::positive());
-      linear.kn_over_ks = cfg.number("kn_over_ks", 5.0, Range::positive());
+      linear.modulus = read("contact_modulus");
+      linear.kn_over_ks = read("kn_over_ks");
       const std::string wl = cfg.choice("wall_length", "R", {"R", "2R"});
       linear.wall_length = wl == "R" ? WallLength::R : WallLength::twoR;
     }
   }
-  defaults.friction = cfg.number("friction", 0.0, Range::non_negative());
-  const double wall_friction = cfg.number("wall_friction", 0.0, Range::non_negative());
+  defaults.friction = read("friction");
+  const double wall_friction = read("wall_friction");
   for (auto& w : sim.walls) w.friction = wall_friction;
   cfg.finish();
 }
@@ -210,11 +215,12 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
     Config cfg = root.table("integration");
     auto& s = sim.integration;
     const double density_scale_before = s.density_scale;
-    s.local_damping = cfg.number("local_damping", 0.7, {0.0, 1.0, false, true});
-    s.safety_factor = cfg.number("safety_factor", 0.8, {0.0, 1.0, true, false});
-    s.density_scale = cfg.number("density_scale", 1.0, Range::positive());
+    ParameterReader read(cfg, integration_parameters, s);
+    read("local_damping");
+    read("safety_factor");
+    read("density_scale");
     s.gravity = cfg.vec3("gravity", Dimension::acceleration, Vec3{});
-    s.timestep_interval = static_cast<int>(cfg.integer("timestep_interval", 100, 1, 1'000'000));
+    read("timestep_interval");
     // "auto" (the default) or a positive time.
     const toml::node* ts = sc.table["integration"]["timestep"].node();
     if (ts && !(ts->is_string() && *ts->value<std::string>() == "auto"))
@@ -228,8 +234,9 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
   }
   if (!from_specimen || root.has("neighbor")) {
     Config cfg = root.table("neighbor");
-    sim.neighbor.skin = cfg.quantity("skin", Dimension::length, 0.0, Range::non_negative());
-    sim.neighbor.sort_interval = static_cast<std::uint64_t>(cfg.integer("sort_interval", 2000, 0));
+    ParameterReader read(cfg, neighbor_parameters, sim.neighbor);
+    read("skin");
+    read("sort_interval");
     cfg.finish();
   }
   if (!from_specimen || root.has("crushing")) parse_crushing(root.table("crushing"), sim.crushing.settings);
@@ -262,6 +269,7 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
                                      file_label, k, sc.stages[k]->name, j));
   }
   root.finish();
+  sc.input_warnings = root.warnings();
   double largest = 0.0;
   for (const double r : sim.particles.radius) largest = std::max(largest, r);
   for (const auto& stage : sc.stages) largest = std::max(largest, stage->largest_radius());
@@ -477,6 +485,10 @@ void check_same_scenario(const std::filesystem::path& checkpoint, const std::str
 
 }  // namespace
 
+void print_input_warnings(const Scenario& sc) {
+  for (const std::string& w : sc.input_warnings) std::fprintf(stderr, "dembreak: warning: %s\n", w.c_str());
+}
+
 std::string resolved_scenario_text(const Scenario& sc) {
   std::ostringstream resolved;
   resolved << "# resolved scenario: every default filled in (defaults in SI units, given values as written)\n"
@@ -487,6 +499,7 @@ std::string resolved_scenario_text(const Scenario& sc) {
 nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
   std::filesystem::create_directories(options.out_dir);
   write_file_atomically(options.out_dir / "scenario.resolved.toml", resolved_scenario_text(sc));
+  print_input_warnings(sc);
   Simulation& sim = sc.prototype;
   Random rng(sc.seed);
   HistoryWriter history(options.out_dir / "history.csv", sim);
@@ -640,6 +653,8 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       {"specimen", specimen_summary(sim, stages)},
       {"stages", stages},
   };
+  // Only when there are some, so that the summaries of plausible scenarios stay as they were.
+  if (!sc.input_warnings.empty()) summary["input_warnings"] = sc.input_warnings;
   // Only when some ball is held, so that the summaries of scenarios without one stay as they were.
   if (std::any_of(sim.particles.flags.begin(), sim.particles.flags.end(),
                   [](std::uint8_t f) { return has_flag(f, ParticleFlag::fixed_velocity); }))

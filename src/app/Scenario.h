@@ -94,7 +94,13 @@ struct Scenario {
   std::string specimen;  ///< checkpoint the model starts from (empty: from nothing)
   Simulation prototype;  ///< settings and walls; no particles yet
   std::vector<std::unique_ptr<Stage>> stages;
+  /// Values outside their plausible ranges (io/ParameterTable.h), "FILE:LINE:COLUMN: key: …":
+  /// printed on stderr when the scenario runs or is validated, and listed in summary.json.
+  std::vector<std::string> input_warnings;
 };
+
+/// Prints each input warning as one line "dembreak: warning: …" on stderr.
+void print_input_warnings(const Scenario& sc);
 
 /// Parses and validates a scenario file with `--set` overrides applied.
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides);

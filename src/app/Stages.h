@@ -2,13 +2,14 @@
 #include <memory>
 #include <optional>
 
+#include "app/MaterialParameters.h"
 #include "app/Scenario.h"
 
 namespace dembreak {
 
 struct MaterialDefaults {
-  double density = 2650.0;
-  double friction = 0.0;
+  double density = MaterialSettings{}.density;
+  double friction = MaterialSettings{}.friction;
 };
 
 /// Builds a stage from its table; `sim` carries the global settings (domain, material, walls);

@@ -15,6 +15,7 @@
 #include "app/Analytic.h"
 #include "app/Bench.h"
 #include "app/Calibration.h"
+#include "app/ParameterReference.h"
 #include "app/Scenario.h"
 #include "app/Sweep.h"
 #include "core/Error.h"
@@ -116,6 +117,10 @@ int main(int argc, char** argv) {
   validate->add_flag("--resolved", print_resolved,
                      "print the resolved scenario (every default filled in, overrides applied) instead of a summary");
 
+  auto* describe = app.add_subcommand(
+      "describe-parameters", "print the described scenario parameters (key, unit, default, allowed and plausible "
+                             "ranges, meaning) as the markdown table of docs/user-guide.md");
+
   auto* bench = app.add_subcommand("bench", "measure particle-steps per second");
   BenchOptions bo;
   bool bench_json = false;
@@ -178,8 +183,13 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (*describe) {
+      std::fputs(scenario_parameters_markdown().c_str(), stdout);
+      return 0;
+    }
     if (*validate) {
       const Scenario sc = load_scenario(validate_file, validate_overrides);
+      print_input_warnings(sc);
       if (print_resolved) {
         std::cout << sc.table << '\n';
         return 0;

@@ -12,16 +12,22 @@
 
 namespace dembreak {
 
-std::string Range::describe() const {
+std::string Range::describe(double scale, std::string_view unit) const {
   const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
-  if (has_lo && has_hi) return fmt::format("{}{}, {}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
-  if (has_lo) return fmt::format("{} {}", lo_open ? ">" : ">=", lo);
-  if (has_hi) return fmt::format("{} {}", hi_open ? "<" : "<=", hi);
+  const std::string u = unit.empty() ? std::string() : fmt::format(" {}", unit);
+  if (has_lo && has_hi)
+    return fmt::format("{}{}, {}{}{}", lo_open ? "(" : "[", lo / scale, hi / scale, hi_open ? ")" : "]", u);
+  if (has_lo) return fmt::format("{} {}{}", lo_open ? ">" : ">=", lo / scale, u);
+  if (has_hi) return fmt::format("{} {}{}", hi_open ? "<" : "<=", hi / scale, u);
   return "any value";
 }
 
-Config::Config(toml::table& table, std::string path, std::shared_ptr<const std::string> file)
-    : table_(&table), path_(std::move(path)), file_(std::move(file)) {}
+Config::Config(toml::table& table, std::string path, std::shared_ptr<const std::string> file,
+               std::shared_ptr<std::vector<std::string>> warnings)
+    : table_(&table),
+      path_(std::move(path)),
+      file_(std::move(file)),
+      warnings_(warnings ? std::move(warnings) : std::make_shared<std::vector<std::string>>()) {}
 
 std::string Config::key_path(std::string_view key) const {
   return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
@@ -38,6 +44,10 @@ std::string Config::where(std::string_view key) const {
 
 void Config::fail(std::string_view key, const std::string& message) const {
   throw InputError(fmt::format("{}: {}: {}", where(key), key_path(key), message));
+}
+
+void Config::warn(std::string_view key, const std::string& message) {
+  warnings_->push_back(fmt::format("{}: {}: {}", where(key), key_path(key), message));
 }
 
 namespace {
@@ -351,7 +361,7 @@ Config Config::table(std::string_view key) {
   } else if (!n->is_table()) {
     fail(key, "expected a table");
   }
-  Config child(*table_->get(key)->as_table(), key_path(key), file_);
+  Config child(*table_->get(key)->as_table(), key_path(key), file_, warnings_);
   if (typo) child.absent_ = AbsentTable{where(*typo), key_path(*typo), std::string(key)};
   return child;
 }
@@ -365,7 +375,7 @@ std::vector<Config> Config::array_of_tables(std::string_view key) {
   for (std::size_t k = 0; k < arr->size(); ++k) {
     toml::table* t = arr->get(k)->as_table();
     if (!t) fail(key, fmt::format("element {} is not a table", k));
-    out.emplace_back(*t, fmt::format("{}.{}", key_path(key), k), file_);
+    out.emplace_back(*t, fmt::format("{}.{}", key_path(key), k), file_, warnings_);
   }
   return out;
 }

@@ -18,26 +18,17 @@
 #include <vector>
 
 #include "core/Vec3.h"
+#include "io/Range.h"
 #include "io/Units.h"
 
 namespace dembreak {
 
-struct Range {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = false;
-  bool hi_open = false;
-
-  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
-  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
-  static Range closed(double a, double b) { return {a, b, false, false}; }
-  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
-  std::string describe() const;
-};
-
 class Config {
  public:
-  Config(toml::table& table, std::string path, std::shared_ptr<const std::string> file);
+  /// `warnings` collects the input warnings of the whole scenario (its sub-tables share it); a
+  /// new list when none is given.
+  Config(toml::table& table, std::string path, std::shared_ptr<const std::string> file,
+         std::shared_ptr<std::vector<std::string>> warnings = nullptr);
 
   double quantity(std::string_view key, Dimension dim, std::optional<double> fallback, Range range = {});
   double number(std::string_view key, std::optional<double> fallback, Range range = {}) {
@@ -100,6 +91,10 @@ class Config {
   std::string key_path(std::string_view key) const;
   std::string where(std::string_view key) const;
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;
+  /// Records "FILE:LINE:COLUMN: dotted.key: message": a value that runs but is suspect.
+  void warn(std::string_view key, const std::string& message);
+  /// The warnings of this table, its parent and every table sharing them, in reading order.
+  const std::vector<std::string>& warnings() const { return *warnings_; }
 
  private:
   /// A misspelt name of this table in its parent (the table is absent, a near miss is there).
@@ -109,6 +104,7 @@ class Config {
   toml::table* table_;
   std::string path_;
   std::shared_ptr<const std::string> file_;
+  std::shared_ptr<std::vector<std::string>> warnings_;
   std::set<std::string, std::less<>> read_;
   std::optional<AbsentTable> absent_;
   /// Where the values that input_path() rewrote stood in the file, for later errors about them.

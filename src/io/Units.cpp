@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace dembreak {
 
@@ -40,6 +41,50 @@ constexpr std::array<Unit, 41> units{{
     {"rad/s", Dimension::rate, 1.0},  // a spin: the radian is the unit of an angle in SI
 }};
 }  // namespace
+
+std::string_view internal_unit(Dimension d) {
+  switch (d) {
+    case Dimension::dimensionless:
+      return "";
+    case Dimension::length:
+      return "m";
+    case Dimension::stress:
+      return "Pa";
+    case Dimension::force:
+      return "N";
+    case Dimension::time:
+      return "s";
+    case Dimension::velocity:
+      return "m/s";
+    case Dimension::acceleration:
+      return "m/s2";
+    case Dimension::density:
+      return "kg/m3";
+    case Dimension::stiffness:
+      return "N/m";
+    case Dimension::rate:
+      return "1/s";
+    case Dimension::angle:
+      return "deg";
+    case Dimension::mass:
+      return "kg";
+  }
+  return "";
+}
+
+std::vector<UnitScale> units_of(Dimension d) {
+  std::vector<UnitScale> out;
+  for (const Unit& u : units)
+    if (u.dim == d) out.push_back({u.symbol, u.factor});
+  return out;
+}
+
+double unit_factor(std::string_view symbol, Dimension d) {
+  if (symbol.empty()) return 1.0;
+  for (const Unit& u : units)
+    if (u.dim == d && u.symbol == symbol) return u.factor;
+  throw std::logic_error(fmt::format("unit_factor: '{}' is not a unit of {}", symbol, dimension_name(d)));
+}
 
 std::string_view dimension_name(Dimension d) {
   switch (d) {

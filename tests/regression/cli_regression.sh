@@ -577,6 +577,26 @@ check "--set addresses stages by name" bash -c '[[ $0 -eq 0 ]]' "$RC"
 validate badname "$QUICK_BREAKOUT" --set "stages.far-feild.targets.x=60 MPa"
 check "--set with an unknown stage name lists the names (exit $RC)" \
   bash -c '[[ $0 -eq 2 ]] && grep -q "nor the name of an element (names: generate, expand" "$1"' "$RC" "$VERR"
+# Plausible ranges (src/io/ParameterTable.h): the quick breakout draws no warning; a bare number
+# for a stress is Pa, runs, and is warned of with the unit it fits in.
+validate quiet "$QUICK_BREAKOUT"
+check "validate prints no input warning for the quick breakout" bash -c '[[ $0 -eq 0 && ! -s "$1" ]]' "$RC" "$VERR"
+validate plausible "$QUICK_BREAKOUT" --set "stages.far-field.targets.x=50"
+check "validate warns of targets.x = 50 (50 Pa) with the unit meant, and accepts it (exit $RC)" \
+  bash -c '[[ $0 -eq 0 ]] && grep -q "valid; 20 stages" "$2" &&
+           grep -Eq "^dembreak: warning: .*stages\.[0-9]+\.targets\.x: 50 \(50 Pa\) is outside the plausible range \[0\.001, 1000\] MPa; did you mean \"50 MPa\"\?$" "$1" &&
+           [[ $(wc -l < "$1") -eq 1 ]]' "$RC" "$VERR" "$VOUT"
+# A run lists its input warnings in summary.json (a sweep reads them there), and prints them once.
+if run_ok warned "$SCEN/small.toml" --set "material.friction=3"; then
+  check "a run with a value outside its plausible range lists it in summary.json's input_warnings" \
+    python3 -c 'import json, sys
+w = json.load(open(sys.argv[1] + "/summary.json"))["input_warnings"]
+assert len(w) == 1 and w[0].endswith("small.toml (command line or default): material.friction: 3 (3) is outside the plausible range [0, 2]"), w
+assert open(sys.argv[2]).read().count("is outside the plausible range") == 1' "$OUT" "$ERR"
+fi
+validate hard "$QUICK_BREAKOUT" --set "stages.breakout.threshold=-0.01"
+check "a value outside the hard range of its description is refused with the key and value (exit $RC)" \
+  bash -c '[[ $0 -eq 2 ]] && grep -q "stages\.[0-9]*\.threshold: value -0.01 is out of range: allowed > 0" "$1"' "$RC" "$VERR"
 # Outputs stay inside --out and never overwrite the run's own files.
 for bad in "stages.drilled.file=../x.ckpt" "stages.drilled.file=/tmp/x.ckpt" "stages.final.directory=../vtk" \
            "stages.fig6.output=../x.png" "stages.drilled.file=summary.json" "stages.breakout.report_file=sub/../../x.json" \
