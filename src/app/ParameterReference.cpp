@@ -7,6 +7,7 @@
 #include "breakout/BreakoutParameterTable.h"
 #include "crushing/CrushingParameters.h"
 #include "engine/EngineParameters.h"
+#include "triaxial/TriaxialParameters.h"
 
 namespace dembreak {
 
@@ -19,6 +20,7 @@ std::vector<DescribedParameter> scenario_parameters() {
   rows.push_back({"`servo`", servo_target_parameter, 0.0});
   describe_parameters(rows, "`servo`", servo_parameters);
   describe_parameters(rows, "`servo`, `remove_floaters`", equilibrium_parameters);
+  describe_parameters(rows, "`triaxial`", triaxial_parameters);
   describe_parameters(rows, "`breakout`", breakout::breakout_parameters);
   return rows;
 }

@@ -19,7 +19,9 @@
 #include "app/Stages.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
+#include "io/ParameterReader.h"
 #include "measure/InertialNumber.h"
+#include "triaxial/TriaxialParameters.h"
 #include "triaxial/TriaxialTest.h"
 
 namespace dembreak {
@@ -262,18 +264,18 @@ std::unique_ptr<Stage> make_triaxial_stage(const std::string& type, Config& cfg,
   } catch (const InputError& e) {
     cfg.fail("axis", e.what());
   }
-  t.axial_strain_rate = cfg.quantity("strain_rate", Dimension::rate, std::nullopt, Range::positive());
-  t.max_axial_strain = cfg.number("max_axial_strain", 0.02, {0.0, 0.5, true, false});
-  t.post_peak_drop = cfg.number("post_peak_drop", 0.2, {0.0, 1.0, false, true});
-  t.sample_interval = static_cast<std::uint64_t>(cfg.integer("sample_interval", 100, 1, 1'000'000));
-  t.ramp_cycles = static_cast<std::uint64_t>(cfg.integer("ramp_cycles", 20000, 0, std::int64_t{1} << 40));
-  t.tolerance = cfg.number("tolerance", 0.005, {0.0, 1.0, true, false});
-  t.until_ratio = cfg.number("until_ratio", 0.01, Range::positive());
-  t.isotropic_max_cycles = static_cast<std::uint64_t>(cfg.integer(
-      "isotropic_max_cycles", static_cast<std::int64_t>(t.ramp_cycles) + 200'000, 100, std::int64_t{1} << 40));
-  t.loading_max_cycles = static_cast<std::uint64_t>(cfg.integer("max_cycles", 50'000'000, 100, std::int64_t{1} << 40));
-  t.relaxation = cfg.number("relaxation", 0.5, {0.0, 1.0, true, false});
-  t.servo_speed_factor = cfg.number("servo_speed_factor", 10.0, Range::positive());
+  ParameterReader read(cfg, triaxial_parameters, t);
+  read("strain_rate");
+  read("max_axial_strain");
+  read("post_peak_drop");
+  read("sample_interval");
+  read("ramp_cycles");
+  read("tolerance");
+  read("until_ratio");
+  read("isotropic_max_cycles", static_cast<double>(t.ramp_cycles + 200'000));
+  read("max_cycles");
+  read("relaxation");
+  read("servo_speed_factor");
   s->file_prefix = cfg.output_name("file_prefix", "triaxial");
   if (s->file_prefix.empty()) cfg.fail("file_prefix", "must not be empty");
   s->report_file = cfg.output_name("report_file", "triaxial.json");

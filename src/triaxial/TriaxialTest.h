@@ -52,7 +52,7 @@ struct TriaxialSettings {
   int axis = 2;
   double confining_stress = 0.0;   ///< σ3 [Pa], ≥ 0
   double axial_strain_rate = 0.1;  ///< ε̇_a [1/s]: each platen moves at ε̇_a H0 / 2
-  double max_axial_strain = 0.01;
+  double max_axial_strain = 0.02;
   /// Stop once q has fallen this fraction below its peak (0 = only max_axial_strain stops).
   double post_peak_drop = 0.2;
   std::uint64_t sample_interval = 100;  ///< cycles between curve points
