@@ -17,6 +17,7 @@
 #include "app/Stages.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
+#include "io/ParameterReader.h"
 #include "measure/Measurement.h"
 
 namespace dembreak {
@@ -542,6 +543,30 @@ class MeasureStage final : public Stage {
   }
 };
 
+/// The drill stage's numeric parameters (docs/model.md §5.4), described once: the defaults are
+/// DrillStage's initializers.
+constexpr std::array<Parameter<DrillStage>, 7> drill_parameters{{
+    {required(quantity_parameter("radius", Dimension::length, "mm", Range::positive(), Range::closed(1e-4, 1.0),
+                                 "a: the hole's radius")),
+     &DrillStage::radius},
+    {count_parameter("steps", Range::closed(1.0, 1000.0), Range::closed(1.0, 100.0),
+                     "N_d: N_d − 1 stiffness reductions s_k = 1 − k/N_d, then the inside balls are deleted"),
+     &DrillStage::steps},
+    {count_parameter("cycles_per_step", Range::closed(0.0, 1099511627776.0), Range::closed(0.0, 1e7),
+                     "cap of the cycling after each reduction …"),
+     &DrillStage::cycles_per_step},
+    {number_parameter("step_until_ratio", Range::positive(), {0.0, 0.1, true, false}, "… or until R_unb below this"),
+     &DrillStage::step_until_ratio},
+    {count_parameter("final_cycles", Range::closed(0.0, 1099511627776.0), Range::closed(0.0, 1e8),
+                     "cap of the cycling after the deletion …"),
+     &DrillStage::final_cycles},
+    {number_parameter("until_ratio", Range::positive(), {0.0, 0.1, true, false}, "… or until R_unb below this"),
+     &DrillStage::final_until_ratio},
+    {number_parameter("min_rock_diameters", Range::non_negative(), Range::closed(0.0, 100.0),
+                      "a hole leaving less rock than this many largest-ball diameters to a lateral wall is refused"),
+     &DrillStage::min_rock_diameters},
+}};
+
 }  // namespace
 
 std::filesystem::path tools_dir() {
@@ -639,14 +664,15 @@ std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg,
   };
   if (type == "drill") {
     auto s = std::make_unique<DrillStage>();
-    s->radius = cfg.quantity("radius", Dimension::length, std::nullopt, Range::positive());
+    ParameterReader read(cfg, drill_parameters, *s);
+    read("radius");
     read_axis(s->axis);
-    s->steps = static_cast<std::uint64_t>(cfg.integer("steps", 10, 1, 1000));
-    s->cycles_per_step = static_cast<std::uint64_t>(cfg.integer("cycles_per_step", 5000, 0, std::int64_t{1} << 40));
-    s->step_until_ratio = cfg.number("step_until_ratio", 0.01, Range::positive());
-    s->final_cycles = static_cast<std::uint64_t>(cfg.integer("final_cycles", 200'000, 0, std::int64_t{1} << 40));
-    s->final_until_ratio = cfg.number("until_ratio", 0.01, Range::positive());
-    s->min_rock_diameters = cfg.number("min_rock_diameters", 3.0, Range::non_negative());
+    read("steps");
+    read("cycles_per_step");
+    read("step_until_ratio");
+    read("final_cycles");
+    read("until_ratio");
+    read("min_rock_diameters");
     if (cfg.has("ratio_radius")) {
       s->ratio_radius = cfg.quantity("ratio_radius", Dimension::length, std::nullopt, Range::positive());
       if (!(s->ratio_radius > s->radius))
@@ -797,6 +823,10 @@ std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg,
     return s;
   }
   return nullptr;
+}
+
+void describe_borehole_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`drill`", drill_parameters);
 }
 
 }  // namespace dembreak

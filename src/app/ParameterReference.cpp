@@ -4,9 +4,11 @@
 
 #include "app/MaterialParameters.h"
 #include "app/StageParameters.h"
+#include "app/Stages.h"
 #include "breakout/BreakoutParameterTable.h"
 #include "crushing/CrushingParameters.h"
 #include "engine/EngineParameters.h"
+#include "specimen/SpecimenParameters.h"
 #include "triaxial/TriaxialParameters.h"
 
 namespace dembreak {
@@ -17,9 +19,12 @@ std::vector<DescribedParameter> scenario_parameters() {
   describe_parameters(rows, "`[integration]`", integration_parameters);
   describe_parameters(rows, "`[neighbor]`", neighbor_parameters);
   describe_parameters(rows, "`[crushing]`", crushing_parameters);
+  describe_parameters(rows, "`pack`", pack_parameters);
+  describe_parameters(rows, "`bond`", bond_parameters);
   rows.push_back({"`servo`", servo_target_parameter, 0.0});
   describe_parameters(rows, "`servo`", servo_parameters);
   describe_parameters(rows, "`servo`, `remove_floaters`", equilibrium_parameters);
+  describe_borehole_parameters(rows);
   describe_parameters(rows, "`triaxial`", triaxial_parameters);
   describe_parameters(rows, "`breakout`", breakout::breakout_parameters);
   return rows;

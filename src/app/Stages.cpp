@@ -12,9 +12,11 @@
 #include "app/StageProgress.h"
 #include "core/Distribution.h"
 #include "core/Error.h"
+#include "io/ParameterReader.h"
 #include "measure/InertialNumber.h"
 #include "specimen/BondInstaller.h"
 #include "specimen/RandomPacking.h"
+#include "specimen/SpecimenParameters.h"
 
 namespace dembreak {
 
@@ -296,6 +298,7 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
   } else if (type == "pack") {
     auto s = std::make_unique<PackStage>();
     auto& p = s->settings;
+    ParameterReader read_pack(cfg, pack_parameters, p);
     p.lo = cfg.vec3("region_lo", Dimension::length, sim.domain.lo);
     p.hi = cfg.vec3("region_hi", Dimension::length, sim.domain.hi);
     for (int k = 0; k < 3; ++k)
@@ -357,14 +360,14 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
         cfg.fail(cfg.has("radius_min") ? "radius_min" : "radius_max",
                  "the size_distribution table sets the sizes; drop radius_min and radius_max");
     } else {
-      p.radius_min = cfg.quantity("radius_min", Dimension::length, std::nullopt, Range::positive());
-      p.radius_max = cfg.quantity("radius_max", Dimension::length, std::nullopt, Range::positive());
+      read_pack("radius_min");
+      read_pack("radius_max");
       if (p.radius_max < p.radius_min)
         cfg.fail("radius_max", fmt::format("{} m is below radius_min = {} m", p.radius_max, p.radius_min));
     }
-    p.radius_scale = cfg.number("radius_scale", 1.0, {0.0, 1.0, true, false});
-    p.count = static_cast<std::uint64_t>(cfg.integer("count", 0, 0, 100'000'000));
-    p.target_porosity = cfg.number("target_porosity", p.count ? 0.0 : 0.4, {0.0, 1.0, false, true});
+    read_pack("radius_scale");
+    read_pack("count");
+    read_pack("target_porosity", p.count ? 0.0 : 0.4);
     if (p.count == 0 && p.target_porosity < 0.26)
       cfg.fail("target_porosity", fmt::format("{} is below the densest sphere packing (0.26); no packing can reach it",
                                               p.target_porosity));
@@ -383,9 +386,9 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
                              "check the region and the radii, or raise max_particles",
                              expected, expected * 1.5e3 / 1073741824.0, max_particles));
     }
-    p.density = cfg.quantity("density", Dimension::density, material.density, Range::positive());
-    p.friction = cfg.number("friction", material.friction, Range::non_negative());
-    p.max_attempts = static_cast<std::uint64_t>(cfg.integer("max_attempts", 20000, 1));
+    read_pack("density", material.density);
+    read_pack("friction", material.friction);
+    read_pack("max_attempts");
     stage = std::move(s);
   } else if (type == "expand") {
     auto s = std::make_unique<ExpandStage>();
@@ -398,12 +401,13 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
   } else if (type == "bond") {
     auto s = std::make_unique<BondStage>();
     auto& b = s->settings;
-    b.fraction = cfg.number("fraction", 1.0, Range::closed(0.0, 1.0));
-    b.gap_tolerance = cfg.quantity("gap_tolerance", Dimension::length, -1.0);
-    b.cement_modulus = cfg.quantity("cement_modulus", Dimension::stress, std::nullopt, Range::positive());
-    b.kn_over_ks = cfg.number("pb_kn_over_ks", 5.0, Range::positive());
-    b.moment_factor = cfg.number("moment_factor", 1.0, Range::closed(0.0, 1.0));
-    b.friction_angle_deg = cfg.quantity("friction_angle", Dimension::angle, 0.0, {0.0, 90.0, false, true});
+    ParameterReader read(cfg, bond_parameters, b);
+    read("fraction");
+    read("gap_tolerance");
+    read("cement_modulus");
+    read("pb_kn_over_ks");
+    read("moment_factor");
+    read("friction_angle");
     b.tensile_strength =
         read_distribution(cfg, "tensile_strength", Dimension::stress, std::nullopt, Range::non_negative());
     b.cohesion = read_distribution(cfg, "shear_strength", Dimension::stress, std::nullopt, Range::non_negative());

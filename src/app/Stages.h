@@ -17,6 +17,9 @@ struct MaterialDefaults {
 std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const MaterialDefaults& material,
                                   std::size_t index, std::optional<double> drilled_radius = std::nullopt);
 
+/// Appends the described parameters of the borehole stages (drill) to the scenario reference.
+void describe_borehole_parameters(std::vector<DescribedParameter>& rows);
+
 /// R_unb is checked every this many cycles of a stage (docs/model.md §5.5).
 inline constexpr std::uint64_t ratio_check_interval = 100;
 

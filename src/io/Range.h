@@ -16,6 +16,8 @@ struct Range {
   static constexpr Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
   static constexpr Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
   static constexpr Range closed(double a, double b) { return {a, b, false, false}; }
+  static constexpr Range at_least(double a) { return {a, std::numeric_limits<double>::infinity(), false, false}; }
+  static constexpr Range at_most(double b) { return {-std::numeric_limits<double>::infinity(), b, false, false}; }
   constexpr bool contains(double v) const {
     return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   }
