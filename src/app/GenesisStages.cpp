@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "app/Progress.h"
@@ -207,6 +208,20 @@ class RemoveFloatersStage final : public Stage {
             {"unbalanced_ratio", sim.unbalanced_force_ratio()}};
   }
 };
+
+/// The remove_floaters stage's numeric parameters (docs/model.md §5.1 step 5), described once:
+/// the defaults are RemoveFloatersStage's initializers.
+constexpr std::array<Parameter<RemoveFloatersStage>, 3> remove_floaters_parameters{{
+    {count_parameter("max_passes", Range::closed(1.0, 1000.0), Range::closed(1.0, 100.0),
+                     "passes of deletion and re-equilibration; after the last, what is left is removed"),
+     &RemoveFloatersStage::max_passes},
+    {count_parameter("pass_cycles", Range::closed(0.0, 1099511627776.0), Range::closed(0.0, 1e7),
+                     "> 0: re-equilibrate each pass for exactly this many cycles (else to the criteria)"),
+     &RemoveFloatersStage::pass_cycles},
+    {number_parameter("gap_tolerance", Range::closed(0.0, 1.0), Range::closed(0.0, 0.1),
+                      "pairs within this gap over the smaller radius count as contacts (§5.1 step 5: 0)"),
+     &RemoveFloatersStage::gap_tolerance},
+}};
 
 class FrictionStage final : public Stage {
  public:
@@ -495,11 +510,12 @@ std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, 
   if (type == "remove_floaters") {
     auto s = std::make_unique<RemoveFloatersStage>();
     s->min_contacts = static_cast<std::uint32_t>(cfg.integer("min_contacts", 3, 1, 100));
-    s->max_passes = static_cast<std::uint64_t>(cfg.integer("max_passes", 3, 1, 1000));
-    s->pass_cycles = static_cast<std::uint64_t>(cfg.integer("pass_cycles", 0, 0, std::int64_t{1} << 40));
+    ParameterReader read(cfg, remove_floaters_parameters, *s);
+    read("max_passes");
+    read("pass_cycles");
     // docs/model.md §5.1 step 5 counts contacts with U_n > 0 (tolerance 0); a tolerance also counts
     // near contacts, which a frictionless packing near jamming opens and closes all the time.
-    s->gap_tolerance = cfg.number("gap_tolerance", 0.0, {0.0, 1.0, false, false});
+    read("gap_tolerance");
     s->eq = read_equilibrium(cfg, 200'000);
     return s;
   }
@@ -526,6 +542,10 @@ std::unique_ptr<Stage> make_genesis_stage(const std::string& type, Config& cfg, 
     return s;
   }
   return nullptr;
+}
+
+void describe_remove_floaters_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`remove_floaters`", remove_floaters_parameters);
 }
 
 }  // namespace dembreak

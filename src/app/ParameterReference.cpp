@@ -20,10 +20,12 @@ std::vector<DescribedParameter> scenario_parameters() {
   describe_parameters(rows, "`[neighbor]`", neighbor_parameters);
   describe_parameters(rows, "`[crushing]`", crushing_parameters);
   describe_parameters(rows, "`pack`", pack_parameters);
+  describe_expand_parameters(rows);
   describe_parameters(rows, "`bond`", bond_parameters);
   rows.push_back({"`servo`", servo_target_parameter, 0.0});
   describe_parameters(rows, "`servo`", servo_parameters);
   describe_parameters(rows, "`servo`, `remove_floaters`", equilibrium_parameters);
+  describe_remove_floaters_parameters(rows);
   describe_borehole_parameters(rows);
   describe_parameters(rows, "`triaxial`", triaxial_parameters);
   describe_parameters(rows, "`breakout`", breakout::breakout_parameters);

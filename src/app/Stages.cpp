@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -142,7 +143,9 @@ class PackStage final : public Stage {
 class ExpandStage final : public Stage {
  public:
   double factor = 2.0;
-  std::uint64_t cycles = 2000, increments = 20, settle_cycles = 0;
+  std::uint64_t cycles = 2000;
+  std::uint64_t increments = 0;  ///< set by the parser (default: `cycles`)
+  std::uint64_t settle_cycles = 0;
   std::string type() const override { return "expand"; }
   nlohmann::json run(StageContext& ctx) override {
     Simulation& sim = ctx.sim;
@@ -162,6 +165,24 @@ class ExpandStage final : public Stage {
     return {{"factor", factor}, {"unbalanced_ratio", sim.unbalanced_force_ratio()}};
   }
 };
+
+/// The expand stage's parameters (docs/model.md §5.1 step 3), described once: the defaults are
+/// ExpandStage's initializers.
+constexpr std::array<Parameter<ExpandStage>, 4> expand_parameters{{
+    {number_parameter("factor", {1.0, 10.0, true, false}, Range::closed(1.01, 4.0),
+                      "every radius grows by this factor, in `increments` equal ratios"),
+     &ExpandStage::factor},
+    {count_parameter("cycles", Range::closed(1.0, 1099511627776.0), Range::closed(1.0, 1e7),
+                     "over this many cycles"),
+     &ExpandStage::cycles},
+    {default_from(count_parameter("increments", Range::closed(1.0, 1099511627776.0), Range::closed(1.0, 1e7),
+                                  "radius increments (at most one per cycle)"),
+                  "`cycles`"),
+     &ExpandStage::increments},
+    {count_parameter("settle_cycles", Range::closed(0.0, 1099511627776.0), Range::closed(0.0, 1e7),
+                     "cycles after the last increment"),
+     &ExpandStage::settle_cycles},
+}};
 
 class BondStage final : public Stage {
  public:
@@ -392,11 +413,11 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
     stage = std::move(s);
   } else if (type == "expand") {
     auto s = std::make_unique<ExpandStage>();
-    s->factor = cfg.number("factor", 2.0, {1.0, 10.0, true, false});
-    s->cycles = static_cast<std::uint64_t>(cfg.integer("cycles", 2000, 1, max_steps));
-    s->increments =
-        static_cast<std::uint64_t>(cfg.integer("increments", static_cast<std::int64_t>(s->cycles), 1, max_steps));
-    s->settle_cycles = static_cast<std::uint64_t>(cfg.integer("settle_cycles", 0, 0, max_steps));
+    ParameterReader read(cfg, expand_parameters, *s);
+    read("factor");
+    read("cycles");
+    read("increments", static_cast<double>(s->cycles));
+    read("settle_cycles");
     stage = std::move(s);
   } else if (type == "bond") {
     auto s = std::make_unique<BondStage>();
@@ -464,6 +485,10 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
     cfg.fail("name", fmt::format("'{}': a stage name is letters, digits, '_' and '-', not only digits", stage->name));
   cfg.finish();
   return stage;
+}
+
+void describe_expand_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`expand`", expand_parameters);
 }
 
 }  // namespace dembreak

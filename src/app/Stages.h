@@ -19,6 +19,10 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const Mate
 
 /// Appends the described parameters of the borehole stages (drill) to the scenario reference.
 void describe_borehole_parameters(std::vector<DescribedParameter>& rows);
+/// … of the expand stage.
+void describe_expand_parameters(std::vector<DescribedParameter>& rows);
+/// … of the remove_floaters stage (beside the equilibrium criteria it shares with servo).
+void describe_remove_floaters_parameters(std::vector<DescribedParameter>& rows);
 
 /// R_unb is checked every this many cycles of a stage (docs/model.md §5.5).
 inline constexpr std::uint64_t ratio_check_interval = 100;
