@@ -2,19 +2,27 @@
 #include <memory>
 #include <optional>
 
+#include "app/MaterialParameters.h"
 #include "app/Scenario.h"
 
 namespace dembreak {
 
 struct MaterialDefaults {
-  double density = 2650.0;
-  double friction = 0.0;
+  double density = MaterialSettings{}.density;
+  double friction = MaterialSettings{}.friction;
 };
 
 /// Builds a stage from its table; `sim` carries the global settings (domain, material, walls);
 /// `drilled_radius` is the hole of the last drill stage before it (a breakout stage's default).
 std::unique_ptr<Stage> make_stage(Config& cfg, const Simulation& sim, const MaterialDefaults& material,
                                   std::size_t index, std::optional<double> drilled_radius = std::nullopt);
+
+/// Appends the described parameters of the borehole stages (drill) to the scenario reference.
+void describe_borehole_parameters(std::vector<DescribedParameter>& rows);
+/// … of the expand stage.
+void describe_expand_parameters(std::vector<DescribedParameter>& rows);
+/// … of the remove_floaters stage (beside the equilibrium criteria it shares with servo).
+void describe_remove_floaters_parameters(std::vector<DescribedParameter>& rows);
 
 /// R_unb is checked every this many cycles of a stage (docs/model.md §5.5).
 inline constexpr std::uint64_t ratio_check_interval = 100;
