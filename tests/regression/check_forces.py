@@ -90,8 +90,16 @@ expect(not bad_bond, f"bonded rows: force = law + the bond's F̄_n n + F̄_s of 
 expect(not bad_law, f"F_n >= 0, |F_s| <= mu F_n, = mu F_n when sliding ({len(bad_law)} not: {bad_law[:3]})")
 ball = [r for r in contacts if r["wall"] == ""]
 expect(all(int(r["id_a"]) < int(r["id_b"]) for r in ball), "ball-ball rows: A has the lower id (docs/model.md §0.3)")
-expect(sum(r["sliding"] == "1" for r in ball) > 0 and sum(r["sliding"] == "0" for r in ball) > 0,
-       "some ball-ball contacts slide and some stick")
+# The sliding flag must take both values where the shear is mobilised: the loaded state (the first
+# forces stage; about 3 % of its ball-ball contacts slide). After unloading, the last state holds a
+# sliding contact or none, depending on the last bits of the run. Its sliding rows must sit on the
+# Coulomb limit, like those of the last state above.
+loaded_ball = [r for r in csv.DictReader(open(out / forces[0]["files"]["contacts"])) if r["wall"] == ""]
+sliding = [r for r in loaded_ball if r["sliding"] == "1"]
+expect(len(sliding) > 0 and any(r["sliding"] == "0" for r in loaded_ball),
+       f"loaded state: some ball-ball contacts slide ({len(sliding)}) and some stick")
+expect(all(r["bonded"] == "1" or close(float(r["fs_N"]), MU * float(r["fn_N"]), MU * float(r["fn_N"]), 1e-9)
+           for r in sliding), "loaded state: every unbonded sliding contact has |F_s| = mu F_n")
 bonded = sum(r["bonded"] == "1" for r in contacts)
 expect(bonded == summary["bonds"]["intact"] > 0, f"{bonded} bonded rows, {summary['bonds']['intact']} intact bonds")
 expect(all(r["bonded"] == "1" or float(r["overlap_m"]) > 0.0 for r in contacts), "an unbonded row touches (U_n > 0)")
