@@ -53,9 +53,9 @@ std::int64_t bond_pass(const BondColumns& bc, const ChunkScratch& s, BondScratch
 }
 
 
-template std::int64_t bond_pass<true>(const BondColumns&, const ChunkScratch&, BondScratch&, std::int64_t, std::int64_t,
-                                      double, double);
-template std::int64_t bond_pass<false>(const BondColumns&, const ChunkScratch&, BondScratch&, std::int64_t, std::int64_t,
-                                       double, double);
+template std::int64_t bond_pass<true>(const BondColumns&, const ChunkScratch&, BondScratch&, std::int64_t,
+                                      std::int64_t, double, double);
+template std::int64_t bond_pass<false>(const BondColumns&, const ChunkScratch&, BondScratch&, std::int64_t,
+                                       std::int64_t, double, double);
 
 }  // namespace dembreak::force_loop

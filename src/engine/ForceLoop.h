@@ -60,7 +60,7 @@ struct BondColumns {
 /// unit-stride access to the columns when the chunk's bonds are consecutive in the store (as
 /// the rebuild leaves them until one breaks), so that the compiler vectorises it.
 template <bool Consecutive>
-std::int64_t bond_pass(const BondColumns& bc, const ChunkScratch& s, BondScratch& t, std::int64_t nb, std::int64_t first,
-                       double h, double moment_factor);
+std::int64_t bond_pass(const BondColumns& bc, const ChunkScratch& s, BondScratch& t, std::int64_t nb,
+                       std::int64_t first, double h, double moment_factor);
 
 }  // namespace dembreak::force_loop

@@ -365,10 +365,10 @@ void Simulation::compute_ball_forces_impl(const Law& law, const double* contact_
   const double h = dt;
   std::uint8_t* state = contacts.state.data();
   std::int32_t* bond_of = contacts.bond.data();
-  [[maybe_unused]] const BondColumns bond_columns{bonds.fn.data(),       bonds.fs.data(),         bonds.mt.data(),
-                                 bonds.mb.data(),       bonds.normal.data(),     bonds.radius.data(),
-                                 bonds.kn.data(),       bonds.ks.data(),         bonds.stiffness_scale.data(),
-                                 bonds.tensile_strength.data(), bonds.cohesion.data(), bonds.tan_friction.data()};
+  [[maybe_unused]] const BondColumns bond_columns{
+      bonds.fn.data(),     bonds.fs.data(),     bonds.mt.data(),       bonds.mb.data(),
+      bonds.normal.data(), bonds.radius.data(), bonds.kn.data(),       bonds.ks.data(),
+      bonds.stiffness_scale.data(), bonds.tensile_strength.data(), bonds.cohesion.data(), bonds.tan_friction.data()};
   const double moment_factor = bonds.moment_factor;
   const bool failure_enabled = bonds.failure_enabled;
   const std::uint64_t step_now = step;
@@ -419,9 +419,9 @@ void Simulation::compute_ball_forces_impl(const Law& law, const double* contact_
                 const std::int64_t first = t.index[0];
                 std::int64_t gaps = 0;
                 for (std::int64_t m = 0; m < nb; ++m) gaps |= t.index[m] ^ (first + m);
-                const std::int64_t failures = gaps == 0
-                                                  ? force_loop::bond_pass<true>(bond_columns, scratch, t, nb, first, h, moment_factor)
-                                                  : force_loop::bond_pass<false>(bond_columns, scratch, t, nb, first, h, moment_factor);
+                const std::int64_t failures =
+                    gaps == 0 ? force_loop::bond_pass<true>(bond_columns, scratch, t, nb, first, h, moment_factor)
+                              : force_loop::bond_pass<false>(bond_columns, scratch, t, nb, first, h, moment_factor);
                 for (std::int64_t m = 0; m < nb; ++m) {
                   const std::int64_t k = t.k[m];
                   const std::uint32_t b = chunk_begin + static_cast<std::uint32_t>(k);
