@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <memory>
 #include <numbers>
@@ -14,6 +15,7 @@
 #include "analytic/Kirsch.h"
 #include "analytic/Risnes.h"
 #include "core/Error.h"
+#include "io/ParameterReader.h"
 #include "io/Units.h"
 
 namespace dembreak {
@@ -40,6 +42,26 @@ double quantity(const std::string& option, const std::string& text, Dimension di
   return *value;
 }
 
+/// The plausible ranges of the scenario keys that hold the same quantities (io/ParameterTable.h):
+/// a stress of the servo targets' range, a radius of the drill's. Outside them the command runs and
+/// warns as a scenario does, with the unit a bare number was likely meant in (`--sigma-H 50` is
+/// 50 Pa: "did you mean "50 MPa"?").
+constexpr ParameterInfo stress_option =
+    quantity_parameter("stress", Dimension::stress, "MPa", Range::non_negative(), Range::closed(1e3, 1e9), "a stress");
+constexpr ParameterInfo radius_option =
+    quantity_parameter("radius", Dimension::length, "mm", Range::positive(), Range::closed(1e-4, 1.0), "a radius");
+
+double plausible_quantity(const std::string& option, const std::string& text, const ParameterInfo& p) {
+  const double value = quantity(option, text, p.dimension);
+  if (value == 0.0) return value;  // zero in any unit (an unloaded axis)
+  char* end = nullptr;
+  std::strtod(text.c_str(), &end);
+  const bool bare_number = end != text.c_str() && *end == '\0';
+  if (const auto warning = plausibility_warning(p, text, bare_number, value))
+    fmt::print(stderr, "dembreak: warning: {}: {}\n", option, *warning);
+  return value;
+}
+
 double poisson_ratio(const std::string& text) {
   const double nu = quantity("--nu", text, Dimension::dimensionless);
   if (!(nu > -1.0 && nu < 0.5))
@@ -53,9 +75,9 @@ std::string mpa(double pa) { return fmt::format("{:.6f}", (std::round(pa) + 0.0)
 
 void print_kirsch(const KirschOptions& o) {
   KirschProblem p;
-  p.sigma_H = quantity("--sigma-H", o.sigma_H, Dimension::stress);
-  p.sigma_h = quantity("--sigma-h", o.sigma_h, Dimension::stress);
-  p.sigma_v = quantity("--sigma-v", o.sigma_v, Dimension::stress);
+  p.sigma_H = plausible_quantity("--sigma-H", o.sigma_H, stress_option);
+  p.sigma_h = plausible_quantity("--sigma-h", o.sigma_h, stress_option);
+  p.sigma_v = plausible_quantity("--sigma-v", o.sigma_v, stress_option);
   p.poisson_ratio = poisson_ratio(o.nu);
   const double step = quantity("--theta-step", o.theta_step, Dimension::angle);
   if (!(step > 0.0 && step <= 180.0))
@@ -83,19 +105,19 @@ void print_kirsch(const KirschOptions& o) {
 
 void print_risnes(const RisnesOptions& o) {
   RisnesProblem p;
-  p.inner_radius = quantity("--inner-radius", o.inner_radius, Dimension::length);
+  p.inner_radius = plausible_quantity("--inner-radius", o.inner_radius, radius_option);
   if (!(p.inner_radius > 0.0)) throw InputError(fmt::format("--inner-radius '{}': must be > 0", o.inner_radius));
-  p.outer_radius = quantity("--outer-radius", o.outer_radius, Dimension::length);
+  p.outer_radius = plausible_quantity("--outer-radius", o.outer_radius, radius_option);
   if (!(p.outer_radius > p.inner_radius))
     throw InputError(fmt::format("--outer-radius '{}': must be greater than --inner-radius ({} mm)", o.outer_radius,
                                  p.inner_radius * 1e3));
-  p.cohesion = quantity("--cohesion", o.cohesion, Dimension::stress);
+  p.cohesion = plausible_quantity("--cohesion", o.cohesion, stress_option);
   if (!(p.cohesion > 0.0)) throw InputError(fmt::format("--cohesion '{}': must be > 0", o.cohesion));
   p.friction_angle = quantity("--friction-angle", o.friction_angle, Dimension::angle);
   if (!(p.friction_angle > 0.0 && p.friction_angle < 90.0))
     throw InputError(fmt::format("--friction-angle '{}': must be in (0, 90) degrees", o.friction_angle));
   p.poisson_ratio = poisson_ratio(o.nu);
-  p.outer_stress = quantity("--outer-stress", o.outer_stress, Dimension::stress);
+  p.outer_stress = plausible_quantity("--outer-stress", o.outer_stress, stress_option);
   if (!(p.outer_stress >= 0.0)) throw InputError(fmt::format("--outer-stress '{}': must be >= 0", o.outer_stress));
   const double collapse = risnes_collapse_stress(p);
   if (p.outer_stress > collapse)

@@ -508,6 +508,14 @@ RISNES=(risnes --inner-radius "8 mm" --outer-radius 0.08 --cohesion "4.3 MPa" --
 analytic "${KIRSCH[@]}"
 check "analytic kirsch: exit 0, exact header, 37 rows (0..180 deg every 5) at the wall" \
   bash -c '[[ $1 -eq 0 && "$(head -n1 "$2")" == "theta_deg,r_over_a,srr_MPa,stt_MPa,srt_MPa,szz_MPa" && $(wc -l <"$2") -eq 38 ]]' _ "$RC" "$AOUT"
+check "analytic kirsch: values with units or in plausible SI give no warning" bash -c '[[ ! -s $1 ]]' _ "$AERR"
+analytic kirsch --sigma-H 50 --sigma-h "20 MPa" --sigma-v 30e6 --nu 0.2
+check "analytic kirsch: a bare --sigma-H 50 (50 Pa) runs and warns: did you mean \"50 MPa\"" \
+  bash -c '[[ $1 -eq 0 && $(grep -c "^dembreak: warning: --sigma-H: 50 (50 Pa) is outside the plausible range \[0.001, 1000\] MPa; did you mean \"50 MPa\"?$" "$2") -eq 1 && $(wc -l <"$2") -eq 1 ]]' _ "$RC" "$AERR"
+analytic risnes --inner-radius 0.008 --outer-radius 0.08 --cohesion "4.3 MPa" --friction-angle 30 --nu 0.2 --outer-stress 5
+check "analytic risnes: a bare --outer-stress 5 (5 Pa) runs and warns: did you mean \"5 MPa\"" \
+  bash -c '[[ $1 -eq 0 && $(grep -c "^dembreak: warning: --outer-stress: 5 (5 Pa) .*did you mean \"5 MPa\"?$" "$2") -eq 1 && $(wc -l <"$2") -eq 1 ]]' _ "$RC" "$AERR"
+analytic "${KIRSCH[@]}"
 # docs/model.md §8a: σ_θθ(90°) = 3σH − σh = 100 MPa, σ_zz = 38 MPa; σ_θθ(0°) = 20, σ_zz = 22.
 check "analytic kirsch: wall rows at 0 and 90 deg are the docs/model.md worked example" \
   bash -c 'grep -qx "0,1,0.000000,20.000000,0.000000,22.000000" "$1" &&
