@@ -27,7 +27,8 @@ inline Vec3 rotate_into_plane(const Vec3& v, const Vec3& n_old, const Vec3& n_ne
   return f * std::sqrt(mag2 / f2);
 }
 
-/// rotate_into_plane as straight-line code (selects for its early returns), the same values: the
+/// rotate_into_plane as straight-line code (selects for its early returns), the same arithmetic
+/// (the compiler may contract its products into FMAs elsewhere, so the last bit can differ): the
 /// parallel bond's variant (F̄_s and M̄_b), so that the bond pass of the force loop vectorises.
 inline Vec3 rotate_into_plane_selected(const Vec3& v, const Vec3& n_old, const Vec3& n_new, const Vec3& spin_dt) {
   const double mag2 = norm2(v);
