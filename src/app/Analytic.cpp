@@ -5,7 +5,6 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <memory>
 #include <numbers>
@@ -35,9 +34,9 @@ struct RisnesOptions {
 };
 
 /// Scenario rule for option values: plain numbers are SI (angles: degrees), strings may carry units.
-double quantity(const std::string& option, const std::string& text, Dimension dim) {
+double quantity(const std::string& option, const std::string& text, Dimension dim, bool* bare_number = nullptr) {
   std::string error;
-  const auto value = parse_quantity(text, dim, error);
+  const auto value = parse_quantity(text, dim, error, bare_number);
   if (!value) throw InputError(fmt::format("{} '{}': {}", option, text, error));
   return *value;
 }
@@ -52,11 +51,9 @@ constexpr ParameterInfo radius_option =
     quantity_parameter("radius", Dimension::length, "mm", Range::positive(), Range::closed(1e-4, 1.0), "a radius");
 
 double plausible_quantity(const std::string& option, const std::string& text, const ParameterInfo& p) {
-  const double value = quantity(option, text, p.dimension);
+  bool bare_number = false;
+  const double value = quantity(option, text, p.dimension, &bare_number);
   if (value == 0.0) return value;  // zero in any unit (an unloaded axis)
-  char* end = nullptr;
-  std::strtod(text.c_str(), &end);
-  const bool bare_number = end != text.c_str() && *end == '\0';
   if (const auto warning = plausibility_warning(p, text, bare_number, value))
     fmt::print(stderr, "dembreak: warning: {}: {}\n", option, *warning);
   return value;

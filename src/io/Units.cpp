@@ -116,7 +116,8 @@ std::string_view dimension_name(Dimension d) {
   return "?";
 }
 
-std::optional<double> parse_quantity(std::string_view text, Dimension expected, std::string& error) {
+std::optional<double> parse_quantity(std::string_view text, Dimension expected, std::string& error,
+                                     bool* bare_number) {
   auto trim = [](std::string_view s) {
     while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
     while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
@@ -136,6 +137,7 @@ std::optional<double> parse_quantity(std::string_view text, Dimension expected, 
     error = "value is not finite";
     return std::nullopt;
   }
+  if (bare_number) *bare_number = unit.empty();
   if (unit.empty()) return value;
   for (const Unit& u : units) {
     if (u.symbol != unit) continue;

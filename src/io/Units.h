@@ -38,7 +38,9 @@ std::vector<UnitScale> units_of(Dimension d);
 /// The factor of `symbol` (a unit of `d`) to the internal unit; 1 for an empty symbol.
 double unit_factor(std::string_view symbol, Dimension d);
 
-/// Parses "value unit"; returns the SI value, or nullopt with `error` set.
-std::optional<double> parse_quantity(std::string_view text, Dimension expected, std::string& error);
+/// Parses "value unit"; returns the SI value, or nullopt with `error` set. `bare_number`, when
+/// given, is set to whether the text was a number without a unit (taken in SI).
+std::optional<double> parse_quantity(std::string_view text, Dimension expected, std::string& error,
+                                     bool* bare_number = nullptr);
 
 }  // namespace dembreak

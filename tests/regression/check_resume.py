@@ -30,12 +30,16 @@ def files(root: pathlib.Path) -> set[str]:
     return {str(p.relative_to(root)) for p in root.rglob("*") if p.is_file()}
 
 
+def split_extra(argv: list[str]) -> tuple[list[str], list[str]]:
+    """The check's own arguments, and those after `--`, passed on to every `dembreak run`."""
+    if "--" not in argv:
+        return argv, []
+    k = argv.index("--")
+    return argv[:k], argv[k + 1:]
+
+
 def main() -> int:
-    argv = sys.argv[1:]
-    extra = []
-    if "--" in argv:
-        k = argv.index("--")
-        argv, extra = argv[:k], argv[k + 1:]
+    argv, extra = split_extra(sys.argv[1:])
     ap = argparse.ArgumentParser()
     ap.add_argument("dembreak")
     ap.add_argument("scenario")

@@ -19,17 +19,13 @@ import subprocess
 import sys
 import time
 
-from check_resume import files
+from check_resume import files, split_extra
 
 IGNORED = {"timing.json", "interrupted.ckpt"}
 
 
 def main() -> int:
-    argv = sys.argv[1:]
-    extra = []
-    if "--" in argv:
-        k = argv.index("--")
-        argv, extra = argv[:k], argv[k + 1:]
+    argv, extra = split_extra(sys.argv[1:])
     dembreak, scenario, straight, work = argv[0], argv[1], pathlib.Path(argv[2]), pathlib.Path(argv[3])
     if work.exists():
         shutil.rmtree(work)
