@@ -54,7 +54,9 @@ double plausible_quantity(const std::string& option, const std::string& text, co
   bool bare_number = false;
   const double value = quantity(option, text, p.dimension, &bare_number);
   if (value == 0.0) return value;  // zero in any unit (an unloaded axis)
-  if (const auto warning = plausibility_warning(p, text, bare_number, value))
+  const std::size_t first = text.find_first_not_of(" \t"), last = text.find_last_not_of(" \t");
+  const std::string given = text.substr(first, last - first + 1);  // nonempty: the text parsed
+  if (const auto warning = plausibility_warning(p, given, bare_number, value))
     fmt::print(stderr, "dembreak: warning: {}: {}\n", option, *warning);
   return value;
 }
