@@ -7,6 +7,7 @@
 #include <fstream>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -51,6 +52,61 @@ void build_peer_packing(Simulation& sim, const BenchOptions& o) {
 }
 
 }  // namespace
+
+nlohmann::json write_peer_packing(const BenchOptions& o, const std::filesystem::path& path) {
+  Simulation sim;
+  const auto t0 = std::chrono::steady_clock::now();
+  build_periodic_packing(sim, o.particles, o.seed);
+  const Vec3 length = sim.domain.hi - sim.domain.lo;
+  PackingFile pf;
+  pf.length = length;
+  pf.position.reserve(sim.particles.size());
+  for (std::size_t i = 0; i < sim.particles.size(); ++i) {
+    Vec3 x = sim.particles.position[i] - sim.domain.lo;
+    x.x -= length.x * std::floor(x.x / length.x);
+    x.y -= length.y * std::floor(x.y / length.y);
+    x.z -= length.z * std::floor(x.z / length.z);
+    pf.position.push_back(x);
+  }
+  pf.radius = sim.particles.radius;
+  // Overlapping pairs, by geometry (the minimum image), and the mean stress of the cell,
+  // p = Σ_c F_c · l_c / (3V) over the contacts (docs/model.md §7.1).
+  std::vector<std::pair<std::size_t, std::size_t>> overlapping;
+  double virial = 0.0;
+  const ContactStore& cs = sim.contacts;
+  for (std::size_t c = 0; c < cs.size(); ++c) {
+    const std::size_t a = cs.a[c], b = cs.b[c];
+    Vec3 l = sim.particles.position[b] - sim.particles.position[a];
+    sim.domain.minimum_image(l);
+    if (norm(l) >= sim.particles.radius[a] + sim.particles.radius[b]) continue;
+    overlapping.emplace_back(std::min(a, b), std::max(a, b));
+    virial += dot(cs.force_on_b[c], l);
+  }
+  std::sort(overlapping.begin(), overlapping.end());
+  const double volume = length.x * length.y * length.z;
+  double solid = 0.0;
+  for (const double r : pf.radius) solid += (4.0 / 3.0) * std::numbers::pi * r * r * r;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::filesystem::path data = path, contacts = path;
+  data += ".lammps";
+  contacts += ".contacts";
+  write_packing(path, pf);
+  write_lammps_data(data, pf, 2650.0);
+  write_index_pairs(contacts, overlapping);
+  const double n = static_cast<double>(pf.position.size());
+  return {{"packing", path.string()},
+          {"lammps_data", data.string()},
+          {"overlapping_pairs_file", contacts.string()},
+          {"particles", pf.position.size()},
+          {"seed", o.seed},
+          {"cell_length_m", length.x},
+          {"solid_fraction", solid / volume},
+          {"overlapping_pairs", overlapping.size()},
+          {"contacts_per_particle", 2.0 * static_cast<double>(overlapping.size()) / n},
+          {"mean_stress_Pa", virial / (3.0 * volume)},
+          {"seconds", seconds}};
+}
 
 namespace {
 

@@ -29,4 +29,11 @@ struct BenchOptions {
 
 nlohmann::json run_benchmark(const BenchOptions& options);
 
+/// `dembreak bench --write-packing FILE`: builds the peer comparison's periodic packing of
+/// `options.particles` balls from `options.seed` (specimen/DensePacking.h) and writes it as FILE
+/// (the text format `--packing` reads), FILE.lammps (a LAMMPS/LIGGGHTS data file of the same
+/// values) and FILE.contacts (the overlapping pairs). Returns what it wrote and the packing's
+/// solid fraction, coordination number and mean stress.
+nlohmann::json write_peer_packing(const BenchOptions& options, const std::filesystem::path& path);
+
 }  // namespace dembreak

@@ -138,6 +138,11 @@ int main(int argc, char** argv) {
                   "the base case's mix: 30 % bonded (Table 1 cement), μ = 1.5, six servo walls, crushing on with "
                   "2 % of the grains crushing and recovering in the window");
   bench->add_flag("--json", bench_json, "print one JSON object");
+  std::string write_packing_path;
+  bench->add_option("--write-packing", write_packing_path,
+                    "build the peers' periodic packing of --particles balls (--seed) and write it as FILE, FILE.lammps "
+                    "(LAMMPS/LIGGGHTS data) and FILE.contacts; time nothing")
+      ->excludes("--packing");
   add_analytic_command(app);
 
   auto* calibrate = app.add_subcommand(
@@ -247,6 +252,20 @@ int main(int argc, char** argv) {
       set_threads(bo.threads);
       if (!packing.empty()) bo.packing = packing;
       if (bo.particles < 2) throw InputError("--particles must be at least 2");
+      if (!write_packing_path.empty()) {
+        const nlohmann::json w = write_peer_packing(bo, write_packing_path);
+        if (bench_json)
+          std::cout << w.dump() << '\n';
+        else
+          std::cout << fmt::format(
+              "wrote {} ({} balls, cell {:.6g} m, solid fraction {:.4f}, Z {:.2f}, mean stress {:.3g} MPa), {} and {} "
+              "in {:.1f} s\n",
+              w["packing"].get<std::string>(), w["particles"].get<std::size_t>(), w["cell_length_m"].get<double>(),
+              w["solid_fraction"].get<double>(), w["contacts_per_particle"].get<double>(),
+              w["mean_stress_Pa"].get<double>() / 1e6, w["lammps_data"].get<std::string>(),
+              w["overlapping_pairs_file"].get<std::string>(), w["seconds"].get<double>());
+        return 0;
+      }
       const nlohmann::json r = run_benchmark(bo);
       if (bench_json) {
         std::cout << r.dump() << '\n';

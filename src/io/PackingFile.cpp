@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/Error.h"
+#include "io/AtomicFile.h"
 
 namespace dembreak {
 
@@ -40,6 +41,35 @@ PackingFile read_packing(const std::filesystem::path& path) {
   if (p.position.size() != n)
     throw InputError(fmt::format("{}: header says {} particles, file has {}", path.string(), n, p.position.size()));
   return p;
+}
+
+void write_packing(const std::filesystem::path& path, const PackingFile& packing) {
+  std::string out = fmt::format("# {:.17g} {:.17g} {:.17g} {}\n", packing.length.x, packing.length.y, packing.length.z,
+                                packing.position.size());
+  for (std::size_t i = 0; i < packing.position.size(); ++i) {
+    const Vec3& x = packing.position[i];
+    out += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", x.x, x.y, x.z, packing.radius[i]);
+  }
+  write_file_atomically(path, out);
+}
+
+void write_lammps_data(const std::filesystem::path& path, const PackingFile& packing, double density) {
+  std::string out = fmt::format("LAMMPS data file: dembreak bench --write-packing, {} spheres\n\n{} atoms\n1 atom types\n\n",
+                                packing.position.size(), packing.position.size());
+  out += fmt::format("0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n0 {:.17g} zlo zhi\n\nAtoms # sphere\n\n", packing.length.x,
+                     packing.length.y, packing.length.z);
+  for (std::size_t i = 0; i < packing.position.size(); ++i) {
+    const Vec3& x = packing.position[i];
+    out += fmt::format("{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, 2.0 * packing.radius[i], density, x.x,
+                       x.y, x.z);
+  }
+  write_file_atomically(path, out);
+}
+
+void write_index_pairs(const std::filesystem::path& path, const std::vector<std::pair<std::size_t, std::size_t>>& pairs) {
+  std::string out;
+  for (const auto& [i, j] : pairs) out += fmt::format("{} {}\n", i, j);
+  write_file_atomically(path, out);
 }
 
 }  // namespace dembreak

@@ -43,5 +43,40 @@ void build_dense_packing(Simulation& sim, std::uint64_t particles, std::uint64_t
   for (auto& w : sim.particles.angular_velocity) w = Vec3{};
 }
 
+void build_periodic_packing(Simulation& sim, std::uint64_t particles, std::uint64_t seed) {
+  constexpr double rmin = 0.4e-3, rmax = 1.3e-3, solid_fraction = 0.661;
+  const double mean_volume =
+      (4.0 / 3.0) * std::numbers::pi * (std::pow(rmax, 4) - std::pow(rmin, 4)) / (4.0 * (rmax - rmin));
+  const double side = std::cbrt(static_cast<double>(particles) * mean_volume / solid_fraction);
+  sim.domain.lo = {0, 0, 0};
+  sim.domain.hi = {side, side, side};
+  sim.domain.periodic = {true, true, true};
+  sim.domain.initial_length = sim.domain.hi;
+  sim.contact_law.linear.convention = StiffnessConvention::constant;
+  sim.contact_law.linear.kn = 8.5e5;
+  sim.contact_law.linear.ks = 0.3 * 8.5e5;
+  sim.integration.local_damping = 0.7;
+  sim.neighbor.skin = 2e-4;
+  PackSettings p;
+  p.lo = sim.domain.lo;
+  p.hi = sim.domain.hi;
+  p.radius_min = rmin;
+  p.radius_max = rmax;
+  p.radius_scale = 0.5;
+  p.count = particles;
+  p.density = 2650.0;
+  p.friction = 0.0;
+  Random rng(seed);
+  pack_random(sim, p, rng);
+  // The drawn radii miss the mean volume by sampling scatter; grow them to the solid fraction
+  // itself, V_s = Σ 4/3 π R³ = 0.661 L³.
+  double solid = 0.0;
+  for (const double r : sim.particles.radius) solid += (4.0 / 3.0) * std::numbers::pi * r * r * r;
+  const double factor = std::cbrt(solid_fraction * side * side * side / solid);
+  expand_radii(sim, factor, 4000, 4000);
+  sim.cycle(4000);
+  for (auto& v : sim.particles.velocity) v = Vec3{};
+  for (auto& w : sim.particles.angular_velocity) w = Vec3{};
+}
 
 }  // namespace dembreak

@@ -741,6 +741,29 @@ check "bench --production: exit 0, about 30 % of the contacts bonded and 1–5 %
   python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); n=r["particles"]
 assert r["benchmark"] == "production" and r["bonded_fraction"] == 0.3 and r["bonds_intact"] > 0.2 * r["contacts"], r
 assert 0.01 * n <= r["crushed"] <= 0.05 * n, r["crushed"]' "$WORK/bench.json"
+# The peers' packing (bench/peers/): a jammed periodic cell at solid fraction 0.661, written as the
+# text format --packing reads and a LAMMPS data file of the same values, then benched.
+timeout 120 "$DEMBREAK" bench --write-packing "$WORK/peers.txt" --particles 1500 --seed 4 --threads 1 --json \
+  >"$WORK/peers.json" 2>"$WORK/peers.stderr"; RC=$?
+check "bench --write-packing: exit 0, solid fraction 0.661, jammed (Z 4.5–6.5), three files of the same values (exit $RC)" \
+  python3 -c 'import json,sys; w=json.load(open(sys.argv[1])); p=sys.argv[2]
+assert abs(w["solid_fraction"] - 0.661) < 1e-3 and 4.5 < w["contacts_per_particle"] < 6.5, w
+assert w["mean_stress_Pa"] > 0, w
+text = [l.split() for l in open(p) if not l.startswith("#")]
+atoms = open(p + ".lammps").read().split("Atoms # sphere")[1].split()
+atoms = [atoms[k:k + 7] for k in range(0, len(atoms), 7)]
+assert len(text) == len(atoms) == w["particles"] == 1500, (len(text), len(atoms))
+for t, a in zip(text, atoms):
+    assert a[4:7] == t[0:3] and float(a[2]) == 2 * float(t[3]), (t, a)
+pairs = [l.split() for l in open(p + ".contacts")]
+assert len(pairs) == w["overlapping_pairs"] and all(int(i) < int(j) < 1500 for i, j in pairs)' \
+  "$WORK/peers.json" "$WORK/peers.txt"
+timeout 60 "$DEMBREAK" bench --packing "$WORK/peers.txt" --steps 20 --warmup 10 --threads 1 --json \
+  >"$WORK/peers-bench.json" 2>"$WORK/peers-bench.stderr"; RC=$?
+check "bench --packing reads the written packing: exit 0, 1500 balls, Z within 5 % of the written one (exit $RC)" \
+  python3 -c 'import json,sys; w=json.load(open(sys.argv[1])); r=json.load(open(sys.argv[2]))
+assert r["particles"] == 1500 and abs(r["contacts_per_particle"] / w["contacts_per_particle"] - 1) < 0.05, (w, r)' \
+  "$WORK/peers.json" "$WORK/peers-bench.json"
 "$DEMBREAK" --version >"$WORK/version.txt" 2>&1; RC=$?
 check "--version prints the version and the git revision (exit $RC)" \
   bash -c '[[ $0 -eq 0 ]] && grep -Eq "^dembreak [0-9]+\.[0-9]+\.[0-9]+ \(git [0-9a-f]{12}|^dembreak [0-9]+\.[0-9]+\.[0-9]+ \(git unknown" "$1"' "$RC" "$WORK/version.txt"
