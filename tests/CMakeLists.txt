@@ -58,6 +58,18 @@ else()
   set_tests_properties(cli.regression PROPERTIES TIMEOUT 300)
 endif()
 
+# Bad input, probed (docs/verification.md): every key of a few scenarios set to non-finite,
+# negative, absurd, mistyped and mis-united values, malformed TOML, bad command lines, filesystem
+# failures and mutated checkpoints; fails on any NaN output, internal error, crash, hang or
+# undocumented exit code. The full probe (about 3,600 inputs, 3 min) is `tools/probe_inputs.py`
+# without --quick.
+add_test(NAME probe.inputs
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/probe_inputs.py $<TARGET_FILE:dembreak>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios --quick --timeout 60
+                 --specimen ${CMAKE_BINARY_DIR}/fixtures/quick-specimen/specimen.ckpt
+                 --work ${CMAKE_BINARY_DIR}/fixtures/probe-inputs --list ${CMAKE_BINARY_DIR}/fixtures/probe-inputs.tsv)
+set_tests_properties(probe.inputs PROPERTIES FIXTURES_REQUIRED quick_specimen TIMEOUT 300)
+
 # Two-body verification through the command line (docs/verification.md, "Two-body tests"): two
 # placed balls bonded and turned at a prescribed spin (bending, pure bending, twist) against the
 # parallel bond's closed forms, its failure loads, the same pair from a CSV file, a resume inside

@@ -31,6 +31,25 @@ namespace {
 /// At most 4 threads per hardware thread: more only slows a run, and libgomp fails on absurd counts.
 int thread_limit() { return 4 * static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
+/// A whole number ≥ `min` given on the command line, with a message that says so (CLI11's own
+/// numeric checks quote the largest double as the upper bound).
+CLI::Validator whole_number(long long min) {
+  return CLI::Validator(
+      [min](std::string& text) -> std::string {
+        std::size_t used = 0;
+        long long value = 0;
+        try {
+          value = std::stoll(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size() || value < min)
+          return fmt::format("'{}' is not a whole number {}", text, min == 0 ? "≥ 0 (0 = all cores)" : "≥ 1");
+        return {};
+      },
+      min == 0 ? "INT≥0" : "INT≥1");
+}
+
 void set_threads(int threads) {
   if (threads > thread_limit())
     throw InputError(fmt::format("--threads {}: this machine has {} hardware threads; use at most {}", threads,
@@ -98,7 +117,7 @@ int main(int argc, char** argv) {
   run->add_option("scenario", scenario_file, "scenario file (TOML)")->required();
   run->add_option("--out", out_dir, "output folder")->capture_default_str();
   run->add_option("--set", overrides, "override a scenario value: dotted.key=value (repeatable)");
-  run->add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  run->add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(whole_number(0));
   run->add_flag("--quiet", quiet, "no progress line");
   bool overwrite = false;
   run->add_flag("--overwrite", overwrite, "replace the outputs of an earlier run in --out (refused otherwise)");
@@ -128,7 +147,7 @@ int main(int argc, char** argv) {
   bench->add_option("--particles", bo.particles, "particles in the dense packing")->capture_default_str();
   bench->add_option("--steps", bo.steps, "timed steps")->capture_default_str();
   bench->add_option("--warmup", bo.warmup, "untimed steps before timing")->capture_default_str();
-  bench->add_option("--threads", bo.threads, "OpenMP threads (0 = all cores)");
+  bench->add_option("--threads", bo.threads, "OpenMP threads (0 = all cores)")->check(whole_number(0));
   bench->add_option("--seed", bo.seed, "seed of the packing")->capture_default_str();
   bench->add_option("--packing", packing, "packing file '# Lx Ly Lz N' + 'x y z r' (periodic, peers' setup)");
   bench->add_option("--bonded-fraction", bo.bonded_fraction, "fraction of contacts bonded (Table 1 cement)")
@@ -154,7 +173,7 @@ int main(int argc, char** argv) {
   calibrate->add_option("--out", calibration_out, "output folder (iteration_<k>/, calibration.csv, calibrated.toml)")
       ->capture_default_str();
   calibrate->add_option("--threads", calibration_threads, "OpenMP threads (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number(0));
   calibrate->add_flag("--quiet", co.quiet, "no progress or per-iteration lines");
   calibrate->add_option("--set", co.overrides, "override a value of the base scenario in every iteration (repeatable)");
 
@@ -165,9 +184,9 @@ int main(int argc, char** argv) {
   sweep->add_option("file", so.file, "sweep file (TOML)")->required();
   sweep->add_option("--out", so.out, "output folder (default: out/<the sweep file's name>)");
   sweep->add_option("--jobs", so.jobs, "runs at a time (default: hardware threads / threads per job)")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number(1));
   sweep->add_option("--threads-per-job", so.threads_per_job, "OpenMP threads of each run")
-      ->check(CLI::PositiveNumber)
+      ->check(whole_number(1))
       ->capture_default_str();
   sweep->add_flag("--quiet", so.quiet, "no progress line (failures are still reported)");
   auto* print_commands = sweep->add_flag(
@@ -184,7 +203,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version end here with exit 0; a command line that cannot be read is bad input
+    // like any other: exit 2 with the message (docs/user-guide.md).
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "dembreak: error: %s\nRun with --help for more information.\n", e.what());
+    return 2;
   }
 
   try {

@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <filesystem>
 #include <cmath>
@@ -216,6 +217,10 @@ std::string Config::input_path(std::string_view key, std::optional<std::string> 
 std::string Config::output_name(std::string_view key, std::optional<std::string> fallback) {
   const std::string name = string(key, std::move(fallback));
   if (name.empty()) fail(key, "must not be empty");
+  // A name of blanks, or one that starts or ends with one, is a slip (a file nobody finds by name).
+  if (name.find_first_not_of(" \t") == std::string::npos || std::isspace(static_cast<unsigned char>(name.front())) ||
+      std::isspace(static_cast<unsigned char>(name.back())))
+    fail(key, fmt::format("'{}' starts or ends with a blank; give the name without them", name));
   const std::filesystem::path path(name);
   if (path.is_absolute() || path.has_root_name() || path.has_root_directory())
     fail(key, fmt::format("'{}' is an absolute path; outputs go inside the run's --out folder: give a relative name",
