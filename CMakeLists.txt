@@ -30,6 +30,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 # Compressed binary VTK files (vtkZLibDataCompressor): Debian's zlib1g-dev.
 find_package(ZLIB REQUIRED)
+find_package(OpenSSL REQUIRED)  # libcrypto: the resolved scenario's SHA-256 (app/Provenance)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
 
@@ -67,6 +68,7 @@ add_library(dembreak_lib
   src/app/Stages.cpp
   src/app/HistoryWriter.cpp
   src/app/Progress.cpp
+  src/app/Provenance.cpp
   src/app/Interrupt.cpp
   src/app/GenesisStages.cpp
   src/app/BoreholeStages.cpp
@@ -120,7 +122,7 @@ target_compile_definitions(dembreak_lib PRIVATE DEMBREAK_TOOLS_DIR="${PROJECT_SO
 target_compile_options(dembreak_lib PRIVATE ${DEMBREAK_WARNINGS})
 target_link_libraries(dembreak_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
                                           PkgConfig::TOMLPLUSPLUS)
-target_link_libraries(dembreak_lib PRIVATE CLI11::CLI11 ZLIB::ZLIB)
+target_link_libraries(dembreak_lib PRIVATE CLI11::CLI11 ZLIB::ZLIB OpenSSL::Crypto)
 if(DEMBREAK_NATIVE)
   target_compile_options(dembreak_lib PUBLIC -march=native)
 endif()

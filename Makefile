@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 DEBIAN_PACKAGES := cmake g++ make pkg-config libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev \
-  nlohmann-json3-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev python3 python3-matplotlib \
+  nlohmann-json3-dev libssl-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev python3 python3-matplotlib \
   python3-vtk9
 
 PREFIX ?= /usr/local

@@ -15,6 +15,7 @@
 #include "app/Interrupt.h"
 #include "app/MaterialParameters.h"
 #include "app/Progress.h"
+#include "app/Provenance.h"
 #include "Version.h"
 #include "app/Stages.h"
 #include "checkpoint/Checkpoint.h"
@@ -635,6 +636,7 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
       {"dembreak_version", build::version},
       {"build", {{"git_revision", build::git_revision}, {"build_type", build::build_type}, {"compiler", build::compiler},
                  {"flags", build::flags}}},
+      {"provenance", provenance(resolved_scenario_text(sc), sim, stages)},
       {"seed", sc.seed},
       {"particles", sim.particles.size()},
       {"contacts", sim.touching_contacts()},

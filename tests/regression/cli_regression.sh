@@ -58,6 +58,21 @@ run_ok() {
   return 0
 }
 same_outputs() { cmp -s "$1/summary.json" "$2/summary.json" && cmp -s "$1/history.csv" "$2/history.csv"; }
+# The same results from scenarios written differently (a value in other units, another history
+# interval): summary.json equal but for the resolved scenario's hash (provenance.scenario_sha256).
+same_summary_but_scenario() {
+  python3 -c 'import json,sys
+a, b = (json.load(open(f + "/summary.json")) for f in sys.argv[1:3])
+for s in (a, b): s["provenance"].pop("scenario_sha256")
+sys.exit(0 if a == b else 1)' "$1" "$2"
+}
+same_results() { same_summary_but_scenario "$1" "$2" && cmp -s "$1/history.csv" "$2/history.csv"; }
+# same_events_and_summary A B FILE...: the event logs FILE... byte-identical, the summaries as above.
+same_events_and_summary() {
+  local a=$1 b=$2 f; shift 2
+  for f in "$@"; do cmp -s "$a/$f" "$b/$f" || return 1; done
+  same_summary_but_scenario "$a" "$b"
+}
 differ_outputs() { ! cmp -s "$1/summary.json" "$2/summary.json" && ! cmp -s "$1/history.csv" "$2/history.csv"; }
 no_partial_files() { [[ -z "$(find "$1" \( -name '*.part' -o -name '*.tmp' \) -print -quit 2>/dev/null)" ]]; }
 
@@ -116,7 +131,7 @@ if [[ -s "$base/summary.json" ]]; then
         same_outputs "$WORK/mod_bare" "$WORK/mod_quoted"
     run_ok mod_si "$SMALL" --threads 2 --set material.contact_modulus=5e9 &&
       check "--set material.contact_modulus=5e9 (SI number) equals \"5 GPa\"" \
-        same_outputs "$WORK/mod_bare" "$WORK/mod_si"
+        same_results "$WORK/mod_bare" "$WORK/mod_si"
   fi
 fi
 
@@ -261,7 +276,7 @@ if run_ok bonded.a "$BONDED" --threads 2 --set output.history_interval=1; then
     events_match_history "$WORK/bonded.a" cracks.csv broken_bonds
   if run_ok bonded.b "$BONDED" --threads 1; then
     check "bonded run: identical crack log and summary with 1 and 2 threads" \
-      bash -c 'cmp -s "$1/cracks.csv" "$2/cracks.csv" && cmp -s "$1/summary.json" "$2/summary.json"' _ "$WORK/bonded.a" "$WORK/bonded.b"
+      same_events_and_summary "$WORK/bonded.a" "$WORK/bonded.b" cracks.csv
   fi
 fi
 expect_input_error bond_fraction "$(loc bond_bad_fraction stages\\.2\\.fraction):.*\\[0, 1\\]" "$BAD/bond_bad_fraction.toml"
@@ -291,8 +306,7 @@ if run_ok crushing.a "$CRUSHING" --threads 2 --set output.history_interval=1; th
     events_match_history "$WORK/crushing.a" crushing.csv crushed
   if run_ok crushing.b "$CRUSHING" --threads 1; then
     check "crushing run: identical crushing.csv, cracks.csv and summary with 1 and 2 threads" \
-      bash -c 'cmp -s "$1/crushing.csv" "$2/crushing.csv" && cmp -s "$1/cracks.csv" "$2/cracks.csv" &&
-               cmp -s "$1/summary.json" "$2/summary.json"' _ "$WORK/crushing.a" "$WORK/crushing.b"
+      same_events_and_summary "$WORK/crushing.a" "$WORK/crushing.b" crushing.csv cracks.csv
   fi
   if run_ok crushing.control "$CRUSHING" --threads 2 --set stages.3.enabled=false --set stages.4.failure=false; then
     check "control run (crushing and bond failure off): no crushed grain, no broken bond" python3 -c '
@@ -764,6 +778,14 @@ check "bench --packing reads the written packing: exit 0, 1500 balls, Z within 5
   python3 -c 'import json,sys; w=json.load(open(sys.argv[1])); r=json.load(open(sys.argv[2]))
 assert r["particles"] == 1500 and abs(r["contacts_per_particle"] / w["contacts_per_particle"] - 1) < 0.05, (w, r)' \
   "$WORK/peers.json" "$WORK/peers-bench.json"
+# Provenance: the resolved scenario's SHA-256 as sha256sum gives it, and the readings in force.
+run_ok provenance "$SMALL" --threads 1 &&
+check "summary.json provenance: scenario_sha256 equals sha256sum of scenario.resolved.toml; interpretation recorded" \
+  python3 -c 'import hashlib,json,sys; d=sys.argv[1]; s=json.load(open(d + "/summary.json"))["provenance"]
+assert s["scenario_sha256"] == hashlib.sha256(open(d + "/scenario.resolved.toml", "rb").read()).hexdigest(), s
+i = s["interpretation"]
+assert i["contact_law"] == "linear" and i["stiffness_convention"] == "pfc4" and i["crushing"]["recovery"], i' \
+  "$WORK/provenance"
 "$DEMBREAK" --version >"$WORK/version.txt" 2>&1; RC=$?
 check "--version prints the version and the git revision (exit $RC)" \
   bash -c '[[ $0 -eq 0 ]] && grep -Eq "^dembreak [0-9]+\.[0-9]+\.[0-9]+ \(git [0-9a-f]{12}|^dembreak [0-9]+\.[0-9]+\.[0-9]+ \(git unknown" "$1"' "$RC" "$WORK/version.txt"
