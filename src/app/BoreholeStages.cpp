@@ -818,7 +818,7 @@ std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg,
     s->script = cfg.choice("script", std::nullopt,
                            {"wall_stress", "radial_profile", "breakout_section", "bond_density", "psd", "triaxial",
                             "delta_porosity", "history"});
-    s->input = cfg.string("input", std::nullopt);
+    s->input = cfg.run_file_name("input", std::nullopt);
     s->output = cfg.output_name("output", std::nullopt);
     s->title = cfg.string("title", "");
     return s;

@@ -214,7 +214,7 @@ std::string Config::input_path(std::string_view key, std::optional<std::string> 
   return out;
 }
 
-std::string Config::output_name(std::string_view key, std::optional<std::string> fallback) {
+std::string Config::run_file_name(std::string_view key, std::optional<std::string> fallback) {
   const std::string name = string(key, std::move(fallback));
   if (name.empty()) fail(key, "must not be empty");
   // A name of blanks, or one that starts or ends with one, is a slip (a file nobody finds by name).
@@ -228,10 +228,16 @@ std::string Config::output_name(std::string_view key, std::optional<std::string>
   for (const auto& part : path)
     if (part == "..")
       fail(key, fmt::format("'{}' leaves the run's --out folder ('..'); give a name inside it", name));
+  if (path.lexically_normal() == ".") fail(key, "'.' is the run's --out folder itself; give a file name");
+  return name;
+}
+
+std::string Config::output_name(std::string_view key, std::optional<std::string> fallback) {
+  const std::string name = run_file_name(key, std::move(fallback));
   static constexpr const char* reserved[] = {"summary.json",  "history.csv",      "history.csv.part", "timing.json",
                                              "scenario.resolved.toml", "cracks.csv", "crushing.csv", "psd.csv",
-                                             "checkpoint.ckpt", "interrupted.ckpt", "failed.ckpt", "."};
-  const std::string normal = path.lexically_normal().string();
+                                             "checkpoint.ckpt", "interrupted.ckpt", "failed.ckpt"};
+  const std::string normal = std::filesystem::path(name).lexically_normal().string();
   for (const char* r : reserved)
     if (normal == r)
       fail(key, fmt::format("'{}' is a file the run writes itself; choose another name", name));

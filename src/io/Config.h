@@ -45,6 +45,10 @@ class Config {
   /// the checkpoints the runner writes, …), so that no stage writes outside --out or over another
   /// output.
   std::string output_name(std::string_view key, std::optional<std::string> fallback);
+  /// The name of a file inside the run's output folder that the run itself writes (a figure's
+  /// input): a non-empty relative path without `..` components, which may be one of the run's
+  /// own files (history.csv).
+  std::string run_file_name(std::string_view key, std::optional<std::string> fallback);
   /// The path of an input file or folder (a specimen, a size-distribution table). A relative
   /// path written in the scenario file is taken from the scenario file's folder, one given on the
   /// command line (`--set`) from the working directory; the absolute, normalised path is written
