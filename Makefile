@@ -7,7 +7,7 @@ DEBIAN_PACKAGES := cmake g++ make pkg-config libtomlplusplus-dev libcli11-dev li
 
 PREFIX ?= /usr/local
 
-.PHONY: deps configure build build-demo demo test test-all test-sanitize test-tsan fuzz install clean
+.PHONY: deps configure build build-demo demo study study-quick test test-all test-sanitize test-tsan fuzz install clean
 
 # $(call install_missing,PACKAGES): apt-get install those of PACKAGES that are not installed.
 define install_missing
@@ -41,6 +41,18 @@ demo: build-demo
 	  --set stages.bond-failure.failure=false
 	$(BUILD)/dembreak run examples/quick-breakout.toml --out $(BUILD)/demo-out --overwrite \
 	  --set stages.breakout.control=$(BUILD)/demo-control
+
+# The whole study (tools/study.py; README, "The whole study"): every figure of the study regenerated
+# and OUT/study-report.md, each figure beside the study's numbers and ours. Resumable: the same command
+# continues an interrupted study. SCALE=quick (or `make study-quick`) runs the quick scenarios into
+# out/study-quick, about 15 minutes on 2 cores; the full scale takes hours.
+SCALE ?= full
+STUDY_THREADS ?= $(JOBS)
+study: build-demo
+	python3 tools/study.py --scale $(SCALE) --dembreak $(BUILD)/dembreak --threads $(STUDY_THREADS) $(if $(OUT),--out $(OUT))
+
+study-quick:
+	$(MAKE) study SCALE=quick
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE 'study|open'
