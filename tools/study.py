@@ -468,7 +468,8 @@ class Report:
             if secs is None and st.kind == "run":
                 secs = timing_seconds(st.folder)  # a run the sweep made, not this tool
             procs = rec.get("processes", [])
-            how = ", ".join(sorted({p["how"].split(" (")[0] for p in procs})) or "–"
+            how = "; ".join(p["how"] + (f" (stopped, exit {p['exit_code']})" if p["exit_code"] else "")
+                            for p in procs) or "–"
             total += secs or 0.0
             done = self.s.complete(st, self.runs) if st.kind == "sweep" else self.s.run_complete(
                 st.folder, st.summary_key, st.files, st.figures)
@@ -696,10 +697,15 @@ class Report:
             trend = (f"{'falls' if slope < 0 else 'does not fall'}: {ys[0]:,.0f} /m in the first bin, "
                      f"{ys[-1]:,.0f} /m in the last; slope {slope * 1e3:,.0f} /m per m")
         found = o.get("band_found")
+        # The y walls (σh) from the axis midway between them (the breakout stage's default axis).
+        ys = [w["position_m"][1] for name, w in summ["walls"].items() if name in ("ymin", "ymax")]
+        wall_r = (max(ys) - min(ys)) / 2 / o["analysis"]["hole_radius_m"] if len(ys) == 2 else float("nan")
         crushed_before = o["whole_run"]["crushed"] - o["crushed_total"]
         rows = [
             ["grains in P", f"{self.n['specimen']['particles']:,}", f"{n_p:,}"],
             ["hole radius r (mm)", f"{b['hole_radius_mm']:g}", f"{o['analysis']['hole_radius_m'] * 1e3:g}"],
+            ["lateral walls along σh from the hole axis, in r",
+             f"{self.n['specimen']['height_m'] / 2 / (b['hole_radius_mm'] / 1e3):.1f}", f"{wall_r:.1f}"],
             ["a band along σh found (§9 porosity rule)", "yes", "yes" if found else f"no ({o.get('band_reason', '')})"],
             ["length L from the hole centre (mm)", f"{b['length_mm']:g}", num(o["length_m"] * 1e3) if found else "–"],
             ["L/r", f"{b['length_over_radius']}", num(o["length_over_radius"], 2) if found else "–"],
@@ -731,30 +737,21 @@ class Report:
     # Figs. 8–10 ------------------------------------------------------------------------------------------------
 
     def montage(self, cases):
-        """Fig. 8: the cross-sections of the study's Fig. 8 cases (and the base case), side by side."""
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.image as mpimg
-        import matplotlib.pyplot as plt
-        panels = [(label, folder / "breakout_section.png") for label, folder in cases
+        """Fig. 8: the cross-sections of the study's Fig. 8 cases (and the base case), side by side
+        (tools/plot_montage.py, run by the Python of the figure stages: $DEMBREAK_PYTHON, else /usr/bin/python3)."""
+        panels = [f"{label}={folder / 'breakout_section.png'}" for label, folder in cases
                   if (folder / "breakout_section.png").is_file()]
         if not panels:
-            return None
-        cols = min(2, len(panels))
-        rows = math.ceil(len(panels) / cols)
-        fig, axes = plt.subplots(rows, cols, figsize=(7 * cols, 7 * rows), squeeze=False)
-        for ax in axes.flat:
-            ax.axis("off")
-        for ax, (label, png) in zip(axes.flat, panels):
-            ax.imshow(mpimg.imread(png))
-            ax.set_title(label, fontsize=14)
-        fig.suptitle("Fig. 8: cross-sections at the study's far fields (σH/σv/σh, MPa)", fontsize=16)
-        fig.tight_layout()
+            return None, "no case has its cross-section"
         self.figdir.mkdir(parents=True, exist_ok=True)
         out = self.figdir / "sweep-fig8_sections.png"
-        fig.savefig(out, dpi=80)
-        plt.close(fig)
-        return out
+        python = os.environ.get("DEMBREAK_PYTHON") or "/usr/bin/python3"
+        proc = subprocess.run([python, str(ROOT / "tools" / "plot_montage.py"), str(out),
+                               "Fig. 8: cross-sections at the study's far fields (σH/σv/σh, MPa)", *panels],
+                              capture_output=True, text=True)
+        if proc.returncode != 0:
+            return None, (proc.stderr.strip().splitlines() or ["failed"])[-1]
+        return out, ""
 
     def sweep(self):
         self.w("## Figs. 8–10: the far-field sweep", "")
@@ -774,10 +771,12 @@ class Report:
             first_seed.setdefault(key(r), self.s.sweep_dir / r["folder"])
         cases = [(f"{labels[k]}: {k[0]:g}/{k[1]:g}/{k[2]:g}", first_seed[k]) for k in sorted(first_seed, key=lambda k:
                  ("base", "8a", "8b", "8c").index(labels[k]) if k in labels else 9) if k in labels]
-        m = self.montage(cases)
+        m, why = self.montage(cases)
         if m:
             self.w(f"![Fig. 8](figures/{m.name})", "", "*Fig. 8: the cross-sections of the study's Fig. 8 cases and "
                    "the base case (first seed), each as its case folder's breakout_section.png*", "")
+        else:
+            self.w(f"*Fig. 8: not produced ({why}).*", "")
         for name, cap in zip(SWEEP_FIGURES, ["Fig. 9: L/r against σH/σh, one line per (σh, σv)",
                                               "Fig. 10a: bonds broken after P against σH − σh",
                                               "Fig. 10b: grains crushed after P against the mean stress",
@@ -803,19 +802,37 @@ class Report:
             g = groups[k]
             bonds = [float(r["broken_bonds_tension"]) + float(r["broken_bonds_shear"]) for r in g]
             d = [float(r["mean_grain_diameter_m"]) for r in g]
+            # A band as long as the half-width of the slab along σh is cut by its walls (within a 10 % margin:
+            # the cells and their smoothing radius).
+            walls = [float(r["specimen_size_y_m"]) / 2 / float(r["hole_radius_m"]) for r in g]
+            cut = sum(r["band_found"] == "true" and float(r["length_over_radius"]) >= 0.9 * w for r, w in zip(g, walls))
             table.append([labels.get(k, ""), f"{k[0]:g}/{k[1]:g}/{k[2]:g}", ", ".join(r["seed"] for r in g),
                           f"{sum(r['band_found'] == 'true' for r in g)}/{len(g)}", mean_sd(lr(g), 2),
+                          f"{statistics.mean(walls):.1f}; {cut}",
                           mean_sd(vals(g, "width_mean_m", 1e3, True), 1),
                           mean_sd([float(r["width_mean_m"]) / dd for r, dd in zip(g, d) if r["band_found"] == "true"],
                                   1),
                           mean_sd(bonds, 0), mean_sd(vals(g, "crushed_total"), 0),
                           mean_sd(vals(g, "crushed_in_band", 1.0, True), 0), mean_sd(vals(g, "orientation_deg"), 0),
                           mean_sd(vals(g, "wall_clock_s", 1 / 60), 1)])
-        self.table(["study", "σH/σv/σh (MPa)", "seeds", "bands", "L/r", "width (mm)", "width (d̄)",
+        self.table(["study", "σH/σv/σh (MPa)", "seeds", "bands", "L/r", "walls at (r); bands reaching them",
+                    "width (mm)", "width (d̄)",
                     "bonds broken", "crushed after P", "crushed in band", "damage axis (°)", "wall-clock (min)"], table)
         self.w("Mean ± standard deviation over the seeds (one seed: the value); L/r counts a seed without a band "
-               "as 0; widths and band counts over the seeds with a band. The study's Fig. 8 cases and base case "
+               "as 0; widths and band counts over the seeds with a band. A band whose L/r reaches 90 % of the "
+               "distance to the lateral walls along σh is cut by them: its length says no more than that it "
+               "reached them (the study's walls lie at 7.2 r). The study's Fig. 8 cases and base case "
                "form fracture-like bands along σh; it gives their numbers only for the base case (Figs. 6–7).", "")
+        resumed = []
+        for folder in self.runs:
+            try:
+                case = json.loads((folder / "case.json").read_text())
+            except (OSError, ValueError):
+                continue
+            if case.get("resumed"):
+                resumed.append(f"`{self.rel(folder)}` ({case['resumed']}×, from {case.get('resumed_from', '?')})")
+        if resumed:
+            self.w("Runs of the sweep resumed from a checkpoint after an interruption: " + ", ".join(resumed) + ".", "")
         self.trends(groups, lr)
 
     def trends(self, groups, lr):
