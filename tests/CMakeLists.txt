@@ -428,3 +428,15 @@ add_test(NAME sweep.quick.genesis
                  ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-sweep-genesis.toml
                  ${CMAKE_BINARY_DIR}/fixtures/sweep-quick-genesis)
 set_tests_properties(sweep.quick.genesis PROPERTIES TIMEOUT 300 LABELS sweep)
+
+# `make study` (tools/study.py; README, "The whole study"): its resume logic on the quick triaxial step
+# alone (a finished step skipped, a corrupt summary rerun, SIGINT passed on and the run resumed from its
+# checkpoint to the same summary), and on request the quick study end to end (about 15 minutes on 2 cores).
+add_test(NAME tools.study_resume
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_study.py resume $<TARGET_FILE:dembreak>
+                 ${CMAKE_BINARY_DIR}/fixtures/study-resume)
+set_tests_properties(tools.study_resume PROPERTIES TIMEOUT 300 LABELS tools)
+add_test(NAME study.quick_study
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_study.py quick $<TARGET_FILE:dembreak>
+                 ${CMAKE_BINARY_DIR}/fixtures/study-quick)
+set_tests_properties(study.quick_study PROPERTIES TIMEOUT 3600 LABELS study)
