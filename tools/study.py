@@ -296,13 +296,33 @@ class Study:
         rec["wall_clock_s"] = sum(p["seconds"] for p in rec["processes"])
         rec["last"] = how if rc == 0 else f"exit {rc}"
         self.write_record(step, rec)
-        if rc != 0:
+        if step.kind == "run" and self.sweep_dir in step.folder.parents:
+            self.write_case_record(step, rec)
+        if rc != 0 and self.stop_signal is not None:
+            print(f"study: {step.name}: stopped by signal {self.stop_signal} after {seconds:.0f} s (exit {rc}); "
+                  "the same command resumes it", flush=True)
+        elif rc != 0:
             tail = log.read_text(errors="replace").strip().splitlines()[-5:] if log.exists() else []
             print(f"study: {step.name}: exit {rc} after {seconds:.0f} s; the end of {log}:\n  " + "\n  ".join(tail),
                   flush=True)
         else:
             print(f"study: {step.name}: finished in {seconds:.0f} s", flush=True)
         return rc
+
+    @staticmethod
+    def write_case_record(step, rec):
+        """A run of the sweep made here: its case.json as the sweep keeps it (src/sweep/SweepRuns.cpp), so
+        that sweep.csv counts the wall-clock of all its processes and a sweep that resumes it adds its own."""
+        procs = rec["processes"]
+        kind = {"genesis": "genesis", "controls": "control", "cases": "case"}[step.folder.parent.name]
+        case = {"kind": kind, "name": step.folder.name, "command": procs[-1]["command"], "exit_code": procs[-1]["exit_code"],
+                "wall_clock_s": rec["wall_clock_s"], "earlier_wall_clock_s": rec["wall_clock_s"] - procs[-1]["seconds"],
+                "resumed": sum(p["how"].startswith("resumed") for p in procs), "run_by": "tools/study.py"}
+        if procs[-1]["how"].startswith("resumed from "):
+            case["resumed_from"] = procs[-1]["how"][len("resumed from "):]
+        tmp = step.folder / "case.json.tmp"
+        tmp.write_text(json.dumps(case, indent=1) + "\n")
+        tmp.replace(step.folder / "case.json")
 
     def write_record(self, step, rec):
         p = self.record_path(step)
