@@ -23,8 +23,9 @@ its newest checkpoint with --resume, as `dembreak sweep` does (docs/user-guide.m
 other folder is emptied and the run starts afresh. SIGINT or SIGTERM is passed on to the running
 `dembreak` (which writes interrupted.ckpt) and the study stops; the same command continues it. The
 report is written at the end from the folders as they are, also when some step is missing.
-Every number of "ours" in the report is read from a run's files; nothing is computed here but
-means, spreads, orders and the closed forms of the study's own Mohr–Coulomb numbers.
+Every number of "ours" in the report is read from a run's files; computed here are only means,
+spreads, ranks and a slope of them, and the closed forms of the study's own numbers (its Mohr–Coulomb
+envelope, Kirsch at the wall).
 """
 import argparse
 import csv
@@ -51,11 +52,11 @@ BREAKOUT_FIGURES = ["breakout_section.png", "bond_density.png", "delta_porosity.
 class Step:
     """One `dembreak run` (kind "run") or the `dembreak sweep` (kind "sweep") of the study."""
 
-    def __init__(self, name, folder, argv, figures=(), summary_key=None, files=(), figure_of="", note=""):
+    def __init__(self, name, folder, argv, figures=(), summary_key=None, files=(), figure_of=""):
         self.name, self.folder, self.argv = name, pathlib.Path(folder), list(argv)
         self.kind = "sweep" if argv[1] == "sweep" else "run"
         self.figures, self.summary_key, self.files = list(figures), summary_key, list(files)
-        self.figure_of, self.note = figure_of, note
+        self.figure_of = figure_of
 
 
 def run_command(dembreak, scenario, out, threads, sets=()):
@@ -333,16 +334,6 @@ class Study:
 
 
 # --- reading the runs ------------------------------------------------------------------------------------------
-
-
-def fmt(v, digits=3, unit=""):
-    if v is None:
-        return "–"
-    if isinstance(v, bool):
-        return "yes" if v else "no"
-    if isinstance(v, int):
-        return f"{v:,}{unit}"
-    return f"{v:.{digits}g}{unit}" if abs(v) < 1e-2 and v != 0 else f"{v:,.{digits}f}{unit}".rstrip()
 
 
 def num(v, d=1):

@@ -6,8 +6,8 @@
       a finished step is skipped; one whose summary.json is corrupt runs again, afresh; a study
       stopped by SIGINT inside that run stops with 130, the run leaves interrupted.ckpt, and the same
       command resumes the run from it to the first run's summary.json, byte for byte.
-  check_study.py quick DEMBREAK WORK_DIR
-      The quick study end to end (label `study`): every step finished, the report says it is at the
+  check_study.py quick DEMBREAK WORK_DIR [THREADS]
+      The quick study end to end (THREADS, default 2) (label `study`): every step finished, the report says it is at the
       quick scale, every figure it shows is there, and a second invocation runs nothing."""
 import json
 import os
@@ -76,9 +76,9 @@ def resume(dembreak, work):
            "the step's record sums the wall-clock of the interrupted and the resumed process")
 
 
-def quick(dembreak, work):
+def quick(dembreak, work, threads="2"):
     out = work
-    first = study(dembreak, out, "--threads", "2")
+    first = study(dembreak, out, "--threads", threads)
     print(first.stdout[-3000:])
     expect(first.returncode == 0, f"the quick study runs end to end (exit {first.returncode})")
     report = (out / "study-report.md").read_text()
@@ -86,13 +86,13 @@ def quick(dembreak, work):
     figures = re.findall(r"\]\((figures/[^)]+\.png)\)", report)
     expect(len(figures) >= 12 and all((out / f).is_file() for f in figures),
            f"every one of the report's {len(figures)} figures is there")
-    again = study(dembreak, out, "--threads", "2")
+    again = study(dembreak, out, "--threads", threads)
     expect(again.returncode == 0 and "running" not in again.stdout, "a second invocation runs nothing")
 
 
 def main():
     mode, dembreak, work = sys.argv[1], sys.argv[2], pathlib.Path(sys.argv[3])
-    {"resume": resume, "quick": quick}[mode](dembreak, work)
+    {"resume": resume, "quick": quick}[mode](dembreak, work, *sys.argv[4:])
     finish()
 
 
