@@ -48,6 +48,7 @@ add_library(dembreak_lib
   src/engine/Simulation.cpp
   src/engine/BondPass.cpp
   src/engine/SimulationState.cpp
+  src/drilling/Drilling.cpp
   src/crushing/CrushingModel.cpp
   src/specimen/RandomPacking.cpp
   src/specimen/DensePacking.cpp
@@ -63,14 +64,9 @@ add_library(dembreak_lib
   src/io/PackingFile.cpp
   src/checkpoint/Checkpoint.cpp
   src/io/StageState.cpp
-  src/app/Scenario.cpp
-  src/app/Stages.cpp
-  src/app/HistoryWriter.cpp
-  src/app/Progress.cpp
-  src/app/Interrupt.cpp
-  src/app/GenesisStages.cpp
-  src/app/BoreholeStages.cpp
-  src/app/CrushingStage.cpp
+  src/app/ScenarioParser.cpp
+  src/app/ScenarioRunner.cpp
+  src/app/RunSummary.cpp
   src/app/ParameterReference.cpp
   src/app/Bench.cpp
   src/app/Analytic.cpp
@@ -78,13 +74,11 @@ add_library(dembreak_lib
   src/analytic/Risnes.cpp
   src/triaxial/TriaxialAnalysis.cpp
   src/triaxial/TriaxialTest.cpp
-  src/app/TriaxialStage.cpp
   src/app/Calibration.cpp
   src/sweep/SweepPlan.cpp
   src/sweep/SweepRuns.cpp
   src/sweep/SweepTable.cpp
   src/app/Sweep.cpp
-  src/app/MaterialProperties.cpp
   src/region/Region.cpp
   src/region/ColumnPorosity.cpp
   src/measure/Measurement.cpp
@@ -93,9 +87,36 @@ add_library(dembreak_lib
   src/breakout/BreakoutAnalysis.cpp
   src/vtk/VtkWriter.cpp
   src/vtk/VtkSnapshot.cpp
-  src/app/DamageEvents.cpp
-  src/app/BreakoutStage.cpp
-  src/app/VtkStage.cpp
+  src/stage/StageRegistry.cpp
+  src/stage/StageSupport.cpp
+  src/stage/HistoryWriter.cpp
+  src/stage/Progress.cpp
+  src/stage/Interrupt.cpp
+  src/stage/DamageEvents.cpp
+  src/stage/MaterialProperties.cpp
+  src/stage/VtkOutput.cpp
+  src/stage/PackStage.cpp
+  src/stage/ExpandStage.cpp
+  src/stage/BondStage.cpp
+  src/stage/CycleStage.cpp
+  src/stage/MoveWallStage.cpp
+  src/stage/StrainCellStage.cpp
+  src/stage/ServoStage.cpp
+  src/stage/RemoveFloatersStage.cpp
+  src/stage/FrictionStage.cpp
+  src/stage/BondStrengthStage.cpp
+  src/stage/SaveStage.cpp
+  src/stage/PlaceStage.cpp
+  src/stage/PrescribeStage.cpp
+  src/stage/DrillStage.cpp
+  src/stage/MeasureStage.cpp
+  src/stage/FigureStage.cpp
+  src/stage/BreakoutStage.cpp
+  src/stage/VtkStage.cpp
+  src/stage/ForcesStage.cpp
+  src/stage/CrushingStage.cpp
+  src/stage/CrushingOnsetStage.cpp
+  src/stage/TriaxialStage.cpp
 )
 target_include_directories(dembreak_lib PUBLIC src)
 # build/Version.h: version, git revision and flags, regenerated at every build (cmake/version.cmake).

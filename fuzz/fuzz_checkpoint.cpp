@@ -14,10 +14,10 @@
 #include <fstream>
 #include <string>
 
-#include "app/StageProgress.h"
 #include "checkpoint/Checkpoint.h"
 #include "core/Error.h"
 #include "engine/Simulation.h"
+#include "stage/StageProgress.h"
 
 namespace {
 

@@ -12,7 +12,10 @@ and names file:line of each offending edge when
   * the folder graph of those edges has a cycle;
   * the table itself is inconsistent: a folder of src/ without a row, a row without a folder, a
     "may include" entry that is not in a lower layer, or a named exception that no longer occurs
-    (so that a fixed exception is removed from the document).
+    (so that a fixed exception is removed from the document);
+  * a header of the table "Headers kept from the parser" reaches, directly or through the headers
+    of src/ it includes, one of the includes its row forbids (`toml++/toml.h` from stage/Stage.h),
+    or names a header that does not exist.
 
 An include is resolved as the compiler resolves it: a quoted name first beside the including file,
 then under src/ (the library's include directory), so `"../engine/Simulation.h"` counts like
@@ -110,18 +113,30 @@ def read_layering(architecture):
                     raise TableError(f"{architecture}:{line}: {folder} (layer {layer}) may include {target} "
                                      f"(layer {folders[target][0]}), which is not below it")
         resolved[folder] = (layer, allow, line)
-    exceptions = []
-    heading = next((i for i in range(after, end) if lines[i].strip().lower().startswith("### named exceptions")), None)
-    if heading is not None:
-        rows, _ = table_rows(section, heading + 1)
+    def subsection(title, what, header):
+        """The rows of the table under the heading `### title…` (none when there is no such heading),
+        each checked to have the three cells `header`."""
+        start = next((i for i in range(after, end) if lines[i].strip().lower().startswith("### " + title)), None)
+        rows = [] if start is None else table_rows(section, start + 1)[0]
         for line, cells in rows:
             if len(cells) != 3:
-                raise TableError(f"{architecture}:{line}: an exception row has three cells: file | header | reason")
-            file, target, reason = (c.replace("`", "").strip() for c in cells)
-            if not reason:
-                raise TableError(f"{architecture}:{line}: the exception {file} → {target} gives no reason")
-            exceptions.append((file.removeprefix("src/"), target.removeprefix("src/"), reason, line))
-    return resolved, exceptions
+                raise TableError(f"{architecture}:{line}: {what} row has three cells: {header}")
+        return rows
+
+    exceptions = []
+    for line, cells in subsection("named exceptions", "an exception", "file | header | reason"):
+        file, target, reason = (c.replace("`", "").strip() for c in cells)
+        if not reason:
+            raise TableError(f"{architecture}:{line}: the exception {file} → {target} gives no reason")
+        exceptions.append((file.removeprefix("src/"), target.removeprefix("src/"), reason, line))
+    kept = []
+    for line, (header, forbidden, reason) in subsection("headers kept from", "a kept header's",
+                                                        "header | must not reach | reason"):
+        header = header.replace("`", "").strip().removeprefix("src/")
+        if not reason.strip() or not names(forbidden):
+            raise TableError(f"{architecture}:{line}: the kept header {header} names no include or no reason")
+        kept.append((header, [n.removeprefix("src/") for n in names(forbidden)], line))
+    return resolved, exceptions, kept
 
 
 def source_files(src):
@@ -141,6 +156,28 @@ def resolve(src, including, kind, name):
         if c.is_file() and c.is_relative_to(src):
             return c
     return None
+
+
+def reached(src, header):
+    """Every include a header reaches, directly or through the headers of src/ it includes: the
+    files of src/ as paths relative to src/, the others (system and library headers) as written."""
+    seen, names_seen, todo = set(), set(), [src / header]
+    while todo:
+        f = todo.pop()
+        for line in f.read_text(encoding="utf-8", errors="replace").splitlines():
+            m = INCLUDE_RE.match(line)
+            if not m:
+                continue
+            kind, name = m.groups()
+            target = resolve(src, f, kind, name)
+            if target is None:
+                names_seen.add(name)
+                continue
+            rel = target.relative_to(src).as_posix()
+            if rel not in seen:
+                seen.add(rel)
+                todo.append(target)
+    return seen | names_seen
 
 
 def collect_edges(src):
@@ -222,7 +259,7 @@ def check(root):
     """Prints the findings; returns the exit status."""
     src, architecture = root / "src", root / "ARCHITECTURE.md"
     try:
-        table, exceptions = read_layering(architecture)
+        table, exceptions, kept = read_layering(architecture)
     except (TableError, OSError) as e:
         print(f"FAIL: {e}")
         return 1
@@ -254,6 +291,14 @@ def check(root):
         if (file, target) not in used:
             problems.append(f"ARCHITECTURE.md:{line}: the named exception src/{file} → {target} no longer occurs: "
                             f"remove it")
+    for header, forbidden, line in kept:
+        if not (src / header).is_file():
+            problems.append(f"ARCHITECTURE.md:{line}: the kept header src/{header} does not exist")
+            continue
+        reach = reached(src, header)
+        for name in forbidden:
+            if name in reach:
+                problems.append(f"src/{header} reaches {name} (ARCHITECTURE.md:{line}: a header kept from the parser)")
     for component in find_cycles(graph):
         members = set(component)
         inside = [f"src/{rel}:{number} ({a} → {b})" for a, b, rel, number in counted if a in members and b in members]
@@ -293,6 +338,12 @@ SELF_TEST_ARCHITECTURE = """# test tree
 | file | header | reason |
 |---|---|---|
 {exceptions}
+
+### Headers kept from the parser
+
+| header | must not reach | reason |
+|---|---|---|
+| `src/engine/Model.h` | `toml++/toml.h`, `physics/Parser.h` | the test's reason |
 """
 
 
@@ -337,6 +388,20 @@ def self_test():
          "| `src/physics/Gone.h` | `engine/Model.h` | fixed long ago |", 1, "no longer occurs"),
         ("a folder without a row fails", {"extra/X.h": "#pragma once\n"}, "", 1, "src/extra/ has no row"),
         ("an unknown quoted include fails", {"core/Y.h": '#include "Missing.h"\n'}, "", 1, "neither under src/"),
+        ("a kept header that includes a forbidden library header fails",
+         {"engine/Model.h": '#pragma once\n#include <toml++/toml.h>\nclass Model {\n};\n'},
+         "", 1, "src/engine/Model.h reaches toml++/toml.h"),
+        ("a kept header that reaches a forbidden header through another fails",
+         {"physics/Law.h": '#pragma once\n#include "core/Vec3.h"\n#include "core/Toml.h"\n',
+          "core/Toml.h": "#pragma once\n#include <toml++/toml.h>\n"},
+         "", 1, "src/engine/Model.h reaches toml++/toml.h"),
+        ("a kept header that reaches a forbidden header of src/ fails",
+         {"engine/Model.h": '#pragma once\n#include "physics/Parser.h"\nclass Model {\n};\n',
+          "physics/Parser.h": "#pragma once\n"},
+         "", 1, "src/engine/Model.h reaches physics/Parser.h"),
+        ("a kept header that does not exist fails", {"engine/Model.h": None, "engine/Model.cpp": None,
+                                                     "app/main.cpp": '#include "geometry/Region.h"\n'},
+         "", 1, "the kept header src/engine/Model.h does not exist"),
         ("a loop between two folders is reported as a cycle",
          {"physics/Loop.cpp": '#include "engine/Model.h"\n'}, "", 1, "folder cycle engine ↔ physics"),
     ]

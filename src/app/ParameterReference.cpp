@@ -3,12 +3,11 @@
 #include "app/ParameterReference.h"
 
 #include "app/MaterialParameters.h"
-#include "app/StageParameters.h"
-#include "app/Stages.h"
 #include "breakout/BreakoutParameterTable.h"
 #include "crushing/CrushingParameters.h"
 #include "engine/EngineParameters.h"
 #include "specimen/SpecimenParameters.h"
+#include "stage/StageParameters.h"
 #include "triaxial/TriaxialParameters.h"
 
 namespace dembreak {
@@ -26,7 +25,7 @@ std::vector<DescribedParameter> scenario_parameters() {
   describe_parameters(rows, "`servo`", servo_parameters);
   describe_parameters(rows, "`servo`, `remove_floaters`", equilibrium_parameters);
   describe_remove_floaters_parameters(rows);
-  describe_borehole_parameters(rows);
+  describe_drill_parameters(rows);
   describe_parameters(rows, "`triaxial`", triaxial_parameters);
   describe_parameters(rows, "`breakout`", breakout::breakout_parameters);
   return rows;

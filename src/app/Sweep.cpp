@@ -15,9 +15,9 @@
 #include <thread>
 
 #include "app/Scenario.h"
-#include "app/Stages.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
+#include "stage/StageSupport.h"
 #include "sweep/SweepPlan.h"
 #include "sweep/SweepRuns.h"
 #include "sweep/SweepTable.h"

@@ -7,6 +7,7 @@
 
 #include "core/Distribution.h"
 #include "core/Random.h"
+#include "drilling/Drilling.h"
 
 namespace dembreak {
 
@@ -162,12 +163,7 @@ void CrushingModel::check(const CrushingTarget& model) {
     // crush_breaks_bonds: the grain's intact bonds are released (state `removed`: not cracks).
     std::vector<std::uint8_t> crushed_now(p.size(), 0);
     for (const std::uint32_t q : slots) crushed_now[q] = 1;
-    ContactStore& contacts = model.contacts;
-    for (std::size_t c = 0; c < contacts.size(); ++c) {
-      if (contacts.bond[c] < 0 || !(crushed_now[contacts.a[c]] || crushed_now[contacts.b[c]])) continue;
-      model.bonds.state[static_cast<std::size_t>(contacts.bond[c])] = BondState::removed;
-      contacts.bond[c] = -1;
-    }
+    release_grain_bonds(model.contacts, model.bonds, crushed_now);
   }
 }
 

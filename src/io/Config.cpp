@@ -308,6 +308,11 @@ std::vector<std::string> Config::keys() const {
 
 std::string Config::choice(std::string_view key, std::optional<std::string> fallback,
                            std::initializer_list<std::string_view> allowed) {
+  return choice(key, std::move(fallback), std::span<const std::string_view>(allowed.begin(), allowed.size()));
+}
+
+std::string Config::choice(std::string_view key, std::optional<std::string> fallback,
+                           std::span<const std::string_view> allowed) {
   const std::string v = string(key, std::move(fallback));
   for (auto a : allowed)
     if (a == v) return v;

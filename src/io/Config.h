@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,6 +40,8 @@ class Config {
   bool boolean(std::string_view key, bool fallback);
   std::string choice(std::string_view key, std::optional<std::string> fallback,
                      std::initializer_list<std::string_view> allowed);
+  std::string choice(std::string_view key, std::optional<std::string> fallback,
+                     std::span<const std::string_view> allowed);
   std::string string(std::string_view key, std::optional<std::string> fallback);
   /// The name of an output file or folder inside the run's output folder: a non-empty relative
   /// path without `..` components, and none of the run's own files (summary.json, history.csv,

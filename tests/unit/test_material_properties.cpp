@@ -6,9 +6,9 @@
 #include <numbers>
 #include <fstream>
 
-#include "app/MaterialProperties.h"
 #include "core/Error.h"
 #include "input_error.h"
+#include "stage/MaterialProperties.h"
 
 namespace dembreak {
 namespace {

@@ -8,9 +8,9 @@
 
 #include <string>
 
-#include "app/StageProgress.h"
 #include "input_error.h"
 #include "io/StageState.h"
+#include "stage/StageProgress.h"
 
 namespace dembreak {
 namespace {

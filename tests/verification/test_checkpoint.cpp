@@ -14,7 +14,6 @@
 #include <iterator>
 #include <vector>
 
-#include "app/StageProgress.h"
 #include "checkpoint/Checkpoint.h"
 #include "core/Error.h"
 #include "core/Random.h"
@@ -22,6 +21,7 @@
 #include "io/BinaryStream.h"
 #include "specimen/BondInstaller.h"
 #include "specimen/DensePacking.h"
+#include "stage/StageProgress.h"
 
 namespace dembreak {
 namespace {

@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "app/VtkOutput.h"
 #include "bond_helpers.h"
 #include "engine/Simulation.h"
+#include "stage/VtkOutput.h"
 #include "verification_helpers.h"
 
 namespace {

@@ -1,11 +1,13 @@
 #pragma once
 // The numeric parameters of the servo stages, described once (io/ParameterTable.h): the servo
 // gains and ramp (the defaults of the walls' ServoControl, docs/model.md §4.4), the equilibrium
-// criteria of the stages that cycle to one (§5.5), and a servo target.
+// criteria of the stages that cycle to one (§5.5), and a servo target; and where the other
+// stages' descriptions are read for the scenario reference.
 #include <array>
+#include <vector>
 
-#include "app/Stages.h"
 #include "io/ParameterTable.h"
+#include "stage/StageSupport.h"
 #include "wall/Servo.h"
 
 namespace dembreak {
@@ -43,5 +45,13 @@ inline constexpr ParameterInfo servo_target_parameter =
     refused_as(required(quantity_parameter("targets.<wall or group>", Dimension::stress, "MPa", Range::non_negative(),
                                            Range::closed(1e3, 1e9), "σ_req of the wall or group, compression positive")),
                "is tensile: stresses are compression positive and a servo wall cannot pull; give a value >= 0");
+
+/// Appends the described parameters of the drill stage to the scenario reference (the table binds
+/// to the stage's class, in stage/DrillStage.cpp).
+void describe_drill_parameters(std::vector<DescribedParameter>& rows);
+/// … of the expand stage.
+void describe_expand_parameters(std::vector<DescribedParameter>& rows);
+/// … of the remove_floaters stage (beside the equilibrium criteria it shares with servo).
+void describe_remove_floaters_parameters(std::vector<DescribedParameter>& rows);
 
 }  // namespace dembreak

@@ -1,4 +1,4 @@
-#include "app/DamageEvents.h"
+#include "stage/DamageEvents.h"
 
 namespace dembreak {
 

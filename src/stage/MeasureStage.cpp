@@ -1,191 +1,27 @@
-// Drilling (docs/model.md §5.4) and measurement regions around the hole (§7), as stages.
+// The `measure` stage: measurement regions around the hole or in the specimen (docs/model.md §7), one
+// CSV per region set, with the Kirsch (§8a) or Risnes (§8b) field averaged over the same regions.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <numbers>
+#include <optional>
+#include <vector>
 
 #include "analytic/Kirsch.h"
 #include "analytic/Risnes.h"
-#include "app/HistoryWriter.h"
-#include "app/MaterialProperties.h"
-#include "app/Progress.h"
-#include "app/StageProgress.h"
-#include "app/Stages.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
-#include "io/ParameterReader.h"
 #include "measure/Measurement.h"
+#include "stage/MaterialProperties.h"
+#include "stage/StageRegistry.h"
+#include "stage/StageSupport.h"
 
 namespace dembreak {
 
 namespace {
-
-class DrillStage final : public Stage {
- public:
-  double radius = 0.0;
-  std::optional<VerticalAxis> axis;
-  std::uint64_t steps = 10;                ///< N_d stiffness reductions, the last one deletes
-  std::uint64_t cycles_per_step = 5000;    ///< cap of the cycling after each reduction
-  double step_until_ratio = 0.01;          ///< … or until R_unb below this
-  std::uint64_t final_cycles = 200'000;    ///< cap of the cycling after the deletion
-  double final_until_ratio = 0.01;
-  double min_rock_diameters = 3.0;
-  /// R_unb of the balls within this distance of the axis (0: the whole specimen's, §5.5).
-  double ratio_radius = 0.0;
-
-  std::string type() const override { return "drill"; }
-  std::optional<double> drilled_radius() const override { return radius; }
-  void check_before_run(const Simulation& prototype, double largest_radius) const override {
-    // The walls may still move (genesis, servo): the check at drilling time stays.
-    check_rock_left(prototype, axis ? *axis : lateral_extent(prototype).centre(), 2.0 * largest_radius);
-  }
-  nlohmann::json run(StageContext& ctx) override {
-    Simulation& sim = ctx.sim;
-    // The axis is fixed when drilling begins (the servo walls move on while it is drilled), and
-    // kept in checkpoints so that a resumed stage drills and measures about the same axis.
-    DrillProgress drilling = ctx.stage_state.load<DrillProgress>();
-    if (!drilling.axis_fixed) {
-      const VerticalAxis c = axis ? *axis : lateral_extent(sim).centre();
-      drilling.axis_x = c.x;
-      drilling.axis_y = c.y;
-      drilling.axis_fixed = true;
-    }
-    const VerticalAxis centre{drilling.axis_x, drilling.axis_y};
-    if (ratio_radius > 0.0)
-      ctx.unbalanced_ratio = [this, centre](const Simulation& s) { return s.unbalanced_force_ratio(near_axis(s, centre)); };
-    auto& done = drilling.reductions_applied;
-    auto& origin = drilling.cycling_began_at;
-    if (!ctx.resumed && done == 0) {
-      double d_max = 0.0;
-      for (std::size_t i = 0; i < sim.particles.size(); ++i) d_max = std::max(d_max, 2.0 * sim.particles.radius[i]);
-      check_rock_left(sim, centre, d_max);
-    }
-    bool resuming = ctx.resumed;
-    auto& deleted = drilling.balls_deleted;
-    ctx.progress.begin_stage(ctx.stage_name, 0);
-    // A stage resumed in its final cycling (done == steps) continues that cycling.
-    while (done < steps || resuming) {
-      if (!resuming) {
-        const std::uint64_t k = done + 1;
-        if (k == steps) {
-          deleted = delete_inside(sim, centre);
-        } else {
-          // s_k = 1 − k/N_d; every spring and stored incremental force with an inside ball is
-          // multiplied by s_k / s_{k−1} (docs/model.md §5.4).
-          const double s_prev = 1.0 - static_cast<double>(k - 1) / static_cast<double>(steps);
-          const double s_now = 1.0 - static_cast<double>(k) / static_cast<double>(steps);
-          soften_inside(sim, centre, s_now / s_prev);
-        }
-        done = k;
-        origin = ctx.stage_cycles;
-      }
-      resuming = false;
-      ctx.stage_state.store(drilling);
-      const bool last = done == steps;
-      const std::uint64_t cap = last ? final_cycles : cycles_per_step;
-      run_cycles(ctx, origin + cap - std::min(origin + cap, ctx.stage_cycles),
-                 last ? final_until_ratio : step_until_ratio);
-    }
-    ctx.progress.end_stage();
-    const double ratio = ctx.unbalanced_ratio ? ctx.unbalanced_ratio(sim) : sim.unbalanced_force_ratio();
-    ctx.unbalanced_ratio = nullptr;
-    nlohmann::json report{{"hole_radius_m", radius},
-            {"axis_m", {centre.x, centre.y}},
-            {"particles_deleted", deleted},
-            {"cycles", ctx.stage_cycles},
-            {"unbalanced_ratio", ratio},
-            {"reached_ratio", ratio < final_until_ratio}};
-    if (ratio_radius > 0.0) {
-      report["ratio_radius_m"] = ratio_radius;
-      report["unbalanced_ratio_whole_specimen"] = sim.unbalanced_force_ratio();
-    }
-    return report;
-  }
-
- private:
-  /// Refuses a hole that leaves less than `min_rock_diameters` of the largest ball's diameter
-  /// between the hole wall and a lateral wall: the measurement and breakout regions need rock.
-  void check_rock_left(const Simulation& sim, const VerticalAxis& c, double d_max) const {
-    for (const auto& w : sim.walls) {
-      double to_wall = INFINITY;
-      if (w.is_plane() && std::abs(w.normal.z) < 1.0 - 1e-12)
-        to_wall = w.distance({c.x, c.y, w.point.z}) / std::hypot(w.normal.x, w.normal.y);
-      else if (!w.is_plane() && w.inside && std::abs(w.normal.z) > 1.0 - 1e-12)
-        to_wall = w.radius - std::hypot(c.x - w.point.x, c.y - w.point.y);
-      if (!std::isfinite(to_wall)) continue;
-      const double rock = to_wall - radius;
-      if (rock < min_rock_diameters * d_max)
-        throw InputError(fmt::format(
-            "stage '{}': radius = {} m leaves {:.4g} m of rock to wall '{}', less than min_rock_diameters = {} "
-            "diameters of the largest ball ({:.4g} m)",
-            name, radius, rock, w.name, min_rock_diameters, min_rock_diameters * d_max));
-    }
-  }
-
-  std::vector<std::uint8_t> near_axis(const Simulation& sim, const VerticalAxis& c) const {
-    std::vector<std::uint8_t> near(sim.particles.size(), 0);
-    for (std::size_t i = 0; i < near.size(); ++i) {
-      const Vec3& x = sim.particles.position[i];
-      near[i] = std::hypot(x.x - c.x, x.y - c.y) < ratio_radius ? 1 : 0;
-    }
-    return near;
-  }
-
-  bool inside(const Simulation& sim, std::size_t i, const VerticalAxis& c) const {
-    const Vec3& x = sim.particles.position[i];
-    return (x.x - c.x) * (x.x - c.x) + (x.y - c.y) * (x.y - c.y) < radius * radius;
-  }
-
-  void soften_inside(Simulation& sim, const VerticalAxis& c, double ratio) const {
-    auto& p = sim.particles;
-    std::vector<std::uint8_t> in(p.size(), 0);
-    for (std::size_t i = 0; i < p.size(); ++i) in[i] = inside(sim, i, c) ? 1 : 0;
-    // The ball factors of the inside balls scale by `ratio`; the stored shear force of each
-    // affected contact scales with the law's shear stiffness, K_s(new)/K_s(old), at its overlap.
-    std::vector<double> sf_old = p.stiffness_factor;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (in[i]) p.stiffness_factor[i] *= ratio;
-    auto& cs = sim.contacts;
-    for (std::size_t k = 0; k < cs.size(); ++k) {
-      const std::uint32_t i = cs.a[k], j = cs.b[k];
-      if (!in[i] && !in[j]) continue;
-      Vec3 d = p.position[j] - p.position[i];
-      sim.domain.minimum_image(d);
-      const double overlap = p.radius[i] + p.radius[j] - norm(d);
-      const double before = pair_response(sim.contact_law, p.radius[i], p.radius[j], sf_old[i], sf_old[j], overlap).ks;
-      const double after = pair_response(sim.contact_law, p.radius[i], p.radius[j], p.stiffness_factor[i],
-                                         p.stiffness_factor[j], overlap)
-                               .ks;
-      cs.shear_force[k] *= before > 0.0 ? after / before : 0.0;
-      if (cs.bond[k] >= 0) {
-        BondStore& bonds = sim.bonds;
-        const auto b = static_cast<std::size_t>(cs.bond[k]);
-        bonds.stiffness_scale[b] *= ratio;
-        bonds.fn[b] *= ratio;
-        bonds.fs[b] *= ratio;
-        bonds.mt[b] *= ratio;
-        bonds.mb[b] *= ratio;
-      }
-    }
-  }
-
-  std::size_t delete_inside(Simulation& sim, const VerticalAxis& c) const {
-    std::vector<std::uint8_t> in(sim.particles.size(), 0);
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < in.size(); ++i)
-      if (inside(sim, i, c)) {
-        in[i] = 1;
-        ++n;
-      }
-    sim.remove_particles(in);  // their intact bonds become `removed`, not broken (§2.5)
-    sim.update_time_step();
-    return n;
-  }
-};
 
 /// Why `region` is not inside the specimen bounded by the walls, or "" if it is. A column spans
 /// the platens by definition, so only walls with a horizontal normal (or a vertical cylinder)
@@ -314,7 +150,6 @@ std::vector<Region> rectangle_grid(double x0, double y0, double x1, double y1, s
                                        std::lerp(y0, y1, static_cast<double>(j + 1) / cells[1])});
   return out;
 }
-
 
 /// A set of measurement regions (docs/model.md §7.1) written as one CSV: annular sectors or rings
 /// about the hole axis in cylindrical components (§7.2), with the Kirsch (§8a) or Risnes (§8b)
@@ -544,80 +379,6 @@ class MeasureStage final : public Stage {
   }
 };
 
-/// The drill stage's numeric parameters (docs/model.md §5.4), described once: the defaults are
-/// DrillStage's initializers.
-constexpr std::array<Parameter<DrillStage>, 7> drill_parameters{{
-    {required(quantity_parameter("radius", Dimension::length, "mm", Range::positive(), Range::closed(1e-4, 1.0),
-                                 "a: the hole's radius")),
-     &DrillStage::radius},
-    {count_parameter("steps", Range::closed(1.0, 1000.0), Range::closed(1.0, 100.0),
-                     "N_d: N_d − 1 stiffness reductions s_k = 1 − k/N_d, then the inside balls are deleted"),
-     &DrillStage::steps},
-    {count_parameter("cycles_per_step", Range::closed(0.0, 1099511627776.0), Range::closed(0.0, 1e7),
-                     "cap of the cycling after each reduction …"),
-     &DrillStage::cycles_per_step},
-    {number_parameter("step_until_ratio", Range::positive(), {0.0, 0.1, true, false}, "… or until R_unb below this"),
-     &DrillStage::step_until_ratio},
-    {count_parameter("final_cycles", Range::closed(0.0, 1099511627776.0), Range::closed(0.0, 1e8),
-                     "cap of the cycling after the deletion …"),
-     &DrillStage::final_cycles},
-    {number_parameter("until_ratio", Range::positive(), {0.0, 0.1, true, false}, "… or until R_unb below this"),
-     &DrillStage::final_until_ratio},
-    {number_parameter("min_rock_diameters", Range::non_negative(), Range::closed(0.0, 100.0),
-                      "a hole leaving less rock than this many largest-ball diameters to a lateral wall is refused"),
-     &DrillStage::min_rock_diameters},
-}};
-
-}  // namespace
-
-std::filesystem::path tools_dir() {
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "dembreak" / "tools";
-    if (std::filesystem::exists(installed / "plot_breakout_section.py", ec)) return installed;
-  }
-  return DEMBREAK_TOOLS_DIR;
-}
-
-std::string plot_python() {
-  const char* env = std::getenv("DEMBREAK_PYTHON");
-  // Debian's interpreter is the one python3-matplotlib installs into.
-  return env ? env : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-}
-
-namespace {
-
-/// Runs a plotting script of tools/ (matplotlib) on a CSV of this run, like the study's figures.
-class FigureStage final : public Stage {
- public:
-  std::string script, input, output, title;
-  std::string type() const override { return "figure"; }
-  nlohmann::json run(StageContext& ctx) override {
-    const std::string python = plot_python();
-    auto quote = [](const std::string& v) {
-      std::string q = "'";
-      for (const char ch : v) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-      return q + "'";
-    };
-    // history.csv appears only when the run has finished (HistoryWriter): plot the rows so far
-    // from a temporary copy.
-    const bool history = input == "history.csv";
-    const std::filesystem::path source = history ? ctx.out_dir / ".figure-history.csv" : ctx.out_dir / input;
-    if (history) write_file_atomically(source, ctx.history.text());
-    const std::string cmd = fmt::format("{} {} {} {} {}", quote(python),
-                                        quote((tools_dir() / ("plot_" + script + ".py")).string()),
-                                        quote(source.string()), quote((ctx.out_dir / output).string()), quote(title));
-    const int rc = std::system(cmd.c_str());
-    if (history) std::filesystem::remove(source);
-    if (rc != 0)
-      throw SimulationError(fmt::format("stage '{}': the plot script failed (status {}): {}; it needs python3 with "
-                                        "matplotlib (Debian: python3-matplotlib; or set DEMBREAK_PYTHON)",
-                                        name, rc, cmd));
-    return {{"figure", output}};
-  }
-};
-
 /// `properties_from` of a kirsch/risnes table: the macro-properties of a triaxial run or a
 /// calibration instead of the values written in the table (which it then refuses).
 std::optional<MeasuredMaterial> read_properties_from(Config& k, std::initializer_list<const char*> replaced,
@@ -657,177 +418,136 @@ double checked_poisson(const Config& k, const MeasuredMaterial& m) {
 
 }  // namespace
 
-std::unique_ptr<Stage> make_borehole_stage(const std::string& type, Config& cfg, const Simulation&) {
-  auto read_axis = [&](std::optional<VerticalAxis>& axis) {
-    if (!cfg.has("axis")) return;
-    const Vec3 v = cfg.vec3("axis", Dimension::length, std::nullopt);
-    axis = VerticalAxis{v.x, v.y};
-  };
-  if (type == "drill") {
-    auto s = std::make_unique<DrillStage>();
-    ParameterReader read(cfg, drill_parameters, *s);
-    read("radius");
-    read_axis(s->axis);
-    read("steps");
-    read("cycles_per_step");
-    read("step_until_ratio");
-    read("final_cycles");
-    read("until_ratio");
-    read("min_rock_diameters");
-    if (cfg.has("ratio_radius")) {
-      s->ratio_radius = cfg.quantity("ratio_radius", Dimension::length, std::nullopt, Range::positive());
-      if (!(s->ratio_radius > s->radius))
-        cfg.fail("ratio_radius", fmt::format("{} m must exceed the hole radius {} m: the balls it selects are those left "
-                                             "around the hole", s->ratio_radius, s->radius));
-    }
-    return s;
+std::unique_ptr<Stage> make_measure_stage(Config& cfg, const StageSetting&) {
+  auto s = std::make_unique<MeasureStage>();
+  const std::string set = cfg.choice("regions", "sectors", {"sectors", "rings", "spheres", "columns"});
+  s->set = set == "sectors" ? RegionSet::sectors
+           : set == "rings" ? RegionSet::rings
+           : set == "spheres" ? RegionSet::spheres
+                              : RegionSet::columns;
+  s->file = cfg.output_name("file", set + ".csv");
+  s->axis = read_vertical_axis(cfg);
+  if (s->set == RegionSet::sectors || (s->set == RegionSet::rings && !cfg.has("radii"))) {
+    s->inner_radius = cfg.quantity("inner_radius", Dimension::length, std::nullopt, Range::non_negative());
+    s->outer_radius = cfg.quantity("outer_radius", Dimension::length, std::nullopt, Range::positive());
+    if (!(s->outer_radius > s->inner_radius))
+      cfg.fail("outer_radius", fmt::format("{} m must exceed inner_radius = {} m", s->outer_radius, s->inner_radius));
   }
-  if (type == "measure") {
-    auto s = std::make_unique<MeasureStage>();
-    const std::string set = cfg.choice("regions", "sectors", {"sectors", "rings", "spheres", "columns"});
-    s->set = set == "sectors" ? RegionSet::sectors
-             : set == "rings" ? RegionSet::rings
-             : set == "spheres" ? RegionSet::spheres
-                                : RegionSet::columns;
-    s->file = cfg.output_name("file", set + ".csv");
-    read_axis(s->axis);
-    if (s->set == RegionSet::sectors || (s->set == RegionSet::rings && !cfg.has("radii"))) {
-      s->inner_radius = cfg.quantity("inner_radius", Dimension::length, std::nullopt, Range::non_negative());
-      s->outer_radius = cfg.quantity("outer_radius", Dimension::length, std::nullopt, Range::positive());
-      if (!(s->outer_radius > s->inner_radius))
-        cfg.fail("outer_radius", fmt::format("{} m must exceed inner_radius = {} m", s->outer_radius, s->inner_radius));
-    }
-    if (s->set == RegionSet::sectors) {
-      s->sectors = static_cast<std::uint64_t>(cfg.integer("sectors", 36, 2, 3600));
-      s->sector_width_deg = cfg.quantity("sector_width", Dimension::angle, 0.0, {0.0, 360.0, false, false});
-      s->fold = cfg.boolean("fold", true);
-      if (s->fold && s->sectors % 2 != 0) cfg.fail("sectors", "must be even when fold = true");
-    } else if (s->set == RegionSet::rings) {
-      if (cfg.has("radii")) {
-        s->ring_edges = cfg.quantity_list("radii", Dimension::length, Range::non_negative());
-        if (s->ring_edges.size() < 2) cfg.fail("radii", "needs at least two radii (the edges of one ring)");
-        for (std::size_t k = 1; k < s->ring_edges.size(); ++k)
-          if (!(s->ring_edges[k] > s->ring_edges[k - 1]))
-            cfg.fail("radii", fmt::format("must increase: element {} = {} m follows {} m", k, s->ring_edges[k],
-                                          s->ring_edges[k - 1]));
-      } else {
-        const auto n = static_cast<std::size_t>(cfg.integer("rings", 10, 1, 10000));
-        for (std::size_t k = 0; k <= n; ++k)
-          s->ring_edges.push_back(s->inner_radius +
-                                  (s->outer_radius - s->inner_radius) * static_cast<double>(k) / static_cast<double>(n));
-      }
-      s->inner_radius = s->ring_edges.front();
-      s->outer_radius = s->ring_edges.back();
+  if (s->set == RegionSet::sectors) {
+    s->sectors = static_cast<std::uint64_t>(cfg.integer("sectors", 36, 2, 3600));
+    s->sector_width_deg = cfg.quantity("sector_width", Dimension::angle, 0.0, {0.0, 360.0, false, false});
+    s->fold = cfg.boolean("fold", true);
+    if (s->fold && s->sectors % 2 != 0) cfg.fail("sectors", "must be even when fold = true");
+  } else if (s->set == RegionSet::rings) {
+    if (cfg.has("radii")) {
+      s->ring_edges = cfg.quantity_list("radii", Dimension::length, Range::non_negative());
+      if (s->ring_edges.size() < 2) cfg.fail("radii", "needs at least two radii (the edges of one ring)");
+      for (std::size_t k = 1; k < s->ring_edges.size(); ++k)
+        if (!(s->ring_edges[k] > s->ring_edges[k - 1]))
+          cfg.fail("radii", fmt::format("must increase: element {} = {} m follows {} m", k, s->ring_edges[k],
+                                        s->ring_edges[k - 1]));
     } else {
-      const bool spheres = s->set == RegionSet::spheres;
-      if (!spheres && cfg.is_table("grid")) {
-        // Rectangle columns tiling [lo, hi] in x–y, `cells` = [n_x, n_y] (porosity maps, §9).
-        // span = "walls" tiles the current box between the planar x and y walls instead.
-        Config g = cfg.table("grid");
-        const std::vector<double> cells = g.quantity_list("cells", Dimension::dimensionless, Range::closed(1, 10000));
-        if (cells.size() != 2 || cells[0] != std::floor(cells[0]) || cells[1] != std::floor(cells[1]))
-          g.fail("cells", "expected two whole numbers [n_x, n_y]");
-        s->grid_cells = {static_cast<int>(cells[0]), static_cast<int>(cells[1])};
-        if (g.choice("span", "corners", {"corners", "walls"}) == "walls") {
-          s->grid_spans_walls = true;
-        } else {
-          const std::vector<double> lo = g.quantity_list("lo", Dimension::length);
-          const std::vector<double> hi = g.quantity_list("hi", Dimension::length);
-          if (lo.size() != 2) g.fail("lo", "expected [x, y]");
-          if (hi.size() != 2) g.fail("hi", "expected [x, y]");
-          if (!(hi[0] > lo[0] && hi[1] > lo[1])) g.fail("hi", "must exceed lo in x and y");
-          s->regions = rectangle_grid(lo[0], lo[1], hi[0], hi[1], s->grid_cells);
-        }
-        g.finish();
+      const auto n = static_cast<std::size_t>(cfg.integer("rings", 10, 1, 10000));
+      for (std::size_t k = 0; k <= n; ++k)
+        s->ring_edges.push_back(s->inner_radius +
+                                (s->outer_radius - s->inner_radius) * static_cast<double>(k) / static_cast<double>(n));
+    }
+    s->inner_radius = s->ring_edges.front();
+    s->outer_radius = s->ring_edges.back();
+  } else {
+    const bool spheres = s->set == RegionSet::spheres;
+    if (!spheres && cfg.is_table("grid")) {
+      // Rectangle columns tiling [lo, hi] in x–y, `cells` = [n_x, n_y] (porosity maps, §9).
+      // span = "walls" tiles the current box between the planar x and y walls instead.
+      Config g = cfg.table("grid");
+      const std::vector<double> cells = g.quantity_list("cells", Dimension::dimensionless, Range::closed(1, 10000));
+      if (cells.size() != 2 || cells[0] != std::floor(cells[0]) || cells[1] != std::floor(cells[1]))
+        g.fail("cells", "expected two whole numbers [n_x, n_y]");
+      s->grid_cells = {static_cast<int>(cells[0]), static_cast<int>(cells[1])};
+      if (g.choice("span", "corners", {"corners", "walls"}) == "walls") {
+        s->grid_spans_walls = true;
       } else {
-        const double radius = cfg.quantity("radius", Dimension::length, std::nullopt, Range::positive());
-        for (const Vec3& p : cfg.point_list("centres", Dimension::length, spheres ? 3 : 2)) {
-          if (spheres) s->regions.emplace_back(SphereRegion{p, radius});
-          else s->regions.emplace_back(DiscColumn{p.x, p.y, radius});
-        }
+        const std::vector<double> lo = g.quantity_list("lo", Dimension::length);
+        const std::vector<double> hi = g.quantity_list("hi", Dimension::length);
+        if (lo.size() != 2) g.fail("lo", "expected [x, y]");
+        if (hi.size() != 2) g.fail("hi", "expected [x, y]");
+        if (!(hi[0] > lo[0] && hi[1] > lo[1])) g.fail("hi", "must exceed lo in x and y");
+        s->regions = rectangle_grid(lo[0], lo[1], hi[0], hi[1], s->grid_cells);
+      }
+      g.finish();
+    } else {
+      const double radius = cfg.quantity("radius", Dimension::length, std::nullopt, Range::positive());
+      for (const Vec3& p : cfg.point_list("centres", Dimension::length, spheres ? 3 : 2)) {
+        if (spheres) s->regions.emplace_back(SphereRegion{p, radius});
+        else s->regions.emplace_back(DiscColumn{p.x, p.y, radius});
       }
     }
-    auto analytic_in_hole = [&](const char* key, double hole) {
-      if (s->inner_radius < hole)
-        cfg.fail(s->set == RegionSet::rings && cfg.has("radii") ? "radii" : "inner_radius",
-                 fmt::format("{} m is inside the hole: {}'s field is defined for r ≥ {} m", s->inner_radius, key, hole));
-    };
-    if (cfg.is_table("kirsch")) {
-      if (s->set == RegionSet::spheres || s->set == RegionSet::columns)
-        cfg.fail("kirsch", "the analytic comparison needs regions = \"sectors\" or \"rings\"");
-      Config k = cfg.table("kirsch");
-      KirschProblem p{};
-      p.sigma_H = k.quantity("sigma_H", Dimension::stress, std::nullopt);
-      p.sigma_h = k.quantity("sigma_h", Dimension::stress, std::nullopt);
-      p.sigma_v = k.quantity("sigma_v", Dimension::stress, std::nullopt);
-      const std::optional<MeasuredMaterial> measured = read_properties_from(k, {"poisson_ratio"}, false);
-      p.poisson_ratio = measured ? checked_poisson(k, *measured)
-                                 : k.number("poisson_ratio", 0.2, {-1.0, 0.5, true, true});
-      p.hole_radius = k.quantity("hole_radius", Dimension::length, std::nullopt, Range::positive());
-      k.finish();
-      analytic_in_hole("kirsch", p.hole_radius);
-      s->kirsch = p;
-      s->measured = measured;
-    }
-    if (cfg.is_table("risnes")) {
-      if (s->set != RegionSet::rings) cfg.fail("risnes", "the Risnes profile needs regions = \"rings\"");
-      if (s->kirsch) cfg.fail("risnes", "give either kirsch or risnes, not both");
-      Config k = cfg.table("risnes");
-      RisnesProblem p{};
-      p.inner_radius = k.quantity("inner_radius", Dimension::length, std::nullopt, Range::positive());
-      p.outer_radius = k.quantity("outer_radius", Dimension::length, std::nullopt, Range::positive());
-      const std::optional<MeasuredMaterial> measured =
-          read_properties_from(k, {"cohesion", "friction_angle", "poisson_ratio"}, true);
-      if (measured) {
-        if (!measured->has_mohr_coulomb)
-          k.fail("properties_from", fmt::format("'{}' has no Mohr-Coulomb fit (it needs peaks at two or more "
-                                                "confining stresses)", measured->summary));
-        if (!(measured->cohesion_Pa > 0.0 && measured->friction_angle_deg > 0.0 && measured->friction_angle_deg < 90.0))
-          k.fail("properties_from", fmt::format("'{}': C = {:.6g} MPa, φ = {:.6g}° is not a Mohr-Coulomb material "
-                                                "(C > 0, 0 < φ < 90°)",
-                                                measured->summary, measured->cohesion_Pa / 1e6,
-                                                measured->friction_angle_deg));
-        p.cohesion = measured->cohesion_Pa;
-        p.friction_angle = measured->friction_angle_deg;
-        p.poisson_ratio = checked_poisson(k, *measured);
-      } else {
-        p.cohesion = k.quantity("cohesion", Dimension::stress, 4.3e6, Range::positive());
-        p.friction_angle = k.quantity("friction_angle", Dimension::angle, 46.5, {0.0, 90.0, true, true});
-        p.poisson_ratio = k.number("poisson_ratio", 0.2, {-1.0, 0.5, true, true});
-      }
-      p.outer_stress = k.quantity("outer_stress", Dimension::stress, std::nullopt, Range::non_negative());
-      if (!(p.outer_radius > p.inner_radius))
-        k.fail("outer_radius", fmt::format("{} m must exceed inner_radius = {} m", p.outer_radius, p.inner_radius));
-      const double collapse = risnes_collapse_stress(p);
-      if (p.outer_stress > collapse)
-        k.fail("outer_stress", fmt::format("{:.6g} MPa exceeds the collapse load {:.6g} MPa of this cylinder (the "
-                                           "whole wall would be plastic; docs/model.md §8b)",
-                                           p.outer_stress / 1e6, collapse / 1e6));
-      k.finish();
-      analytic_in_hole("risnes", p.inner_radius);
-      if (s->outer_radius > p.outer_radius * (1.0 + 1e-9))
-        cfg.fail("outer_radius", fmt::format("{} m lies beyond risnes.outer_radius = {} m", s->outer_radius,
-                                             p.outer_radius));
-      s->risnes = p;
-      s->measured = measured;
-    }
-    return s;
   }
-  if (type == "figure") {
-    auto s = std::make_unique<FigureStage>();
-    s->script = cfg.choice("script", std::nullopt,
-                           {"wall_stress", "radial_profile", "breakout_section", "bond_density", "psd", "triaxial",
-                            "delta_porosity", "history"});
-    s->input = cfg.string("input", std::nullopt);
-    s->output = cfg.output_name("output", std::nullopt);
-    s->title = cfg.string("title", "");
-    return s;
+  auto analytic_in_hole = [&](const char* key, double hole) {
+    if (s->inner_radius < hole)
+      cfg.fail(s->set == RegionSet::rings && cfg.has("radii") ? "radii" : "inner_radius",
+               fmt::format("{} m is inside the hole: {}'s field is defined for r ≥ {} m", s->inner_radius, key, hole));
+  };
+  if (cfg.is_table("kirsch")) {
+    if (s->set == RegionSet::spheres || s->set == RegionSet::columns)
+      cfg.fail("kirsch", "the analytic comparison needs regions = \"sectors\" or \"rings\"");
+    Config k = cfg.table("kirsch");
+    KirschProblem p{};
+    p.sigma_H = k.quantity("sigma_H", Dimension::stress, std::nullopt);
+    p.sigma_h = k.quantity("sigma_h", Dimension::stress, std::nullopt);
+    p.sigma_v = k.quantity("sigma_v", Dimension::stress, std::nullopt);
+    const std::optional<MeasuredMaterial> measured = read_properties_from(k, {"poisson_ratio"}, false);
+    p.poisson_ratio = measured ? checked_poisson(k, *measured)
+                               : k.number("poisson_ratio", 0.2, {-1.0, 0.5, true, true});
+    p.hole_radius = k.quantity("hole_radius", Dimension::length, std::nullopt, Range::positive());
+    k.finish();
+    analytic_in_hole("kirsch", p.hole_radius);
+    s->kirsch = p;
+    s->measured = measured;
   }
-  return nullptr;
-}
-
-void describe_borehole_parameters(std::vector<DescribedParameter>& rows) {
-  describe_parameters(rows, "`drill`", drill_parameters);
+  if (cfg.is_table("risnes")) {
+    if (s->set != RegionSet::rings) cfg.fail("risnes", "the Risnes profile needs regions = \"rings\"");
+    if (s->kirsch) cfg.fail("risnes", "give either kirsch or risnes, not both");
+    Config k = cfg.table("risnes");
+    RisnesProblem p{};
+    p.inner_radius = k.quantity("inner_radius", Dimension::length, std::nullopt, Range::positive());
+    p.outer_radius = k.quantity("outer_radius", Dimension::length, std::nullopt, Range::positive());
+    const std::optional<MeasuredMaterial> measured =
+        read_properties_from(k, {"cohesion", "friction_angle", "poisson_ratio"}, true);
+    if (measured) {
+      if (!measured->has_mohr_coulomb)
+        k.fail("properties_from", fmt::format("'{}' has no Mohr-Coulomb fit (it needs peaks at two or more "
+                                              "confining stresses)", measured->summary));
+      if (!(measured->cohesion_Pa > 0.0 && measured->friction_angle_deg > 0.0 && measured->friction_angle_deg < 90.0))
+        k.fail("properties_from", fmt::format("'{}': C = {:.6g} MPa, φ = {:.6g}° is not a Mohr-Coulomb material "
+                                              "(C > 0, 0 < φ < 90°)",
+                                              measured->summary, measured->cohesion_Pa / 1e6,
+                                              measured->friction_angle_deg));
+      p.cohesion = measured->cohesion_Pa;
+      p.friction_angle = measured->friction_angle_deg;
+      p.poisson_ratio = checked_poisson(k, *measured);
+    } else {
+      p.cohesion = k.quantity("cohesion", Dimension::stress, 4.3e6, Range::positive());
+      p.friction_angle = k.quantity("friction_angle", Dimension::angle, 46.5, {0.0, 90.0, true, true});
+      p.poisson_ratio = k.number("poisson_ratio", 0.2, {-1.0, 0.5, true, true});
+    }
+    p.outer_stress = k.quantity("outer_stress", Dimension::stress, std::nullopt, Range::non_negative());
+    if (!(p.outer_radius > p.inner_radius))
+      k.fail("outer_radius", fmt::format("{} m must exceed inner_radius = {} m", p.outer_radius, p.inner_radius));
+    const double collapse = risnes_collapse_stress(p);
+    if (p.outer_stress > collapse)
+      k.fail("outer_stress", fmt::format("{:.6g} MPa exceeds the collapse load {:.6g} MPa of this cylinder (the "
+                                         "whole wall would be plastic; docs/model.md §8b)",
+                                         p.outer_stress / 1e6, collapse / 1e6));
+    k.finish();
+    analytic_in_hole("risnes", p.inner_radius);
+    if (s->outer_radius > p.outer_radius * (1.0 + 1e-9))
+      cfg.fail("outer_radius", fmt::format("{} m lies beyond risnes.outer_radius = {} m", s->outer_radius,
+                                           p.outer_radius));
+    s->risnes = p;
+    s->measured = measured;
+  }
+  return s;
 }
 
 }  // namespace dembreak

@@ -1,5 +1,5 @@
 #pragma once
-// VTK output of a run (app/VtkStage.cpp): the pieces of one model state (particles, bonds, walls,
+// VTK output of a run (stage/VtkOutput.cpp): the pieces of one model state (particles, bonds, walls,
 // contacts) written by `vtk` stages and, every `[output] vtk_interval` steps, as frames while the
 // model cycles; the .pvd collections that list them as time series; and the contact and bond
 // force tables of the `forces` stage.
@@ -12,10 +12,11 @@
 #include <vector>
 
 #include "engine/Simulation.h"
-#include "io/Config.h"
 #include "vtk/VtkWriter.h"
 
 namespace dembreak {
+
+class Config;
 
 /// Where and how the pieces of a state are written.
 struct VtkOutput {

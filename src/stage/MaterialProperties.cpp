@@ -1,4 +1,4 @@
-#include "app/MaterialProperties.h"
+#include "stage/MaterialProperties.h"
 
 #include <fmt/format.h>
 

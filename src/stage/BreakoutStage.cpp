@@ -9,8 +9,7 @@
 #include <limits>
 #include <unordered_set>
 
-#include "app/DamageEvents.h"
-#include "app/Stages.h"
+#include "stage/DamageEvents.h"
 #include "breakout/BreakoutAnalysis.h"
 #include "breakout/BreakoutParameterTable.h"
 #include "checkpoint/Checkpoint.h"
@@ -20,6 +19,8 @@
 #include "io/JsonFile.h"
 #include "measure/Measurement.h"
 #include "specimen/SpecimenMetrics.h"
+#include "stage/StageRegistry.h"
+#include "stage/StageSupport.h"
 
 namespace dembreak {
 
@@ -320,18 +321,13 @@ class BreakoutStage final : public Stage {
 
 }  // namespace
 
-std::unique_ptr<Stage> make_breakout_stage(const std::string& type, Config& cfg, const Simulation&,
-                                           std::optional<double> drilled_radius) {
-  if (type != "breakout") return nullptr;
+std::unique_ptr<Stage> make_breakout_stage(Config& cfg, const StageSetting& setting) {
   auto s = std::make_unique<BreakoutStage>();
   s->pre_drill = cfg.string("pre_drill", "pre_drill.ckpt");
   if (s->pre_drill.empty()) cfg.fail("pre_drill", "must name the checkpoint of the pre-drilling state");
   // The hole the drill stage before it made, unless given (a different radius analyses another one).
-  s->radius = cfg.quantity("radius", Dimension::length, drilled_radius, Range::positive());
-  if (cfg.has("axis")) {
-    const Vec3 v = cfg.vec3("axis", Dimension::length, std::nullopt);
-    s->axis = VerticalAxis{v.x, v.y};
-  }
+  s->radius = cfg.quantity("radius", Dimension::length, setting.drilled_radius, Range::positive());
+  s->axis = read_vertical_axis(cfg);
   if (cfg.has("initial_porosity")) s->initial_porosity = cfg.number("initial_porosity", std::nullopt, {0.0, 1.0, true, true});
   if (cfg.has("section_z")) s->section_z = cfg.quantity("section_z", Dimension::length, std::nullopt);
   // The §9 table.

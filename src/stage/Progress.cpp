@@ -1,4 +1,4 @@
-#include "app/Progress.h"
+#include "stage/Progress.h"
 
 #include <fmt/format.h>
 

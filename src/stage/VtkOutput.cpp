@@ -1,7 +1,9 @@
-// The `vtk` stage: the current state as ParaView XML PolyData (particles, bonds, walls, contacts)
-// and the .pvd collection listing every piece written so far in the run, as a time series; the
-// frames written while the model cycles (`[output] vtk_interval`) go through the same writer. The
-// `forces` stage: the contact and bond force tables.
+// VTK output of a run (stage/VtkOutput.h): the pieces of a model state as ParaView XML PolyData and
+// the .pvd collection listing every piece written so far in the run, as a time series, written by
+// the `vtk` stage and by the frames of `[output] vtk_interval`; the force tables of the `forces`
+// stage.
+#include "stage/VtkOutput.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -9,14 +11,12 @@
 #include <filesystem>
 #include <unordered_set>
 
-#include "app/DamageEvents.h"
-#include "app/Stages.h"
-#include "app/VtkOutput.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
+#include "io/Config.h"
 #include "measure/ContactForces.h"
+#include "stage/DamageEvents.h"
 #include "vtk/VtkSnapshot.h"
-#include "vtk/VtkWriter.h"
 
 namespace dembreak {
 
@@ -163,63 +163,6 @@ std::string bonds_csv(const Simulation& sim) {
     out += '\n';
   }
   return out;
-}
-
-namespace {
-
-class VtkStage final : public Stage {
- public:
-  VtkOutput output;
-  std::string prefix;
-
-  std::string type() const override { return "vtk"; }
-  nlohmann::json run(StageContext& ctx) override {
-    // A stage run outside a scenario's runner (no shared collections) starts its collection anew.
-    VtkCollections own;
-    return write_vtk_state(ctx.sim, ctx.out_dir, output, prefix.empty() ? name : prefix,
-                           ctx.vtk_collections ? *ctx.vtk_collections : own);
-  }
-};
-
-class ForcesStage final : public Stage {
- public:
-  std::string prefix;
-
-  std::string type() const override { return "forces"; }
-  nlohmann::json run(StageContext& ctx) override {
-    const std::string p = prefix.empty() ? name : prefix;
-    const std::string contacts = p + "_contacts.csv", bonds = p + "_bonds.csv";
-    const std::string contact_table = contacts_csv(ctx.sim), bond_table = bonds_csv(ctx.sim);
-    write_file_atomically(ctx.out_dir / contacts, contact_table);
-    write_file_atomically(ctx.out_dir / bonds, bond_table);
-    const auto rows = [](const std::string& t) { return std::count(t.begin(), t.end(), '\n') - 1; };
-    return {{"files", {{"contacts", contacts}, {"bonds", bonds}}},
-            {"contacts", rows(contact_table)},
-            {"bonds", rows(bond_table)}};
-  }
-};
-
-}  // namespace
-
-std::unique_ptr<Stage> make_vtk_stage(const std::string& type, Config& cfg, const Simulation&) {
-  if (type == "forces") {
-    auto s = std::make_unique<ForcesStage>();
-    // Default: the stage name (read after this factory returns), taken at run time.
-    if (cfg.has("prefix")) s->prefix = cfg.output_name("prefix", std::nullopt);
-    return s;
-  }
-  if (type != "vtk") return nullptr;
-  auto s = std::make_unique<VtkStage>();
-  s->output.directory = cfg.output_name("directory", "vtk");
-  s->output.collection = cfg.output_name("collection", "series.pvd");
-  if (std::filesystem::path(s->output.collection).extension() != ".pvd")
-    cfg.fail("collection", fmt::format("'{}' must end in .pvd", s->output.collection));
-  // Default: the stage name (read after this factory returns), taken at run time.
-  if (cfg.has("prefix")) s->prefix = cfg.output_name("prefix", std::nullopt);
-  s->output.cylinder_segments = static_cast<int>(cfg.integer("cylinder_segments", 64, 8, 4096));
-  s->output.encoding = read_vtk_encoding(cfg, "format", "compress");
-  s->output.contacts = cfg.boolean("contacts", true);
-  return s;
 }
 
 }  // namespace dembreak

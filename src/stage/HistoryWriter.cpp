@@ -1,4 +1,4 @@
-#include "app/HistoryWriter.h"
+#include "stage/HistoryWriter.h"
 
 #include <fmt/format.h>
 

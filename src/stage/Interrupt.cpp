@@ -1,4 +1,4 @@
-#include "app/Interrupt.h"
+#include "stage/Interrupt.h"
 
 #include <csignal>
 

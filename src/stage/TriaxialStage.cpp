@@ -14,9 +14,10 @@
 #include <stdexcept>
 #include <thread>
 
-#include "app/Progress.h"
-#include "app/StageProgress.h"
-#include "app/Stages.h"
+#include "stage/Progress.h"
+#include "stage/StageProgress.h"
+#include "stage/StageRegistry.h"
+#include "stage/StageSupport.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
 #include "io/ParameterReader.h"
@@ -240,8 +241,8 @@ class TriaxialStage final : public Stage {
 
 }  // namespace
 
-std::unique_ptr<Stage> make_triaxial_stage(const std::string& type, Config& cfg, const Simulation& sim) {
-  if (type != "triaxial") return nullptr;
+std::unique_ptr<Stage> make_triaxial_stage(Config& cfg, const StageSetting& setting) {
+  const Simulation& sim = setting.sim;
   auto s = std::make_unique<TriaxialStage>();
   TriaxialSettings& t = s->settings;
   s->confining_stresses = cfg.quantity_list("confining_stresses", Dimension::stress);

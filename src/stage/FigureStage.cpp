@@ -1,0 +1,60 @@
+// The `figure` stage: a plotting script of tools/ run on a CSV of this run.
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/Error.h"
+#include "io/AtomicFile.h"
+#include "stage/HistoryWriter.h"
+#include "stage/StageRegistry.h"
+#include "stage/StageSupport.h"
+
+namespace dembreak {
+
+namespace {
+
+/// Runs a plotting script of tools/ (matplotlib) on a CSV of this run, like the study's figures.
+class FigureStage final : public Stage {
+ public:
+  std::string script, input, output, title;
+  std::string type() const override { return "figure"; }
+  nlohmann::json run(StageContext& ctx) override {
+    const std::string python = plot_python();
+    auto quote = [](const std::string& v) {
+      std::string q = "'";
+      for (const char ch : v) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+      return q + "'";
+    };
+    // history.csv appears only when the run has finished (HistoryWriter): plot the rows so far
+    // from a temporary copy.
+    const bool history = input == "history.csv";
+    const std::filesystem::path source = history ? ctx.out_dir / ".figure-history.csv" : ctx.out_dir / input;
+    if (history) write_file_atomically(source, ctx.history.text());
+    const std::string cmd = fmt::format("{} {} {} {} {}", quote(python),
+                                        quote((tools_dir() / ("plot_" + script + ".py")).string()),
+                                        quote(source.string()), quote((ctx.out_dir / output).string()), quote(title));
+    const int rc = std::system(cmd.c_str());
+    if (history) std::filesystem::remove(source);
+    if (rc != 0)
+      throw SimulationError(fmt::format("stage '{}': the plot script failed (status {}): {}; it needs python3 with "
+                                        "matplotlib (Debian: python3-matplotlib; or set DEMBREAK_PYTHON)",
+                                        name, rc, cmd));
+    return {{"figure", output}};
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Stage> make_figure_stage(Config& cfg, const StageSetting&) {
+  auto s = std::make_unique<FigureStage>();
+  s->script = cfg.choice("script", std::nullopt,
+                         {"wall_stress", "radial_profile", "breakout_section", "bond_density", "psd", "triaxial",
+                          "delta_porosity", "history"});
+  s->input = cfg.string("input", std::nullopt);
+  s->output = cfg.output_name("output", std::nullopt);
+  s->title = cfg.string("title", "");
+  return s;
+}
+
+}  // namespace dembreak
