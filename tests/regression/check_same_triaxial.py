@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The triaxial stage gives the same results whatever the thread count: with several threads the
-confinements run side by side, one thread each (src/app/TriaxialStage.cpp), and the force sums
+confinements run side by side, one thread each (src/stage/TriaxialStage.cpp), and the force sums
 have a fixed order (README, "Determinism"). Compares two runs of one scenario byte for byte:
 every triaxial_*.csv, triaxial.json and cracks.csv, and summary.json's triaxial block.
 Usage: check_same_triaxial.py RUN_DIR OTHER_RUN_DIR"""

@@ -2,7 +2,7 @@
 // both balls' translational stiffness and max(k̄_n Ī, k̄_s J̄) + k̄_s Ā R_p² to their rotational
 // stiffness, and Δt = s · min_p min(sqrt(m_p/k_p^t), sqrt(I_p/k_p^r)) must be recomputed
 // "whenever stiffnesses change" — in particular right after bonds are installed, which is what
-// the app does (Stages.cpp: install_bonds(); update_time_step()).
+// the app does (stage/BondStage.cpp: install_bonds(); update_time_step()).
 //
 // The model: a straight chain of 10 equal balls with a 10 µm gap (linear contacts open) bonded
 // with Ē_c = 20 GPa, λ̄ = 1: an interior ball has two bonds, so
@@ -63,7 +63,7 @@ TEST(verificationParallelBondTimeStep, UpdateRightAfterInstallSeesNewBonds) {
   const SingleThread one_thread;
   Simulation sim;
   build_chain(sim);
-  sim.update_time_step();  // what Stages.cpp does after install_bonds()
+  sim.update_time_step();  // what the bond stage (stage/BondStage.cpp) does after install_bonds()
   std::printf("  dt after install_bonds + update_time_step: %.4e s (expected %.4e s)\n", sim.dt, expected_dt());
   EXPECT_NEAR(sim.dt / expected_dt(), 1.0, 1e-9);
   // Symptom: a small transverse kick must stay small over the next 100 cycles (undamped).
