@@ -50,4 +50,16 @@ void release_grain_bonds(ContactStore& contacts, BondStore& bonds, std::span<con
   }
 }
 
+void delete_grains(ParticleStore& particles, BondStore& bonds, std::span<const std::uint8_t> grains) {
+  if (!bonds.empty()) {
+    std::vector<std::uint8_t> gone(particles.next_id(), 0);
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      if (grains[i]) gone[particles.id[i]] = 1;
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+      if (bonds.state[k] == BondState::intact && (gone[bonds.id_a[k]] || gone[bonds.id_b[k]]))
+        bonds.state[k] = BondState::removed;
+  }
+  particles.remove_if(grains);
+}
+
 }  // namespace dembreak

@@ -1,9 +1,10 @@
 #pragma once
 // The drilling operations of docs/model.md §5.4 as operations of the model: the grains inside the
-// hole, the stiffness of those grains scaled, a grain's bonds released. They work on the model's
-// parts (particles, contacts, bonds), not on Simulation, so that crushing, which runs inside the
-// cycle below the engine, releases a crushed grain's bonds with the same operation (§6,
-// `crush_breaks_bonds`). The grains themselves are deleted by Simulation::remove_particles.
+// hole, the stiffness of those grains scaled, a grain's bonds released, the grains deleted. They
+// work on the model's parts (particles, contacts, bonds), not on Simulation, so that crushing,
+// which runs inside the cycle below the engine, releases a crushed grain's bonds with the same
+// operation (§6, `crush_breaks_bonds`); Simulation::remove_particles deletes grains with
+// delete_grains between stashing the contact histories and rebuilding the contacts.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -30,5 +31,10 @@ void scale_grain_stiffness(ParticleStore& particles, ContactStore& contacts, Bon
 /// Releases the bonds of the marked grains' contacts: state `removed` (not cracks, §2.5), and the
 /// contacts unbonded.
 void release_grain_bonds(ContactStore& contacts, BondStore& bonds, std::span<const std::uint8_t> grains);
+
+/// Deletes the marked grains from the particle store; their intact bonds become `removed`, not
+/// broken (§2.5: no crack event). The contacts still name the old slots: the caller rebuilds them
+/// (Simulation::remove_particles).
+void delete_grains(ParticleStore& particles, BondStore& bonds, std::span<const std::uint8_t> grains);
 
 }  // namespace dembreak

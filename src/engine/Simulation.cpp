@@ -10,6 +10,7 @@
 
 #include "core/Error.h"
 #include "core/Parallel.h"
+#include "drilling/Drilling.h"
 #include "engine/ForceLoop.h"
 #include "neighbor/NeighborGrid.h"
 
@@ -170,15 +171,7 @@ void Simulation::rebuild(bool resort) {
 
 void Simulation::remove_particles(std::span<const std::uint8_t> remove) {
   stash_histories();
-  if (!bonds.empty()) {
-    std::vector<std::uint8_t> gone(particles.next_id(), 0);
-    for (std::size_t i = 0; i < particles.size(); ++i)
-      if (remove[i]) gone[particles.id[i]] = 1;
-    for (std::size_t k = 0; k < bonds.size(); ++k)
-      if (bonds.state[k] == BondState::intact && (gone[bonds.id_a[k]] || gone[bonds.id_b[k]]))
-        bonds.state[k] = BondState::removed;
-  }
-  particles.remove_if(remove);
+  delete_grains(particles, bonds, remove);
   install_neighbors();
 }
 
