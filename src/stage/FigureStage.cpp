@@ -1,6 +1,7 @@
 // The `figure` stage: a plotting script of tools/ run on a CSV of this run.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -13,6 +14,29 @@
 namespace dembreak {
 
 namespace {
+
+/// The title with {stress_x_MPa}, {stress_y_MPa} and {stress_z_MPa} replaced by the stress on the
+/// plane walls normal to that axis when the figure is drawn (their servo target where one holds
+/// them, else the stress they carry; docs/model.md §4.3–4.4), so that a title stays true when
+/// `--set` or a sweep changes the far field. An axis without such walls keeps its placeholder.
+std::string title_with_stresses(std::string title, const Simulation& sim) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::string key = fmt::format("{{stress_{}_MPa}}", "xyz"[axis]);
+    double sum = 0.0;
+    int walls = 0;
+    for (std::size_t w = 0; w < sim.walls.size(); ++w) {
+      const Wall& wall = sim.walls[w];
+      if (!wall.is_plane() || std::abs(std::abs(wall.normal[axis]) - 1.0) > 1e-12) continue;
+      sum += wall.servo.active ? wall.servo.ramp_end : sim.wall_stress(w);
+      ++walls;
+    }
+    if (walls == 0) continue;
+    const std::string value = fmt::format("{:.4g}", sum / walls / 1e6);
+    for (std::size_t at = title.find(key); at != std::string::npos; at = title.find(key, at + value.size()))
+      title.replace(at, key.size(), value);
+  }
+  return title;
+}
 
 /// Runs a plotting script of tools/ (matplotlib) on a CSV of this run, like the study's figures.
 class FigureStage final : public Stage {
@@ -31,16 +55,18 @@ class FigureStage final : public Stage {
     const bool history = input == "history.csv";
     const std::filesystem::path source = history ? ctx.out_dir / ".figure-history.csv" : ctx.out_dir / input;
     if (history) write_file_atomically(source, ctx.history.text());
+    const std::string drawn_title = title_with_stresses(title, ctx.sim);
     const std::string cmd = fmt::format("{} {} {} {} {}", quote(python),
                                         quote((tools_dir() / ("plot_" + script + ".py")).string()),
-                                        quote(source.string()), quote((ctx.out_dir / output).string()), quote(title));
+                                        quote(source.string()), quote((ctx.out_dir / output).string()),
+                                        quote(drawn_title));
     const int rc = std::system(cmd.c_str());
     if (history) std::filesystem::remove(source);
     if (rc != 0)
       throw SimulationError(fmt::format("stage '{}': the plot script failed (status {}): {}; it needs python3 with "
                                         "matplotlib (Debian: python3-matplotlib; or set DEMBREAK_PYTHON)",
                                         name, rc, cmd));
-    return {{"figure", output}};
+    return {{"figure", output}, {"title", drawn_title}};
   }
 };
 

@@ -75,6 +75,10 @@ for r in reports:
 for png in ("breakout_section.png", "breakout_section_th0015.png", "bond_density_th0015.png"):
     path = os.path.join(out, png)
     check(os.path.exists(path) and os.path.getsize(path) > 10000, f"figure {png} written")
+# A title's {stress_*_MPa} placeholders take the far field the run holds (the servo targets).
+titles = {st["name"]: st.get("title") for st in summary["stages"] if st.get("type") == "figure"}
+check(titles.get("fig6") == "quick specimen, 4 mm hole, 50/30/20 MPa, bonds at 1/4 strength",
+      f"the figure's title holds the run's far field: {titles.get('fig6')!r}")
 
 # VTK: the collection lists both snapshots, four pieces each; every piece reads without an error.
 messages = vtk.vtkStringOutputWindow()

@@ -254,8 +254,12 @@ from_file = work / "two-body-file.toml"
 from_file.write_text(text.replace(inline, f'file = "{csv_file}"'))
 out_file, s = run("from-file", from_file)
 if s and bending_run.exists():
-    expect(s["stages"][0]["placed"] == 2 and (out_file / "summary.json").read_bytes() == bending_run.read_bytes(),
-           "place from a CSV file: summary.json byte-identical to the inline list's")
+    # The two scenarios are written differently, so their hashes differ (provenance.scenario_sha256).
+    inline_summary = json.loads(bending_run.read_text())
+    for summary in (s, inline_summary):
+        summary["provenance"].pop("scenario_sha256")
+    expect(s["stages"][0]["placed"] == 2 and s == inline_summary,
+           "place from a CSV file: summary.json as the inline list's but for the scenario's hash")
 
 # ---- resume inside the held cycling: byte-identical to the straight run
 straight, s = run("resume-straight", TWO_BODY, ["--set", "output.checkpoint_interval=700"])

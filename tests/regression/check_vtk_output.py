@@ -221,7 +221,10 @@ def main():
         for s in zlib_summary["stages"]:
             if s["type"] == "vtk":
                 s.pop("format", None), s.pop("compressed", None)
-        expect(summary == zlib_summary, f"{label}: summary.json as the compressed run's but the vtk reports' encoding")
+        # The scenarios differ in their encoding keys, so do their hashes (provenance.scenario_sha256).
+        summary["provenance"].pop("scenario_sha256"), zlib_summary["provenance"].pop("scenario_sha256", None)
+        expect(summary == zlib_summary, f"{label}: summary.json as the compressed run's but the vtk reports' encoding "
+                                        "and the scenario's hash")
         others = [f.name for f in straight.iterdir() if f.is_file() and f.suffix in (".csv",)]
         expect(all((out / f).read_bytes() == (straight / f).read_bytes() for f in others),
                f"{label}: {len(others)} CSV files byte-identical to the compressed run's")
