@@ -173,13 +173,8 @@ class BreakoutStage final : public Stage {
     // The far field the servo walls hold in F, mean of each axis' walls (figure captions, tables).
     nlohmann::json far_field = nlohmann::json::object();
     constexpr const char* axis_names[3] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k) {
-      double sum = 0.0;
-      int n = 0;
-      for (std::size_t w = 0; w < sim.walls.size(); ++w)
-        if (sim.walls[w].is_plane() && std::abs(sim.walls[w].normal[k]) > 1.0 - 1e-12) sum += sim.wall_stress(w), ++n;
-      if (n > 0) far_field[axis_names[k]] = sum / n;
-    }
+    for (int k = 0; k < 3; ++k)
+      if (const auto stress = axis_wall_stress(sim, k, false)) far_field[axis_names[k]] = *stress;
     block["far_field_Pa"] = far_field;
     if (control_run)
       block["threshold_from_control"] = {{"summary", control_run->summary},

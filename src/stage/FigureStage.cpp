@@ -22,16 +22,9 @@ namespace {
 std::string title_with_stresses(std::string title, const Simulation& sim) {
   for (int axis = 0; axis < 3; ++axis) {
     const std::string key = fmt::format("{{stress_{}_MPa}}", "xyz"[axis]);
-    double sum = 0.0;
-    int walls = 0;
-    for (std::size_t w = 0; w < sim.walls.size(); ++w) {
-      const Wall& wall = sim.walls[w];
-      if (!wall.is_plane() || std::abs(std::abs(wall.normal[axis]) - 1.0) > 1e-12) continue;
-      sum += wall.servo.active ? wall.servo.ramp_end : sim.wall_stress(w);
-      ++walls;
-    }
-    if (walls == 0) continue;
-    const std::string value = fmt::format("{:.4g}", sum / walls / 1e6);
+    const auto stress = axis_wall_stress(sim, axis, true);
+    if (!stress) continue;
+    const std::string value = fmt::format("{:.4g}", *stress / 1e6);
     for (std::size_t at = title.find(key); at != std::string::npos; at = title.find(key, at + value.size()))
       title.replace(at, key.size(), value);
   }

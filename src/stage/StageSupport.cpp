@@ -180,4 +180,17 @@ std::string plot_python() {
   return env ? env : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
 }
 
+std::optional<double> axis_wall_stress(const Simulation& sim, int axis, bool servo_targets) {
+  double sum = 0.0;
+  int walls = 0;
+  for (std::size_t w = 0; w < sim.walls.size(); ++w) {
+    const Wall& wall = sim.walls[w];
+    if (!wall.is_plane() || !(std::abs(wall.normal[axis]) > 1.0 - 1e-12)) continue;
+    sum += servo_targets && wall.servo.active ? wall.servo.ramp_end : sim.wall_stress(w);
+    ++walls;
+  }
+  if (walls == 0) return std::nullopt;
+  return sum / walls;
+}
+
 }  // namespace dembreak

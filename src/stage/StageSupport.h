@@ -39,6 +39,11 @@ EquilibriumCriteria read_equilibrium(Config& cfg, std::uint64_t default_max_cycl
 /// empty when the key is absent (the stage then takes the centre between the lateral walls).
 std::optional<VerticalAxis> read_vertical_axis(Config& cfg);
 
+/// The far field along `axis` (0 = x, 1 = y, 2 = z): the mean over the plane walls normal to it of
+/// the stress each carries (compression positive, docs/model.md §4.3), or of its servo target
+/// where one holds it when `servo_targets` (§4.4); empty when no plane wall is normal to it.
+std::optional<double> axis_wall_stress(const Simulation& sim, int axis, bool servo_targets);
+
 /// The plotting scripts of tools/ (plot_*.py): `../share/dembreak/tools` beside an installed
 /// binary, else the source tree's tools/ (a build that was not installed).
 std::filesystem::path tools_dir();
