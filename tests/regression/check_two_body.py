@@ -39,7 +39,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from checks import expect, finish  # noqa: E402
+from checks import expect, finish, without_scenario_hash  # noqa: E402
 
 dembreak, scenario_dir, work = sys.argv[1], pathlib.Path(sys.argv[2]), pathlib.Path(sys.argv[3])
 work.mkdir(parents=True, exist_ok=True)
@@ -254,11 +254,9 @@ from_file = work / "two-body-file.toml"
 from_file.write_text(text.replace(inline, f'file = "{csv_file}"'))
 out_file, s = run("from-file", from_file)
 if s and bending_run.exists():
-    # The two scenarios are written differently, so their hashes differ (provenance.scenario_sha256).
+    # The two scenarios are written differently, so their hashes differ.
     inline_summary = json.loads(bending_run.read_text())
-    for summary in (s, inline_summary):
-        summary["provenance"].pop("scenario_sha256")
-    expect(s["stages"][0]["placed"] == 2 and s == inline_summary,
+    expect(s["stages"][0]["placed"] == 2 and without_scenario_hash(s) == without_scenario_hash(inline_summary),
            "place from a CSV file: summary.json as the inline list's but for the scenario's hash")
 
 # ---- resume inside the held cycling: byte-identical to the straight run

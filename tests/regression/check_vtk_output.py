@@ -28,7 +28,7 @@ import sys
 import xml.etree.ElementTree as ET
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from checks import expect, finish  # noqa: E402
+from checks import expect, finish, without_scenario_hash  # noqa: E402
 
 import vtk  # noqa: E402
 from vtk.util.numpy_support import vtk_to_numpy  # noqa: E402
@@ -221,9 +221,8 @@ def main():
         for s in zlib_summary["stages"]:
             if s["type"] == "vtk":
                 s.pop("format", None), s.pop("compressed", None)
-        # The scenarios differ in their encoding keys, so do their hashes (provenance.scenario_sha256).
-        summary["provenance"].pop("scenario_sha256"), zlib_summary["provenance"].pop("scenario_sha256", None)
-        expect(summary == zlib_summary, f"{label}: summary.json as the compressed run's but the vtk reports' encoding "
+        # The scenarios differ in their encoding keys, so do their hashes.
+        expect(without_scenario_hash(summary) == without_scenario_hash(zlib_summary), f"{label}: summary.json as the compressed run's but the vtk reports' encoding "
                                         "and the scenario's hash")
         others = [f.name for f in straight.iterdir() if f.is_file() and f.suffix in (".csv",)]
         expect(all((out / f).read_bytes() == (straight / f).read_bytes() for f in others),

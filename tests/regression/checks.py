@@ -69,3 +69,11 @@ def expect_unit_columns_in(folder):
     expect(files, f"{folder}: CSV files to check the column units of")
     for f in files:
         expect_unit_columns(f)
+
+
+def without_scenario_hash(summary):
+    """summary.json without provenance.scenario_sha256: for comparing the results of scenarios that are
+    written differently on purpose (another encoding key, a CSV for an inline list)."""
+    out = dict(summary)
+    out["provenance"] = {k: v for k, v in summary["provenance"].items() if k != "scenario_sha256"}
+    return out
