@@ -5,15 +5,36 @@ The table between `<!-- table:parameters -->` and `<!-- end:parameters -->` in d
 is the output of `dembreak describe-parameters`; this check (ctest docs.parameter_reference) fails
 with a diff when the two disagree, and `--update` writes the command's output between the markers.
 
+It also fails when a scenario's number is read past the descriptions: a direct numeric read of
+Config (`number`, `quantity`, `integer`, `vec3`, the lists) in the stages (src/stage/) or the
+scenario parser (src/app/ScenarioParser.cpp) has no default, range or row in the reference, so
+every such read goes through io/ParameterReader.h.
+
     python3 tools/check_parameter_docs.py build/dembreak docs/user-guide.md [--update]
 """
 import argparse
 import difflib
+import pathlib
+import re
 import subprocess
 import sys
 
 BEGIN = "<!-- table:parameters -->\n"
 END = "<!-- end:parameters -->\n"
+
+
+# A numeric read of a scenario table that bypasses io/ParameterReader.h.
+DIRECT_READ = re.compile(r"\b\w+\s*\.\s*(number|quantity|integer|vec3|quantity_list|point_list|integer_list)\s*\(")
+
+
+def direct_numeric_reads(root: pathlib.Path) -> list[str]:
+    """file:line of each numeric read of a scenario key outside the descriptions."""
+    found = []
+    for path in sorted((root / "src" / "stage").glob("*.cpp")) + [root / "src" / "app" / "ScenarioParser.cpp"]:
+        for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            if DIRECT_READ.search(line.split("//")[0]):
+                found.append(f"{path.relative_to(root)}:{number}: {line.strip()}")
+    return found
 
 
 def main() -> int:
@@ -22,6 +43,15 @@ def main() -> int:
     parser.add_argument("doc", help="the markdown file holding the table between the markers")
     parser.add_argument("--update", action="store_true", help="write the generated table between the markers")
     args = parser.parse_args()
+
+    root = pathlib.Path(args.doc).resolve().parent.parent
+    direct = direct_numeric_reads(root)
+    if direct:
+        print("numbers read without a description (use read_parameter and its kin, io/ParameterReader.h):",
+              file=sys.stderr)
+        for d in direct:
+            print(f"  {d}", file=sys.stderr)
+        return 1
 
     generated = subprocess.run([args.dembreak, "describe-parameters"], check=True, capture_output=True,
                                text=True).stdout

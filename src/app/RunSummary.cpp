@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "Version.h"
+#include "app/ParameterReference.h"
 #include "app/Provenance.h"
 #include "io/AtomicFile.h"
 #include "specimen/SizeDistribution.h"
@@ -281,6 +282,7 @@ nlohmann::json write_run_summary(const Scenario& sc, const std::filesystem::path
       {"walls", walls},
       {"bonds", bond_summary(sim)},
       {"crushing", crushing_summary(sim)},
+      {"settings_at_end", settings_at_end(sim)},
       {"specimen", specimen_summary(sim, stages)},
       {"stages", stages},
   };

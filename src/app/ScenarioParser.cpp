@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "app/MaterialParameters.h"
+#include "app/ScenarioParameters.h"
 #include "checkpoint/Checkpoint.h"
 #include "core/Error.h"
 #include "crushing/CrushingParameters.h"
@@ -130,28 +131,33 @@ void parse_walls(Config& root, Simulation& sim) {
     for (const auto& other : sim.walls)
       if (other.name == name) w.fail("name", fmt::format("a wall named '{}' already exists", name));
     const std::string shape = w.choice("type", "plane", {"plane", "cylinder"});
+    const auto info = [](std::string_view key) -> const ParameterInfo& {
+      for (const ParameterInfo& p : wall_optional_parameters)
+        if (p.key == key) return p;
+      throw std::logic_error("no wall parameter " + std::string(key));
+    };
     Wall wall;
+    ParameterReader read(w, wall_parameters, wall);
     if (shape == "plane") {
-      wall = Wall(name, w.vec3("point", Dimension::length, std::nullopt),
-                  w.vec3("normal", Dimension::dimensionless, std::nullopt));
+      const Vec3 point = read.vector("point", std::nullopt);
+      const Vec3 normal = read.vector("normal", std::nullopt);
+      wall = Wall(name, point, normal);
       if (w.has("half_extent")) {
-        const Vec3 e = w.vec3("half_extent", Dimension::length, std::nullopt);
+        const Vec3 e = read_vector_parameter(w, info("half_extent"), std::nullopt);
         if (!(e.x > 0 && e.y > 0)) w.fail("half_extent", "the first two half-extents must be positive");
         wall.half_extent = std::array<double, 2>{e.x, e.y};
       }
     } else {
-      const Vec3 axis = w.vec3("axis", Dimension::dimensionless, Vec3{0, 0, 1});
+      const Vec3 point = read.vector("point");
+      const Vec3 axis = read.vector("axis");
       if (!(norm(axis) > 0.0)) w.fail("axis", "must be a non-zero vector");
-      wall = Wall::cylinder(name, w.vec3("point", Dimension::length, Vec3{}), axis,
-                            w.quantity("radius", Dimension::length, std::nullopt, Range::positive()),
-                            w.boolean("inside", true));
-      if (w.has("half_length"))
-        wall.half_extent =
-            std::array<double, 2>{w.quantity("half_length", Dimension::length, std::nullopt, Range::positive()), 0.0};
+      wall = Wall::cylinder(name, point, axis, read("radius"), w.boolean("inside", true));
+      if (const auto half_length = read_parameter_if_given(w, info("half_length")))
+        wall.half_extent = std::array<double, 2>{*half_length, 0.0};
     }
-    wall.velocity = w.quantity("velocity", Dimension::velocity, 0.0);
-    wall.friction = w.number("friction", 0.0, Range::non_negative());
-    if (w.has("area")) wall.area = w.quantity("area", Dimension::dimensionless, std::nullopt, Range::positive());
+    read("velocity");
+    read("friction");
+    wall.area = read_parameter_if_given(w, info("area"));
     w.finish();
     sim.walls.push_back(std::move(wall));
   }
@@ -167,7 +173,7 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
   Config root(sc.table, "", file);
   Simulation& sim = sc.prototype;
 
-  sc.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0));
+  ParameterReader(root, seed_parameters, sc)("seed");
   MaterialDefaults material{MaterialSettings{}.density, MaterialSettings{}.friction};
   if (root.has("specimen")) {
     // The model comes from a checkpoint: its particles, contacts, bonds, walls, material and
@@ -184,8 +190,9 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
     }
   } else {
     Config d = root.table("domain");
-    sim.domain.lo = d.vec3("lo", Dimension::length, Vec3{});
-    sim.domain.hi = d.vec3("hi", Dimension::length, std::nullopt);
+    ParameterReader read(d, domain_parameters, sim.domain);
+    read.vector("lo");
+    read.vector("hi");
     for (int k = 0; k < 3; ++k)
       if (!(sim.domain.hi[k] > sim.domain.lo[k]))
         d.fail("hi", fmt::format("domain.hi on axis {} ({} m) must exceed domain.lo ({} m): the walls would overlap",
@@ -207,12 +214,12 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
     read("local_damping");
     read("safety_factor");
     read("density_scale");
-    s.gravity = cfg.vec3("gravity", Dimension::acceleration, Vec3{});
+    ParameterReader(cfg, gravity_parameters, s).vector("gravity");
     read("timestep_interval");
     // "auto" (the default) or a positive time.
     const toml::node* ts = sc.table["integration"]["timestep"].node();
     if (ts && !(ts->is_string() && *ts->value<std::string>() == "auto"))
-      s.fixed_timestep = cfg.quantity("timestep", Dimension::time, std::nullopt, Range::positive());
+      s.fixed_timestep = read_parameter(cfg, timestep_parameter, std::nullopt);
     else {
       cfg.string("timestep", "auto");
       s.fixed_timestep = 0.0;
@@ -231,10 +238,11 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
   sim.crushing.settings.seed = sc.seed;
   {
     Config cfg = root.table("output");
-    sc.history_interval = static_cast<std::uint64_t>(cfg.integer("history_interval", 100, 0));
-    sc.checkpoint_interval = static_cast<std::uint64_t>(cfg.integer("checkpoint_interval", 0, 0));
+    ParameterReader read(cfg, output_parameters, sc);
+    read("history_interval");
+    read("checkpoint_interval");
     sc.keep_checkpoints = cfg.boolean("keep_checkpoints", false);
-    sc.vtk_interval = static_cast<std::uint64_t>(cfg.integer("vtk_interval", 0, 0));
+    read("vtk_interval");
     VtkOutput& frames = sc.vtk_frames;
     frames.directory = cfg.output_name("vtk_directory", "vtk");
     frames.collection = cfg.output_name("vtk_collection", "series.pvd");
@@ -247,6 +255,7 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
   auto stage_tables = root.array_of_tables("stages");
   if (stage_tables.empty()) root.fail("stages", "a scenario needs at least one [[stages]] table");
   std::optional<double> drilled_radius;
+  std::vector<std::string> stage_addresses;  // stages.NAME for a named stage, else stages.INDEX
   for (std::size_t k = 0; k < stage_tables.size(); ++k) {
     sc.stages.push_back(make_stage(stage_tables[k], {sim, material, k, drilled_radius}));
     if (const auto r = sc.stages.back()->drilled_radius()) drilled_radius = r;
@@ -255,6 +264,7 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
         throw InputError(fmt::format("{}: stages.{}.name: '{}' is already the name of stages.{}; stage names must be "
                                      "unique",
                                      file_label, k, sc.stages[k]->name, j));
+    stage_addresses.push_back(stage_tables[k].address());
   }
   root.finish();
   sc.input_warnings = root.warnings();
@@ -265,7 +275,7 @@ Scenario parse_scenario(toml::table table, const std::string& file_label) {
     try {
       sc.stages[k]->check_before_run(sim, largest);
     } catch (const InputError& e) {
-      throw InputError(fmt::format("{}: stages.{}: {}", file_label, k, e.what()));
+      throw InputError(fmt::format("{}: {}: {}", file_label, stage_addresses[k], e.what()));
     }
   }
   return sc;

@@ -9,6 +9,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "crushing/CrushingParameters.h"
+#include "engine/EngineParameters.h"
 #include "engine/Simulation.h"
 #include "io/BinaryStream.h"
 
@@ -225,6 +227,12 @@ void Simulation::load_state(BinaryReader& in, std::uint32_t format_version) {
   *this = Simulation{};
   Get get{in, format_version};
   simulation_members(get, *this);
+  // The settings as the scenario reads them: a value its description refuses (a hand-edited or
+  // re-signed file) stops here instead of in the first cycle.
+  for (const auto& outside : {value_outside_hard_range("[integration]", integration_parameters, integration),
+                              value_outside_hard_range("[neighbor]", neighbor_parameters, neighbor),
+                              value_outside_hard_range("[crushing]", crushing_parameters, crushing.settings)})
+    if (outside) throw BinaryFormatError(*outside);
   pending_breaks_.clear();
   wall_stash_.clear();
   auto& p = particles;

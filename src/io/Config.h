@@ -96,6 +96,11 @@ class Config {
   void finish() const;
 
   std::string key_path(std::string_view key) const;
+  /// The dotted path of this table ("stages.3", "material").
+  const std::string& address() const { return path_; }
+  /// Names this table, and the tables read from it, by another dotted path in errors and warnings
+  /// (a named stage as `stages.NAME`, the address --set takes).
+  void address_as(std::string path) { path_ = std::move(path); }
   std::string where(std::string_view key) const;
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;
   /// Records "FILE:LINE:COLUMN: dotted.key: message": a value that runs but is suspect.

@@ -9,7 +9,15 @@
 
 namespace dembreak {
 
-inline constexpr std::array<Parameter<PackSettings>, 8> pack_parameters{{
+inline constexpr std::array<Parameter<PackSettings>, 10> pack_parameters{{
+    {default_from(vector_parameter("region_lo", Dimension::length, "mm", {}, Range::closed(-10.0, 10.0),
+                                   "the box the balls are placed in: its lower corner …"),
+                  "`[domain]` `lo`"),
+     &PackSettings::lo},
+    {default_from(vector_parameter("region_hi", Dimension::length, "mm", {}, Range::closed(-10.0, 10.0),
+                                   "… and its upper one (`region = \"cylinder\"`: the wall's radius bounds it)"),
+                  "`[domain]` `hi`"),
+     &PackSettings::hi},
     {required(quantity_parameter("radius_min", Dimension::length, "mm", Range::positive(), Range::closed(1e-6, 0.1),
                                  "full-size radii uniform on [radius_min, radius_max) (or `size_distribution`)")),
      &PackSettings::radius_min},
@@ -57,6 +65,14 @@ inline constexpr std::array<Parameter<BondSettings>, 6> bond_parameters{{
     {quantity_parameter("friction_angle", Dimension::angle, "deg", {0.0, 90.0, false, true}, Range::closed(0.0, 60.0),
                         "φ̄ of the Coulomb shear strength c̄ + σ̄ tan φ̄"),
      &BondSettings::friction_angle_deg},
+}};
+
+/// The rows of a `size_distribution` table given inline.
+inline constexpr std::array<ParameterInfo, 2> size_distribution_parameters{{
+    required(list_parameter("diameters", Dimension::length, "mm", {}, Range::closed(1e-6, 0.2),
+                            "the curve's diameters, positive and increasing …")),
+    required(list_parameter("passing", Dimension::dimensionless, "", {}, Range::closed(0.0, 1.0),
+                            "… and the cumulative fraction passing each, from 0 to 1, not decreasing")),
 }};
 
 }  // namespace dembreak

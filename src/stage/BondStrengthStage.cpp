@@ -2,6 +2,8 @@
 // switched on or off.
 #include <optional>
 
+#include "io/ParameterReader.h"
+#include "stage/StageParameters.h"
 #include "stage/StageRegistry.h"
 
 namespace dembreak {
@@ -30,17 +32,34 @@ class BondStrengthStage final : public Stage {
   }
 };
 
+constexpr std::array<Parameter<BondStrengthStage>, 1> bond_strength_parameters{{
+    {number_parameter("factor", Range::positive(), Range::closed(1e-3, 1e3),
+                      "every intact bond's σ̄_c and c̄ are multiplied by this …"),
+     &BondStrengthStage::factor},
+}};
+constexpr std::array<ParameterInfo, 2> bond_strength_optional_parameters{{
+    default_from(quantity_parameter("tensile_strength", Dimension::stress, "MPa", Range::non_negative(),
+                                    Range::closed(1e3, 1e10), "… or set to this σ̄_c"),
+                 "unchanged"),
+    default_from(quantity_parameter("shear_strength", Dimension::stress, "MPa", Range::non_negative(),
+                                    Range::closed(1e3, 1e10), "… and this c̄"),
+                 "unchanged"),
+}};
+
 }  // namespace
 
 std::unique_ptr<Stage> make_bond_strength_stage(Config& cfg, const StageSetting&) {
   auto s = std::make_unique<BondStrengthStage>();
-  s->factor = cfg.number("factor", 1.0, Range::positive());
-  if (cfg.has("tensile_strength"))
-    s->tensile = cfg.quantity("tensile_strength", Dimension::stress, std::nullopt, Range::non_negative());
-  if (cfg.has("shear_strength"))
-    s->shear = cfg.quantity("shear_strength", Dimension::stress, std::nullopt, Range::non_negative());
+  ParameterReader(cfg, bond_strength_parameters, *s)("factor");
+  s->tensile = read_parameter_if_given(cfg, bond_strength_optional_parameters[0]);
+  s->shear = read_parameter_if_given(cfg, bond_strength_optional_parameters[1]);
   if (cfg.has("failure")) s->failure = cfg.boolean("failure", true);
   return s;
+}
+
+void describe_bond_strength_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`bond_strength`", bond_strength_parameters);
+  describe_parameters(rows, "`bond_strength`", bond_strength_optional_parameters);
 }
 
 }  // namespace dembreak

@@ -9,16 +9,17 @@
 #include <limits>
 #include <unordered_set>
 
-#include "stage/DamageEvents.h"
 #include "breakout/BreakoutAnalysis.h"
 #include "breakout/BreakoutParameterTable.h"
 #include "checkpoint/Checkpoint.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
-#include "io/ParameterReader.h"
 #include "io/JsonFile.h"
+#include "io/ParameterReader.h"
 #include "measure/Measurement.h"
 #include "specimen/SpecimenMetrics.h"
+#include "stage/DamageEvents.h"
+#include "stage/StageParameters.h"
 #include "stage/StageRegistry.h"
 #include "stage/StageSupport.h"
 
@@ -314,6 +315,25 @@ class BreakoutStage final : public Stage {
   }
 };
 
+/// The stage's own numbers beside the §9 table (breakout::breakout_parameters).
+constexpr std::array<Parameter<BreakoutStage>, 2> breakout_stage_parameters{{
+    {default_from(quantity_parameter("radius", Dimension::length, "mm", Range::positive(), Range::closed(1e-4, 1.0),
+                                     "a: the hole analysed"),
+                  "the last `drill` stage's `radius`; required without one"),
+     &BreakoutStage::radius},
+    {number_parameter("control_factor", Range::closed(1.0, 100.0), Range::closed(1.0, 10.0),
+                      "with `control`: Δφ_th = max(`threshold`, this × the control's largest Δφ in the window)"),
+     &BreakoutStage::control_factor},
+}};
+constexpr std::array<ParameterInfo, 2> breakout_optional_parameters{{
+    default_from(number_parameter("initial_porosity", {0.0, 1.0, true, true}, Range::closed(0.05, 0.7),
+                                  "φ0 of the report's band porosity against the initial state"),
+                 "P's specimen porosity"),
+    default_from(quantity_parameter("section_z", Dimension::length, "mm", {}, Range::closed(-10.0, 10.0),
+                                    "height of the plane of `cross_section.csv`"),
+                 "mid-height"),
+}};
+
 }  // namespace
 
 std::unique_ptr<Stage> make_breakout_stage(Config& cfg, const StageSetting& setting) {
@@ -321,10 +341,14 @@ std::unique_ptr<Stage> make_breakout_stage(Config& cfg, const StageSetting& sett
   s->pre_drill = cfg.string("pre_drill", "pre_drill.ckpt");
   if (s->pre_drill.empty()) cfg.fail("pre_drill", "must name the checkpoint of the pre-drilling state");
   // The hole the drill stage before it made, unless given (a different radius analyses another one).
-  s->radius = cfg.quantity("radius", Dimension::length, setting.drilled_radius, Range::positive());
+  ParameterReader read_stage(cfg, breakout_stage_parameters, *s);
+  if (setting.drilled_radius)
+    read_stage("radius", *setting.drilled_radius);
+  else
+    s->radius = read_parameter(cfg, required(breakout_stage_parameters[0].info), std::nullopt);
   s->axis = read_vertical_axis(cfg);
-  if (cfg.has("initial_porosity")) s->initial_porosity = cfg.number("initial_porosity", std::nullopt, {0.0, 1.0, true, true});
-  if (cfg.has("section_z")) s->section_z = cfg.quantity("section_z", Dimension::length, std::nullopt);
+  s->initial_porosity = read_parameter_if_given(cfg, breakout_optional_parameters[0]);
+  s->section_z = read_parameter_if_given(cfg, breakout_optional_parameters[1]);
   // The §9 table.
   auto& p = s->params;
   ParameterReader read(cfg, breakout::breakout_parameters, p);
@@ -336,7 +360,7 @@ std::unique_ptr<Stage> make_breakout_stage(Config& cfg, const StageSetting& sett
     if (cfg.string("control", std::nullopt).empty())
       cfg.fail("control", "must name a control run's summary.json or its folder");
     s->control = cfg.input_path("control", std::nullopt);
-    s->control_factor = cfg.number("control_factor", 2.0, Range::closed(1.0, 100.0));
+    read_stage("control_factor");
   } else if (cfg.has("control_factor")) {
     cfg.fail("control_factor", "applies only with control");
   }
@@ -367,6 +391,11 @@ std::unique_ptr<Stage> make_breakout_stage(Config& cfg, const StageSetting& sett
   s->damage_file = cfg.output_name("damage_file", "breakout_damage.csv");
   s->report_file = cfg.output_name("report_file", "breakout.json");
   return s;
+}
+
+void describe_breakout_stage_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`breakout`", breakout_stage_parameters);
+  describe_parameters(rows, "`breakout`", breakout_optional_parameters);
 }
 
 }  // namespace dembreak

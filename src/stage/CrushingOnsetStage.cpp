@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "core/Error.h"
+#include "io/ParameterReader.h"
 #include "stage/HistoryWriter.h"
+#include "stage/StageParameters.h"
 #include "stage/StageRegistry.h"
 
 namespace dembreak {
@@ -80,12 +82,23 @@ class CrushingOnsetStage final : public Stage {
   }
 };
 
+constexpr std::array<ParameterInfo, 1> crushing_onset_parameters{{
+    default_from(list_parameter("fractions", Dimension::dimensionless, "", {0.0, 1.0, true, false},
+                                Range::closed(1e-4, 1.0),
+                                "the crushed fractions of the grains whose onset (step, wall stresses) is reported"),
+                 "[0.01, 0.1]"),
+}};
+
 }  // namespace
 
 std::unique_ptr<Stage> make_crushing_onset_stage(Config& cfg, const StageSetting&) {
   auto s = std::make_unique<CrushingOnsetStage>();
-  if (cfg.has("fractions")) s->fractions = cfg.quantity_list("fractions", Dimension::dimensionless, {0.0, 1.0, true, false});
+  if (cfg.has("fractions")) s->fractions = read_list_parameter(cfg, crushing_onset_parameters[0]);
   return s;
+}
+
+void describe_crushing_onset_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`crushing_onset`", crushing_onset_parameters);
 }
 
 }  // namespace dembreak

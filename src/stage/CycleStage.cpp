@@ -1,7 +1,9 @@
 // The `cycle` stage: a number of cycles, or until R_unb falls below a ratio (docs/model.md §5.5).
 #include <algorithm>
 
+#include "io/ParameterReader.h"
 #include "stage/Progress.h"
+#include "stage/StageParameters.h"
 #include "stage/StageRegistry.h"
 #include "stage/StageSupport.h"
 
@@ -25,13 +27,27 @@ class CycleStage final : public Stage {
   }
 };
 
+constexpr std::array<Parameter<CycleStage>, 2> cycle_parameters{{
+    {required(count_parameter("steps", Range::closed(0.0, static_cast<double>(max_stage_steps)), Range::closed(0.0, 1e9),
+                              "cycles to run …")),
+     &CycleStage::steps},
+    {number_parameter("until_ratio", Range::non_negative(), Range::closed(0.0, 0.1),
+                      "… or fewer, once R_unb falls below this (0 = off)"),
+     &CycleStage::until_ratio},
+}};
+
 }  // namespace
 
 std::unique_ptr<Stage> make_cycle_stage(Config& cfg, const StageSetting&) {
   auto s = std::make_unique<CycleStage>();
-  s->steps = static_cast<std::uint64_t>(cfg.integer("steps", std::nullopt, 0, max_stage_steps));
-  s->until_ratio = cfg.number("until_ratio", 0.0, Range::non_negative());
+  ParameterReader read(cfg, cycle_parameters, *s);
+  read("steps");
+  read("until_ratio");
   return s;
+}
+
+void describe_cycle_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`cycle`", cycle_parameters);
 }
 
 }  // namespace dembreak

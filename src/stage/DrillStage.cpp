@@ -149,7 +149,7 @@ class DrillStage final : public Stage {
 
 /// The drill stage's numeric parameters (docs/model.md §5.4), described once: the defaults are
 /// DrillStage's initializers.
-constexpr std::array<Parameter<DrillStage>, 7> drill_parameters{{
+constexpr std::array<Parameter<DrillStage>, 8> drill_parameters{{
     {required(quantity_parameter("radius", Dimension::length, "mm", Range::positive(), Range::closed(1e-4, 1.0),
                                  "a: the hole's radius")),
      &DrillStage::radius},
@@ -169,6 +169,12 @@ constexpr std::array<Parameter<DrillStage>, 7> drill_parameters{{
     {number_parameter("min_rock_diameters", Range::non_negative(), Range::closed(0.0, 100.0),
                       "a hole leaving less rock than this many largest-ball diameters to a lateral wall is refused"),
      &DrillStage::min_rock_diameters},
+    {default_from(quantity_parameter("ratio_radius", Dimension::length, "mm", Range::positive(),
+                                     Range::closed(1e-4, 1.0),
+                                     "> `radius`: the ratio criteria take R_unb over the balls within this distance "
+                                     "of the axis"),
+                  "none: the whole specimen"),
+     &DrillStage::ratio_radius},
 }};
 
 }  // namespace
@@ -185,7 +191,7 @@ std::unique_ptr<Stage> make_drill_stage(Config& cfg, const StageSetting&) {
   read("until_ratio");
   read("min_rock_diameters");
   if (cfg.has("ratio_radius")) {
-    s->ratio_radius = cfg.quantity("ratio_radius", Dimension::length, std::nullopt, Range::positive());
+    read("ratio_radius");
     if (!(s->ratio_radius > s->radius))
       cfg.fail("ratio_radius", fmt::format("{} m must exceed the hole radius {} m: the balls it selects are those left "
                                            "around the hole", s->ratio_radius, s->radius));

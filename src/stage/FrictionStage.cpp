@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <optional>
 
+#include "io/ParameterReader.h"
+#include "stage/StageParameters.h"
 #include "stage/StageRegistry.h"
 
 namespace dembreak {
@@ -23,13 +25,28 @@ class FrictionStage final : public Stage {
   }
 };
 
+constexpr std::array<Parameter<FrictionStage>, 1> friction_parameters{{
+    {required(number_parameter("friction", Range::non_negative(), Range::closed(0.0, 2.0),
+                               "every ball's μ from now on (the study's 0.5 after bonding)")),
+     &FrictionStage::friction},
+}};
+constexpr std::array<ParameterInfo, 1> friction_wall_parameters{{
+    default_from(number_parameter("wall_friction", Range::non_negative(), Range::closed(0.0, 2.0), "every wall's μ_w"),
+                 "unchanged"),
+}};
+
 }  // namespace
 
 std::unique_ptr<Stage> make_friction_stage(Config& cfg, const StageSetting&) {
   auto s = std::make_unique<FrictionStage>();
-  s->friction = cfg.number("friction", std::nullopt, Range::non_negative());
-  if (cfg.has("wall_friction")) s->wall_friction = cfg.number("wall_friction", std::nullopt, Range::non_negative());
+  ParameterReader(cfg, friction_parameters, *s)("friction");
+  s->wall_friction = read_parameter_if_given(cfg, friction_wall_parameters[0]);
   return s;
+}
+
+void describe_friction_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`friction`", friction_parameters);
+  describe_parameters(rows, "`friction`", friction_wall_parameters);
 }
 
 }  // namespace dembreak

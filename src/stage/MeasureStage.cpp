@@ -14,8 +14,10 @@
 #include "analytic/Risnes.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
+#include "io/ParameterReader.h"
 #include "measure/Measurement.h"
 #include "stage/MaterialProperties.h"
+#include "stage/StageParameters.h"
 #include "stage/StageRegistry.h"
 #include "stage/StageSupport.h"
 
@@ -165,6 +167,7 @@ class MeasureStage final : public Stage {
   std::uint64_t sectors = 36;
   double sector_width_deg = 0.0;  ///< 0 = 360 / sectors (contiguous)
   bool fold = true;               ///< average θ and θ + 180° (the field is symmetric)
+  std::uint64_t rings = 10;        ///< rings between inner_radius and outer_radius when no `radii`
   std::vector<double> ring_edges;  ///< rings: r_0 < r_1 < … (m)
   std::optional<KirschProblem> kirsch;
   std::optional<RisnesProblem> risnes;
@@ -379,6 +382,75 @@ class MeasureStage final : public Stage {
   }
 };
 
+/// The annuli of `sectors` and `rings`.
+constexpr std::array<Parameter<MeasureStage>, 5> measure_parameters{{
+    {required(quantity_parameter("inner_radius", Dimension::length, "mm", Range::non_negative(),
+                                 Range::closed(0.0, 1.0), "`sectors`, `rings` without `radii`: the inner radius …")),
+     &MeasureStage::inner_radius},
+    {required(quantity_parameter("outer_radius", Dimension::length, "mm", Range::positive(), Range::closed(1e-4, 1.0),
+                                 "… and the outer one, above it")),
+     &MeasureStage::outer_radius},
+    {count_parameter("sectors", Range::closed(2.0, 3600.0), Range::closed(4.0, 720.0),
+                     "`sectors`: their number around the axis (even with `fold`)"),
+     &MeasureStage::sectors},
+    {default_from(quantity_parameter("sector_width", Dimension::angle, "deg", Range::closed(0.0, 360.0),
+                                     Range::closed(0.0, 180.0), "`sectors`: each one's angular width"),
+                  "0 = 360°/`sectors`"),
+     &MeasureStage::sector_width_deg},
+    {count_parameter("rings", Range::closed(1.0, 10000.0), Range::closed(1.0, 1000.0),
+                     "`rings` without `radii`: equal rings between `inner_radius` and `outer_radius`"),
+     &MeasureStage::rings},
+}};
+
+/// The lists and the analytic tables' values (their defaults, the study's Castlegate, below).
+constexpr double default_poisson_ratio = 0.2;
+constexpr double default_cohesion = 4.3e6;
+constexpr double default_friction_angle = 46.5;
+constexpr std::array<ParameterInfo, 6> measure_region_parameters{{
+    required(list_parameter("radii", Dimension::length, "mm", Range::non_negative(), Range::closed(0.0, 1.0),
+                            "`rings`: the ring edges, increasing (instead of `inner_radius`, `outer_radius`, `rings`)")),
+    required(quantity_parameter("radius", Dimension::length, "mm", Range::positive(), Range::closed(1e-5, 1.0),
+                                "`spheres`, `columns` with `centres`: the regions' radius")),
+    required(list_parameter("cells", Dimension::dimensionless, "", Range::closed(1.0, 10000.0),
+                            Range::closed(1.0, 1000.0), "`columns`: [n_x, n_y] rectangles")),
+    required(list_parameter("lo", Dimension::length, "mm", {}, Range::closed(-10.0, 10.0),
+                            "`columns`: [x, y] of the lower corner (or `span = \"walls\"`) …")),
+    required(list_parameter("hi", Dimension::length, "mm", {}, Range::closed(-10.0, 10.0),
+                            "… and of the upper one")),
+    required(list_parameter("centres", Dimension::length, "mm", {}, Range::closed(-10.0, 10.0),
+                            "`spheres`: [[x, y, z], …]; `columns`: [[x, y], …] (instead of `grid`)")),
+}};
+constexpr std::array<ParameterInfo, 4> kirsch_parameters{{
+    required(quantity_parameter("sigma_H", Dimension::stress, "MPa", {}, Range::closed(0.0, 1e9),
+                                "σH along x, compression positive")),
+    required(quantity_parameter("sigma_h", Dimension::stress, "MPa", {}, Range::closed(0.0, 1e9), "σh along y")),
+    required(quantity_parameter("sigma_v", Dimension::stress, "MPa", {}, Range::closed(0.0, 1e9),
+                                "σv along the hole axis z")),
+    required(quantity_parameter("hole_radius", Dimension::length, "mm", Range::positive(), Range::closed(1e-4, 1.0),
+                                "a")),
+}};
+constexpr ParameterInfo analytic_poisson_parameter =
+    number_parameter("poisson_ratio", {-1.0, 0.5, true, true}, Range::closed(0.0, 0.49),
+                     "ν of σzz (Kirsch, plane strain) or σ_z = ν(σ_r + σ_θ) (Risnes); or `properties_from`");
+constexpr std::array<ParameterInfo, 3> risnes_parameters{{
+    required(quantity_parameter("inner_radius", Dimension::length, "mm", Range::positive(), Range::closed(1e-4, 1.0),
+                                "R_i: the hole")),
+    required(quantity_parameter("outer_radius", Dimension::length, "mm", Range::positive(), Range::closed(1e-4, 10.0),
+                                "R_o, above R_i")),
+    required(quantity_parameter("outer_stress", Dimension::stress, "MPa", Range::non_negative(),
+                                Range::closed(0.0, 1e9), "σ_o at R_o, at most the collapse load")),
+}};
+constexpr ParameterInfo risnes_cohesion_parameter =
+    quantity_parameter("cohesion", Dimension::stress, "MPa", Range::positive(), Range::closed(1e4, 1e9),
+                       "C of the Mohr–Coulomb zone; or `properties_from`");
+constexpr ParameterInfo risnes_friction_angle_parameter =
+    quantity_parameter("friction_angle", Dimension::angle, "deg", {0.0, 90.0, true, true}, Range::closed(5.0, 70.0),
+                       "φ of the Mohr–Coulomb zone; or `properties_from`");
+constexpr ParameterInfo fit_sigma3_max_parameter = default_from(
+    quantity_parameter("fit_sigma3_max", Dimension::stress, "MPa", Range::non_negative(), Range::closed(0.0, 1e9),
+                       "with `properties_from`: refit C, φ to the peaks with σ3 up to this"),
+    "the summary's fit");
+
 /// `properties_from` of a kirsch/risnes table: the macro-properties of a triaxial run or a
 /// calibration instead of the values written in the table (which it then refuses).
 std::optional<MeasuredMaterial> read_properties_from(Config& k, std::initializer_list<const char*> replaced,
@@ -400,7 +472,7 @@ std::optional<MeasuredMaterial> read_properties_from(Config& k, std::initializer
   if (k.has("fit_sigma3_max")) {
     if (!mohr_coulomb)
       k.fail("fit_sigma3_max", "applies to a risnes table only: Kirsch takes ν alone, not the Mohr–Coulomb fit");
-    fit_sigma3_max = k.quantity("fit_sigma3_max", Dimension::stress, std::nullopt, Range::non_negative());
+    fit_sigma3_max = read_parameter(k, fit_sigma3_max_parameter, std::nullopt);
   }
   try {
     return read_measured_material(path, source, fit_sigma3_max);
@@ -427,27 +499,28 @@ std::unique_ptr<Stage> make_measure_stage(Config& cfg, const StageSetting&) {
                               : RegionSet::columns;
   s->file = cfg.output_name("file", set + ".csv");
   s->axis = read_vertical_axis(cfg);
+  ParameterReader read(cfg, measure_parameters, *s);
   if (s->set == RegionSet::sectors || (s->set == RegionSet::rings && !cfg.has("radii"))) {
-    s->inner_radius = cfg.quantity("inner_radius", Dimension::length, std::nullopt, Range::non_negative());
-    s->outer_radius = cfg.quantity("outer_radius", Dimension::length, std::nullopt, Range::positive());
+    read("inner_radius");
+    read("outer_radius");
     if (!(s->outer_radius > s->inner_radius))
       cfg.fail("outer_radius", fmt::format("{} m must exceed inner_radius = {} m", s->outer_radius, s->inner_radius));
   }
   if (s->set == RegionSet::sectors) {
-    s->sectors = static_cast<std::uint64_t>(cfg.integer("sectors", 36, 2, 3600));
-    s->sector_width_deg = cfg.quantity("sector_width", Dimension::angle, 0.0, {0.0, 360.0, false, false});
+    read("sectors");
+    read("sector_width");
     s->fold = cfg.boolean("fold", true);
     if (s->fold && s->sectors % 2 != 0) cfg.fail("sectors", "must be even when fold = true");
   } else if (s->set == RegionSet::rings) {
     if (cfg.has("radii")) {
-      s->ring_edges = cfg.quantity_list("radii", Dimension::length, Range::non_negative());
+      s->ring_edges = read_list_parameter(cfg, measure_region_parameters[0]);
       if (s->ring_edges.size() < 2) cfg.fail("radii", "needs at least two radii (the edges of one ring)");
       for (std::size_t k = 1; k < s->ring_edges.size(); ++k)
         if (!(s->ring_edges[k] > s->ring_edges[k - 1]))
           cfg.fail("radii", fmt::format("must increase: element {} = {} m follows {} m", k, s->ring_edges[k],
                                         s->ring_edges[k - 1]));
     } else {
-      const auto n = static_cast<std::size_t>(cfg.integer("rings", 10, 1, 10000));
+      const auto n = static_cast<std::size_t>(read("rings"));
       for (std::size_t k = 0; k <= n; ++k)
         s->ring_edges.push_back(s->inner_radius +
                                 (s->outer_radius - s->inner_radius) * static_cast<double>(k) / static_cast<double>(n));
@@ -460,15 +533,15 @@ std::unique_ptr<Stage> make_measure_stage(Config& cfg, const StageSetting&) {
       // Rectangle columns tiling [lo, hi] in x–y, `cells` = [n_x, n_y] (porosity maps, §9).
       // span = "walls" tiles the current box between the planar x and y walls instead.
       Config g = cfg.table("grid");
-      const std::vector<double> cells = g.quantity_list("cells", Dimension::dimensionless, Range::closed(1, 10000));
+      const std::vector<double> cells = read_list_parameter(g, measure_region_parameters[2]);
       if (cells.size() != 2 || cells[0] != std::floor(cells[0]) || cells[1] != std::floor(cells[1]))
         g.fail("cells", "expected two whole numbers [n_x, n_y]");
       s->grid_cells = {static_cast<int>(cells[0]), static_cast<int>(cells[1])};
       if (g.choice("span", "corners", {"corners", "walls"}) == "walls") {
         s->grid_spans_walls = true;
       } else {
-        const std::vector<double> lo = g.quantity_list("lo", Dimension::length);
-        const std::vector<double> hi = g.quantity_list("hi", Dimension::length);
+        const std::vector<double> lo = read_list_parameter(g, measure_region_parameters[3]);
+        const std::vector<double> hi = read_list_parameter(g, measure_region_parameters[4]);
         if (lo.size() != 2) g.fail("lo", "expected [x, y]");
         if (hi.size() != 2) g.fail("hi", "expected [x, y]");
         if (!(hi[0] > lo[0] && hi[1] > lo[1])) g.fail("hi", "must exceed lo in x and y");
@@ -476,8 +549,8 @@ std::unique_ptr<Stage> make_measure_stage(Config& cfg, const StageSetting&) {
       }
       g.finish();
     } else {
-      const double radius = cfg.quantity("radius", Dimension::length, std::nullopt, Range::positive());
-      for (const Vec3& p : cfg.point_list("centres", Dimension::length, spheres ? 3 : 2)) {
+      const double radius = read_parameter(cfg, measure_region_parameters[1], std::nullopt);
+      for (const Vec3& p : read_points_parameter(cfg, measure_region_parameters[5], spheres ? 3 : 2)) {
         if (spheres) s->regions.emplace_back(SphereRegion{p, radius});
         else s->regions.emplace_back(DiscColumn{p.x, p.y, radius});
       }
@@ -493,13 +566,13 @@ std::unique_ptr<Stage> make_measure_stage(Config& cfg, const StageSetting&) {
       cfg.fail("kirsch", "the analytic comparison needs regions = \"sectors\" or \"rings\"");
     Config k = cfg.table("kirsch");
     KirschProblem p{};
-    p.sigma_H = k.quantity("sigma_H", Dimension::stress, std::nullopt);
-    p.sigma_h = k.quantity("sigma_h", Dimension::stress, std::nullopt);
-    p.sigma_v = k.quantity("sigma_v", Dimension::stress, std::nullopt);
+    p.sigma_H = read_parameter(k, kirsch_parameters[0], std::nullopt);
+    p.sigma_h = read_parameter(k, kirsch_parameters[1], std::nullopt);
+    p.sigma_v = read_parameter(k, kirsch_parameters[2], std::nullopt);
     const std::optional<MeasuredMaterial> measured = read_properties_from(k, {"poisson_ratio"}, false);
     p.poisson_ratio = measured ? checked_poisson(k, *measured)
-                               : k.number("poisson_ratio", 0.2, {-1.0, 0.5, true, true});
-    p.hole_radius = k.quantity("hole_radius", Dimension::length, std::nullopt, Range::positive());
+                               : read_parameter(k, analytic_poisson_parameter, default_poisson_ratio);
+    p.hole_radius = read_parameter(k, kirsch_parameters[3], std::nullopt);
     k.finish();
     analytic_in_hole("kirsch", p.hole_radius);
     s->kirsch = p;
@@ -510,8 +583,8 @@ std::unique_ptr<Stage> make_measure_stage(Config& cfg, const StageSetting&) {
     if (s->kirsch) cfg.fail("risnes", "give either kirsch or risnes, not both");
     Config k = cfg.table("risnes");
     RisnesProblem p{};
-    p.inner_radius = k.quantity("inner_radius", Dimension::length, std::nullopt, Range::positive());
-    p.outer_radius = k.quantity("outer_radius", Dimension::length, std::nullopt, Range::positive());
+    p.inner_radius = read_parameter(k, risnes_parameters[0], std::nullopt);
+    p.outer_radius = read_parameter(k, risnes_parameters[1], std::nullopt);
     const std::optional<MeasuredMaterial> measured =
         read_properties_from(k, {"cohesion", "friction_angle", "poisson_ratio"}, true);
     if (measured) {
@@ -527,11 +600,11 @@ std::unique_ptr<Stage> make_measure_stage(Config& cfg, const StageSetting&) {
       p.friction_angle = measured->friction_angle_deg;
       p.poisson_ratio = checked_poisson(k, *measured);
     } else {
-      p.cohesion = k.quantity("cohesion", Dimension::stress, 4.3e6, Range::positive());
-      p.friction_angle = k.quantity("friction_angle", Dimension::angle, 46.5, {0.0, 90.0, true, true});
-      p.poisson_ratio = k.number("poisson_ratio", 0.2, {-1.0, 0.5, true, true});
+      p.cohesion = read_parameter(k, risnes_cohesion_parameter, default_cohesion);
+      p.friction_angle = read_parameter(k, risnes_friction_angle_parameter, default_friction_angle);
+      p.poisson_ratio = read_parameter(k, analytic_poisson_parameter, default_poisson_ratio);
     }
-    p.outer_stress = k.quantity("outer_stress", Dimension::stress, std::nullopt, Range::non_negative());
+    p.outer_stress = read_parameter(k, risnes_parameters[2], std::nullopt);
     if (!(p.outer_radius > p.inner_radius))
       k.fail("outer_radius", fmt::format("{} m must exceed inner_radius = {} m", p.outer_radius, p.inner_radius));
     const double collapse = risnes_collapse_stress(p);
@@ -548,6 +621,19 @@ std::unique_ptr<Stage> make_measure_stage(Config& cfg, const StageSetting&) {
     s->measured = measured;
   }
   return s;
+}
+
+void describe_measure_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`measure`", measure_parameters);
+  for (const std::size_t k : {0, 1, 5}) rows.push_back({"`measure`", measure_region_parameters[k], 0.0, std::nullopt});
+  for (const std::size_t k : {2, 3, 4})
+    rows.push_back({"`measure` `grid`", measure_region_parameters[k], 0.0, std::nullopt});
+  describe_parameters(rows, "`measure` `kirsch`", kirsch_parameters);
+  rows.push_back({"`measure` `kirsch`, `risnes`", analytic_poisson_parameter, default_poisson_ratio, std::nullopt});
+  describe_parameters(rows, "`measure` `risnes`", risnes_parameters);
+  rows.push_back({"`measure` `risnes`", risnes_cohesion_parameter, default_cohesion, std::nullopt});
+  rows.push_back({"`measure` `risnes`", risnes_friction_angle_parameter, default_friction_angle, std::nullopt});
+  rows.push_back({"`measure` `kirsch`, `risnes`", fit_sigma3_max_parameter, 0.0, std::nullopt});
 }
 
 }  // namespace dembreak

@@ -4,7 +4,9 @@
 #include <algorithm>
 
 #include "core/Error.h"
+#include "io/ParameterReader.h"
 #include "stage/Progress.h"
+#include "stage/StageParameters.h"
 #include "stage/StageProgress.h"
 #include "stage/StageRegistry.h"
 #include "stage/StageSupport.h"
@@ -56,6 +58,15 @@ class MoveWallStage final : public Stage {
   }
 };
 
+constexpr std::array<Parameter<MoveWallStage>, 2> move_wall_parameters{{
+    {required(quantity_parameter("velocity", Dimension::velocity, "m/s", {}, Range::closed(-10.0, 10.0),
+                                 "the wall's speed along its inward normal (positive moves into the specimen) …")),
+     &MoveWallStage::velocity},
+    {required(count_parameter("steps", Range::closed(0.0, static_cast<double>(max_stage_steps)), Range::closed(0.0, 1e9),
+                              "… for this many cycles; refused if it would cross a facing wall")),
+     &MoveWallStage::steps},
+}};
+
 }  // namespace
 
 std::unique_ptr<Stage> make_move_wall_stage(Config& cfg, const StageSetting& setting) {
@@ -67,9 +78,14 @@ std::unique_ptr<Stage> make_move_wall_stage(Config& cfg, const StageSetting& set
   } catch (const InputError& e) {
     cfg.fail("wall", e.what());
   }
-  s->velocity = cfg.quantity("velocity", Dimension::velocity, std::nullopt);
-  s->steps = static_cast<std::uint64_t>(cfg.integer("steps", std::nullopt, 0, max_stage_steps));
+  ParameterReader read(cfg, move_wall_parameters, *s);
+  read("velocity");
+  read("steps");
   return s;
+}
+
+void describe_move_wall_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`move_wall`", move_wall_parameters);
 }
 
 }  // namespace dembreak

@@ -11,6 +11,7 @@
 #include "specimen/RandomPacking.h"
 #include "specimen/SpecimenParameters.h"
 #include "stage/Interrupt.h"
+#include "stage/StageParameters.h"
 #include "stage/StageProgress.h"
 #include "stage/StageRegistry.h"
 
@@ -21,6 +22,7 @@ namespace {
 class PackStage final : public Stage {
  public:
   PackSettings settings;
+  std::uint64_t max_particles = 10'000'000;
   std::string type() const override { return "pack"; }
   double largest_radius() const override {
     return settings.size_distribution ? settings.size_distribution->max_radius() : settings.radius_max;
@@ -65,6 +67,12 @@ class PackStage final : public Stage {
   }
 };
 
+constexpr std::array<Parameter<PackStage>, 1> pack_stage_parameters{{
+    {count_parameter("max_particles", Range::at_least(1.0), Range::closed(1.0, 1e8),
+                     "a pack expected to create more balls (about 1.5 kB each) is refused before allocating"),
+     &PackStage::max_particles},
+}};
+
 }  // namespace
 
 std::unique_ptr<Stage> make_pack_stage(Config& cfg, const StageSetting& setting) {
@@ -73,8 +81,8 @@ std::unique_ptr<Stage> make_pack_stage(Config& cfg, const StageSetting& setting)
   auto s = std::make_unique<PackStage>();
   auto& p = s->settings;
   ParameterReader read_pack(cfg, pack_parameters, p);
-  p.lo = cfg.vec3("region_lo", Dimension::length, sim.domain.lo);
-  p.hi = cfg.vec3("region_hi", Dimension::length, sim.domain.hi);
+  read_pack.vector("region_lo", sim.domain.lo);
+  read_pack.vector("region_hi", sim.domain.hi);
   for (int k = 0; k < 3; ++k)
     if (!(p.hi[k] > p.lo[k]))
       cfg.fail("region_hi", fmt::format("must exceed region_lo on axis {} ({} <= {})", "xyz"[k], p.hi[k], p.lo[k]));
@@ -120,8 +128,8 @@ std::unique_ptr<Stage> make_pack_stage(Config& cfg, const StageSetting& setting)
         cfg.fail("size_distribution", e.what());
       }
     } else {
-      const std::vector<double> diameters = t.quantity_list("diameters", Dimension::length);
-      const std::vector<double> passing = t.quantity_list("passing", Dimension::dimensionless);
+      const std::vector<double> diameters = read_list_parameter(t, size_distribution_parameters[0]);
+      const std::vector<double> passing = read_list_parameter(t, size_distribution_parameters[1]);
       t.finish();
       if (const auto fault = SizeDistribution::check_table(diameters, passing)) t.fail(fault->key, fault->message);
       std::vector<double> radii;
@@ -147,7 +155,8 @@ std::unique_ptr<Stage> make_pack_stage(Config& cfg, const StageSetting& setting)
                                             p.target_porosity));
   // The ball count is bounded before anything is allocated: (1 − n_t) V / ⟨V⟩ balls (§5.1 step 2)
   // at about 1.5 kB each (the full-scale far field's resident memory per ball).
-  const auto max_particles = static_cast<std::uint64_t>(cfg.integer("max_particles", 10'000'000, 1));
+  const std::uint64_t max_particles =
+      static_cast<std::uint64_t>(ParameterReader(cfg, pack_stage_parameters, *s)("max_particles"));
   {
     const double mean_volume = p.size_distribution
                                    ? p.size_distribution->mean_volume()
@@ -164,6 +173,11 @@ std::unique_ptr<Stage> make_pack_stage(Config& cfg, const StageSetting& setting)
   read_pack("friction", material.friction);
   read_pack("max_attempts");
   return s;
+}
+
+void describe_pack_stage_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`pack`", pack_stage_parameters);
+  describe_parameters(rows, "`pack` `size_distribution`", size_distribution_parameters);
 }
 
 }  // namespace dembreak

@@ -4,7 +4,9 @@
 #include <algorithm>
 
 #include "core/Error.h"
+#include "io/ParameterReader.h"
 #include "specimen/PlacedBalls.h"
+#include "stage/StageParameters.h"
 #include "stage/StageRegistry.h"
 
 namespace dembreak {
@@ -41,14 +43,46 @@ class PlaceStage final : public Stage {
   }
 };
 
+/// The stage's defaults of its balls' density and friction.
+constexpr std::array<ParameterInfo, 2> place_parameters{{
+    default_from(quantity_parameter("density", Dimension::density, "kg/m3", Range::positive(),
+                                    Range::closed(500.0, 2e4), "the balls' density, unless a ball gives its own"),
+                 "`[material]` `density`"),
+    default_from(number_parameter("friction", Range::non_negative(), Range::closed(0.0, 2.0),
+                                  "the balls' μ, unless a ball gives its own"),
+                 "`[material]` `friction`"),
+}};
+
+/// One ball of `balls`.
+constexpr std::array<Parameter<PlacedBall>, 6> placed_ball_parameters{{
+    {required(vector_parameter("position", Dimension::length, "mm", {}, Range::closed(-10.0, 10.0),
+                               "its centre, inside the walls")),
+     &PlacedBall::position},
+    {required(quantity_parameter("radius", Dimension::length, "mm", Range::positive(), Range::closed(1e-6, 1.0),
+                                 "R")),
+     &PlacedBall::radius},
+    {vector_parameter("velocity", Dimension::velocity, "m/s", {}, Range::closed(-100.0, 100.0),
+                      "v(−Δt/2) (§3.6)"),
+     &PlacedBall::velocity},
+    {vector_parameter("spin", Dimension::rate, "1/s", {}, Range::closed(-1e6, 1e6), "ω(−Δt/2) in rad/s"),
+     &PlacedBall::spin},
+    {default_from(quantity_parameter("density", Dimension::density, "kg/m3", Range::positive(),
+                                     Range::closed(500.0, 2e4), "its density"),
+                  "the stage's `density`"),
+     &PlacedBall::density},
+    {default_from(number_parameter("friction", Range::non_negative(), Range::closed(0.0, 2.0), "its μ"),
+                  "the stage's `friction`"),
+     &PlacedBall::friction},
+}};
+
 }  // namespace
 
 std::unique_ptr<Stage> make_place_stage(Config& cfg, const StageSetting& setting) {
   const MaterialDefaults& material = setting.material;
   auto s = std::make_unique<PlaceStage>();
   s->first_stage = setting.index == 0;
-  const double density = cfg.quantity("density", Dimension::density, material.density, Range::positive());
-  const double friction = cfg.number("friction", material.friction, Range::non_negative());
+  const double density = read_parameter(cfg, place_parameters[0], material.density);
+  const double friction = read_parameter(cfg, place_parameters[1], material.friction);
   s->allow_overlap = cfg.boolean("allow_overlap", false);
   if (cfg.has("file") == cfg.has("balls"))
     cfg.fail(cfg.has("file") ? "file" : "balls",
@@ -68,18 +102,24 @@ std::unique_ptr<Stage> make_place_stage(Config& cfg, const StageSetting& setting
     for (std::size_t k = 0; k < tables.size(); ++k) {
       Config& b = tables[k];
       PlacedBall ball;
-      ball.position = b.vec3("position", Dimension::length, std::nullopt);
-      ball.radius = b.quantity("radius", Dimension::length, std::nullopt, Range::positive());
-      ball.velocity = b.vec3("velocity", Dimension::velocity, Vec3{});
-      ball.spin = b.vec3("spin", Dimension::rate, Vec3{});
-      ball.density = b.quantity("density", Dimension::density, density, Range::positive());
-      ball.friction = b.number("friction", friction, Range::non_negative());
+      ParameterReader read(b, placed_ball_parameters, ball);
+      read.vector("position");
+      read("radius");
+      read.vector("velocity");
+      read.vector("spin");
+      read("density", density);
+      read("friction", friction);
       ball.origin = cfg.key_path(fmt::format("balls.{}", k));
       b.finish();
       s->balls.push_back(std::move(ball));
     }
   }
   return s;
+}
+
+void describe_place_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`place`", place_parameters);
+  describe_parameters(rows, "`place` `balls`", placed_ball_parameters);
 }
 
 }  // namespace dembreak

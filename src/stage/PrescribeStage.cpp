@@ -5,7 +5,9 @@
 #include <limits>
 
 #include "core/Error.h"
+#include "io/ParameterReader.h"
 #include "region/Region.h"
+#include "stage/StageParameters.h"
 #include "stage/StageRegistry.h"
 
 namespace dembreak {
@@ -82,6 +84,38 @@ class PrescribeStage final : public Stage {
   }
 };
 
+constexpr std::array<Parameter<PrescribeStage>, 4> prescribe_parameters{{
+    {vector_parameter("velocity", Dimension::velocity, "m/s", {}, Range::closed(-100.0, 100.0),
+                      "the selected balls' velocity, held every cycle (without `release`)"),
+     &PrescribeStage::velocity},
+    {vector_parameter("spin", Dimension::rate, "1/s", {}, Range::closed(-1e6, 1e6), "… and their spin, in rad/s"),
+     &PrescribeStage::spin},
+    {required(vector_parameter("lo", Dimension::length, "mm", {}, Range::closed(-10.0, 10.0),
+                               "`region` box: its lower corner …")),
+     &PrescribeStage::lo},
+    {required(vector_parameter("hi", Dimension::length, "mm", {}, Range::closed(-10.0, 10.0),
+                               "… and its upper one, not below `lo`")),
+     &PrescribeStage::hi},
+}};
+
+/// The selections by id (ids below 2^53, exact in a double).
+constexpr std::array<ParameterInfo, 2> prescribe_id_parameters{{
+    required(count_parameter("ids", Range::closed(0.0, 9007199254740992.0), {}, "the balls' ids (or `id_range`, or "
+                             "`region`)")),
+    required(count_parameter("id_range", Range::closed(0.0, 9007199254740992.0), {},
+                             "[first, last]: the balls with ids in it (or `ids`, or `region`)")),
+}};
+
+/// The `region` sphere's.
+constexpr std::array<Parameter<SphereRegion>, 2> prescribe_sphere_parameters{{
+    {required(vector_parameter("centre", Dimension::length, "mm", {}, Range::closed(-10.0, 10.0),
+                               "`region` sphere: its centre …")),
+     &SphereRegion::centre},
+    {required(quantity_parameter("radius", Dimension::length, "mm", Range::positive(), Range::closed(1e-6, 10.0),
+                                 "… and its radius")),
+     &SphereRegion::radius},
+}};
+
 }  // namespace
 
 std::unique_ptr<Stage> make_prescribe_stage(Config& cfg, const StageSetting&) {
@@ -90,14 +124,14 @@ std::unique_ptr<Stage> make_prescribe_stage(Config& cfg, const StageSetting&) {
   if (given != 1)
     cfg.fail(cfg.has("id_range") ? "id_range" : cfg.has("region") ? "region" : "ids",
              "select the balls by exactly one of ids = [...], id_range = [first, last] or region = { ... }");
-  constexpr std::int64_t max_id = std::int64_t{1} << 53;
   if (cfg.has("ids")) {
-    for (const std::int64_t id : cfg.integer_list("ids", 0, max_id)) s->ids.push_back(static_cast<std::uint64_t>(id));
+    for (const std::int64_t id : read_id_list_parameter(cfg, prescribe_id_parameters[0]))
+      s->ids.push_back(static_cast<std::uint64_t>(id));
     std::sort(s->ids.begin(), s->ids.end());
     s->ids.erase(std::unique(s->ids.begin(), s->ids.end()), s->ids.end());
   } else if (cfg.has("id_range")) {
     s->selection = PrescribeStage::Selection::id_range;
-    const std::vector<std::int64_t> range = cfg.integer_list("id_range", 0, max_id);
+    const std::vector<std::int64_t> range = read_id_list_parameter(cfg, prescribe_id_parameters[1]);
     if (range.size() != 2 || range[1] < range[0])
       cfg.fail("id_range", "expected [first, last] with first <= last");
     s->ids = {static_cast<std::uint64_t>(range[0]), static_cast<std::uint64_t>(range[1])};
@@ -105,15 +139,17 @@ std::unique_ptr<Stage> make_prescribe_stage(Config& cfg, const StageSetting&) {
     Config r = cfg.table("region");
     if (r.choice("type", "box", {"box", "sphere"}) == "box") {
       s->selection = PrescribeStage::Selection::box;
-      s->lo = r.vec3("lo", Dimension::length, std::nullopt);
-      s->hi = r.vec3("hi", Dimension::length, std::nullopt);
+      ParameterReader read(r, prescribe_parameters, *s);
+      read.vector("lo");
+      read.vector("hi");
       for (int k = 0; k < 3; ++k)
         if (!(s->hi[k] >= s->lo[k]))
           r.fail("hi", fmt::format("must not be below lo on axis {} ({} < {})", "xyz"[k], s->hi[k], s->lo[k]));
     } else {
       s->selection = PrescribeStage::Selection::sphere;
-      s->sphere.centre = r.vec3("centre", Dimension::length, std::nullopt);
-      s->sphere.radius = r.quantity("radius", Dimension::length, std::nullopt, Range::positive());
+      ParameterReader read(r, prescribe_sphere_parameters, s->sphere);
+      read.vector("centre");
+      read("radius");
     }
     r.finish();
   }
@@ -123,10 +159,17 @@ std::unique_ptr<Stage> make_prescribe_stage(Config& cfg, const StageSetting&) {
       cfg.fail(cfg.has("velocity") ? "velocity" : "spin",
                "a released ball moves on from its current velocity and spin; drop this key or release = true");
   } else {
-    s->velocity = cfg.vec3("velocity", Dimension::velocity, Vec3{});
-    s->spin = cfg.vec3("spin", Dimension::rate, Vec3{});
+    ParameterReader read(cfg, prescribe_parameters, *s);
+    read.vector("velocity");
+    read.vector("spin");
   }
   return s;
+}
+
+void describe_prescribe_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`prescribe`", prescribe_parameters);
+  describe_parameters(rows, "`prescribe`", prescribe_id_parameters);
+  describe_parameters(rows, "`prescribe` `region`", prescribe_sphere_parameters);
 }
 
 }  // namespace dembreak

@@ -75,7 +75,10 @@ class RemoveFloatersStage final : public Stage {
 
 /// The remove_floaters stage's numeric parameters (docs/model.md §5.1 step 5), described once:
 /// the defaults are RemoveFloatersStage's initializers.
-constexpr std::array<Parameter<RemoveFloatersStage>, 3> remove_floaters_parameters{{
+constexpr std::array<Parameter<RemoveFloatersStage>, 4> remove_floaters_parameters{{
+    {count_parameter("min_contacts", Range::closed(1.0, 100.0), Range::closed(1.0, 12.0),
+                     "a ball with fewer contacts than this is a floater (§5.1 step 5: 3)"),
+     &RemoveFloatersStage::min_contacts},
     {count_parameter("max_passes", Range::closed(1.0, 1000.0), Range::closed(1.0, 100.0),
                      "passes of deletion and re-equilibration; after the last, what is left is removed"),
      &RemoveFloatersStage::max_passes},
@@ -91,8 +94,8 @@ constexpr std::array<Parameter<RemoveFloatersStage>, 3> remove_floaters_paramete
 
 std::unique_ptr<Stage> make_remove_floaters_stage(Config& cfg, const StageSetting&) {
   auto s = std::make_unique<RemoveFloatersStage>();
-  s->min_contacts = static_cast<std::uint32_t>(cfg.integer("min_contacts", 3, 1, 100));
   ParameterReader read(cfg, remove_floaters_parameters, *s);
+  read("min_contacts");
   read("max_passes");
   read("pass_cycles");
   // docs/model.md §5.1 step 5 counts contacts with U_n > 0 (tolerance 0); a tolerance also counts

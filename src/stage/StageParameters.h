@@ -46,6 +46,12 @@ inline constexpr ParameterInfo servo_target_parameter =
                                            Range::closed(1e3, 1e9), "σ_req of the wall or group, compression positive")),
                "is tensile: stresses are compression positive and a servo wall cannot pull; give a value >= 0");
 
+/// The vertical axis of a hole (drill, breakout): a point [x, y, z] on it, z not used.
+inline constexpr ParameterInfo vertical_axis_parameter =
+    default_from(vector_parameter("axis", Dimension::length, "mm", {}, Range::closed(-10.0, 10.0),
+                                  "a point [x, y, z] on the hole's vertical axis (z not used)"),
+                 "midway between the lateral walls");
+
 /// Appends the described parameters of the drill stage to the scenario reference (the table binds
 /// to the stage's class, in stage/DrillStage.cpp).
 void describe_drill_parameters(std::vector<DescribedParameter>& rows);
@@ -53,5 +59,19 @@ void describe_drill_parameters(std::vector<DescribedParameter>& rows);
 void describe_expand_parameters(std::vector<DescribedParameter>& rows);
 /// … of the remove_floaters stage (beside the equilibrium criteria it shares with servo).
 void describe_remove_floaters_parameters(std::vector<DescribedParameter>& rows);
+/// … of the other stages, each in its stage's file.
+void describe_cycle_parameters(std::vector<DescribedParameter>& rows);
+void describe_move_wall_parameters(std::vector<DescribedParameter>& rows);
+void describe_strain_cell_parameters(std::vector<DescribedParameter>& rows);
+void describe_friction_parameters(std::vector<DescribedParameter>& rows);
+void describe_bond_strength_parameters(std::vector<DescribedParameter>& rows);
+void describe_bond_distribution_parameters(std::vector<DescribedParameter>& rows);
+void describe_crushing_onset_parameters(std::vector<DescribedParameter>& rows);
+void describe_vtk_parameters(std::vector<DescribedParameter>& rows);
+void describe_place_parameters(std::vector<DescribedParameter>& rows);
+void describe_prescribe_parameters(std::vector<DescribedParameter>& rows);
+void describe_pack_stage_parameters(std::vector<DescribedParameter>& rows);
+void describe_breakout_stage_parameters(std::vector<DescribedParameter>& rows);
+void describe_measure_parameters(std::vector<DescribedParameter>& rows);
 
 }  // namespace dembreak

@@ -55,14 +55,18 @@ std::unique_ptr<Stage> make_stage(Config& cfg, const StageSetting& setting) {
   // `choice` refused every type the table does not list.
   const auto entry =
       std::find_if(stage_types.begin(), stage_types.end(), [&](const StageType& t) { return t.name == type; });
-  std::unique_ptr<Stage> stage = entry->make(cfg, setting);
-  stage->name = cfg.string("name", fmt::format("{}-{}", type, setting.index));
+  const bool named = cfg.has("name");
+  const std::string name = cfg.string("name", fmt::format("{}-{}", type, setting.index));
   // Names address stages in --set (stages.NAME.key; a name of digits only would read as an index)
   // and name kept checkpoint files.
-  if (stage->name.empty() || stage->name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                           "0123456789_-") != std::string::npos ||
-      std::all_of(stage->name.begin(), stage->name.end(), [](char c) { return c >= '0' && c <= '9'; }))
-    cfg.fail("name", fmt::format("'{}': a stage name is letters, digits, '_' and '-', not only digits", stage->name));
+  if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                             "0123456789_-") != std::string::npos ||
+      std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    cfg.fail("name", fmt::format("'{}': a stage name is letters, digits, '_' and '-', not only digits", name));
+  // A named stage's errors and warnings name its keys as --set addresses them.
+  if (named) cfg.address_as("stages." + name);
+  std::unique_ptr<Stage> stage = entry->make(cfg, setting);
+  stage->name = name;
   cfg.finish();
   return stage;
 }

@@ -151,7 +151,7 @@ std::uint64_t equilibrate(StageContext& ctx, const EquilibriumCriteria& eq, std:
 
 std::optional<VerticalAxis> read_vertical_axis(Config& cfg) {
   if (!cfg.has("axis")) return std::nullopt;
-  const Vec3 v = cfg.vec3("axis", Dimension::length, std::nullopt);
+  const Vec3 v = read_vector_parameter(cfg, vertical_axis_parameter, std::nullopt);
   return VerticalAxis{v.x, v.y};
 }
 

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 
+#include "io/ParameterReader.h"
 #include "stage/Progress.h"
+#include "stage/StageParameters.h"
 #include "stage/StageRegistry.h"
 #include "stage/StageSupport.h"
 
@@ -29,17 +31,31 @@ class StrainCellStage final : public Stage {
   }
 };
 
+constexpr std::array<Parameter<StrainCellStage>, 2> strain_cell_parameters{{
+    {required(vector_parameter("compression_rate", Dimension::rate, "1/s", {}, Range::closed(-1e3, 1e3),
+                               "−(dL/dt)/L0 of each axis, compression positive; non-zero only on periodic axes …")),
+     &StrainCellStage::compression_rate},
+    {required(count_parameter("steps", Range::closed(0.0, static_cast<double>(max_stage_steps)), Range::closed(0.0, 1e9),
+                              "… for this many cycles")),
+     &StrainCellStage::steps},
+}};
+
 }  // namespace
 
 std::unique_ptr<Stage> make_strain_cell_stage(Config& cfg, const StageSetting& setting) {
   const Simulation& sim = setting.sim;
   auto s = std::make_unique<StrainCellStage>();
-  s->compression_rate = cfg.vec3("compression_rate", Dimension::rate, std::nullopt);
+  ParameterReader read(cfg, strain_cell_parameters, *s);
+  read.vector("compression_rate");
   for (int k = 0; k < 3; ++k)
     if (s->compression_rate[k] != 0.0 && !sim.domain.periodic[k])
       cfg.fail("compression_rate", fmt::format("axis {} is not periodic (domain.periodic)", "xyz"[k]));
-  s->steps = static_cast<std::uint64_t>(cfg.integer("steps", std::nullopt, 0, max_stage_steps));
+  read("steps");
   return s;
+}
+
+void describe_strain_cell_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`strain_cell`", strain_cell_parameters);
 }
 
 }  // namespace dembreak

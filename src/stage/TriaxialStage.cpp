@@ -14,14 +14,15 @@
 #include <stdexcept>
 #include <thread>
 
-#include "stage/Progress.h"
-#include "stage/StageProgress.h"
-#include "stage/StageRegistry.h"
-#include "stage/StageSupport.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
 #include "io/ParameterReader.h"
 #include "measure/InertialNumber.h"
+#include "stage/Progress.h"
+#include "stage/StageParameters.h"
+#include "stage/StageProgress.h"
+#include "stage/StageRegistry.h"
+#include "stage/StageSupport.h"
 #include "triaxial/TriaxialParameters.h"
 #include "triaxial/TriaxialTest.h"
 
@@ -245,7 +246,7 @@ std::unique_ptr<Stage> make_triaxial_stage(Config& cfg, const StageSetting& sett
   const Simulation& sim = setting.sim;
   auto s = std::make_unique<TriaxialStage>();
   TriaxialSettings& t = s->settings;
-  s->confining_stresses = cfg.quantity_list("confining_stresses", Dimension::stress);
+  s->confining_stresses = read_list_parameter(cfg, confining_stresses_parameter);
   for (std::size_t k = 0; k < s->confining_stresses.size(); ++k) {
     const double v = s->confining_stresses[k];
     if (v < 0.0)

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 
+#include "io/ParameterReader.h"
+#include "stage/StageParameters.h"
 #include "stage/StageRegistry.h"
 #include "stage/VtkOutput.h"
 
@@ -25,6 +27,12 @@ class VtkStage final : public Stage {
   }
 };
 
+constexpr std::array<Parameter<VtkOutput>, 1> vtk_parameters{{
+    {count_parameter("cylinder_segments", Range::closed(8.0, 4096.0), Range::closed(8.0, 1024.0),
+                     "quads around a cylindrical wall"),
+     &VtkOutput::cylinder_segments},
+}};
+
 }  // namespace
 
 std::unique_ptr<Stage> make_vtk_stage(Config& cfg, const StageSetting&) {
@@ -35,10 +43,14 @@ std::unique_ptr<Stage> make_vtk_stage(Config& cfg, const StageSetting&) {
     cfg.fail("collection", fmt::format("'{}' must end in .pvd", s->output.collection));
   // Default: the stage name (read after this factory returns), taken at run time.
   if (cfg.has("prefix")) s->prefix = cfg.output_name("prefix", std::nullopt);
-  s->output.cylinder_segments = static_cast<int>(cfg.integer("cylinder_segments", 64, 8, 4096));
+  ParameterReader(cfg, vtk_parameters, s->output)("cylinder_segments");
   s->output.encoding = read_vtk_encoding(cfg, "format", "compress");
   s->output.contacts = cfg.boolean("contacts", true);
   return s;
+}
+
+void describe_vtk_parameters(std::vector<DescribedParameter>& rows) {
+  describe_parameters(rows, "`vtk`", vtk_parameters);
 }
 
 }  // namespace dembreak

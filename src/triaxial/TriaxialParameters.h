@@ -8,6 +8,11 @@
 
 namespace dembreak {
 
+/// The stage's confining stresses, one test each (TriaxialSettings holds one test's σ3).
+inline constexpr ParameterInfo confining_stresses_parameter =
+    required(list_parameter("confining_stresses", Dimension::stress, "MPa", {}, Range::closed(0.0, 1e9),
+                            "σ3 of each test, compression positive, each once (0: unconfined)"));
+
 inline constexpr std::array<Parameter<TriaxialSettings>, 11> triaxial_parameters{{
     {required(quantity_parameter("strain_rate", Dimension::rate, "1/s", Range::positive(), Range::closed(1e-3, 100.0),
                                  "ε̇_a: each platen moves at ε̇_a H0/2")),

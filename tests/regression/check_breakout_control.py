@@ -67,7 +67,7 @@ bad = [
      r"stage 'breakout': control = \".*\": '.*summary\.json' was analysed with cell_size_m = 0\.001, this stage with 0\.0015"),
     ("missing", ["--set", f"stages.0.control={work / 'nowhere.json'}"],
      r"stage 'breakout': control = \".*nowhere\.json\": '.*nowhere\.json': cannot be opened"),
-    ("factor-alone", ["--set", "stages.0.control_factor=2"], r"stages\.0\.control_factor: applies only with control"),
+    ("factor-alone", ["--set", "stages.0.control_factor=2"], r"stages\.breakout\.control_factor: applies only with control"),
 ]
 for name, extra, pattern in bad:
     proc, _ = analyse(name, extra)

@@ -229,7 +229,7 @@ expect_input_error set_index_past_end "stages\.9\.steps.*past the end" "$SMALL" 
 expect_input_error set_unknown_table  "nosuch: unknown key"            "$SMALL" --set nosuch.key=1
 expect_input_error set_through_scalar "seed\.x"                        "$SMALL" --set seed.x=1
 expect_input_error set_no_value       "--set 'seed'.*key=value"        "$SMALL" --set seed
-expect_input_error set_bad_unit       "stages\.0\.radius_min.*MPa"     "$SMALL" --set "stages.0.radius_min=50 MPa"
+expect_input_error set_bad_unit       "stages\.pack\.radius_min.*MPa"     "$SMALL" --set "stages.0.radius_min=50 MPa"
 expect_input_error set_wrong_type     "material\.friction"             "$SMALL" --set material.friction=true
 
 expect_input_error set_array_index_not_number "domain\.hi.*index" "$SMALL" --set domain.hi.x=1
@@ -279,10 +279,10 @@ if run_ok bonded.a "$BONDED" --threads 2 --set output.history_interval=1; then
       same_events_and_summary "$WORK/bonded.a" "$WORK/bonded.b" cracks.csv
   fi
 fi
-expect_input_error bond_fraction "$(loc bond_bad_fraction stages\\.2\\.fraction):.*\\[0, 1\\]" "$BAD/bond_bad_fraction.toml"
-expect_input_error bond_strength "$(loc bond_bad_tensile_strength stages\\.2\\.tensile_strength):.*>= 0" "$BAD/bond_bad_tensile_strength.toml"
-expect_input_error bond_modulus "$(loc bond_bad_cement_modulus stages\\.2\\.cement_modulus):.*> 0" "$BAD/bond_bad_cement_modulus.toml"
-expect_input_error bond_multiplier "$(loc bond_bad_radius_multiplier stages\\.2\\.radius_multiplier):.*\\(0, 1\\]" "$BAD/bond_bad_radius_multiplier.toml"
+expect_input_error bond_fraction "$(loc bond_bad_fraction stages\\.bond\\.fraction):.*\\[0, 1\\]" "$BAD/bond_bad_fraction.toml"
+expect_input_error bond_strength "$(loc bond_bad_tensile_strength stages\\.bond\\.tensile_strength):.*>= 0" "$BAD/bond_bad_tensile_strength.toml"
+expect_input_error bond_modulus "$(loc bond_bad_cement_modulus stages\\.bond\\.cement_modulus):.*> 0" "$BAD/bond_bad_cement_modulus.toml"
+expect_input_error bond_multiplier "$(loc bond_bad_radius_multiplier stages\\.bond\\.radius_multiplier):.*\\(0, 1\\]" "$BAD/bond_bad_radius_multiplier.toml"
 
 # ---------------------------------------------------------------- grain crushing ----------
 CRUSHING="$SCEN/crushing.toml"
@@ -450,13 +450,13 @@ assert s["bonds"]["installed"] > 0' "$OUT/summary.json"
   expect_input_error hole_too_large "stage 'd': radius = 0.004 m leaves .* of rock to wall .*min_rock_diameters" \
     "$WORK/hole_too_large.toml"
   on_specimen ratio_radius_in_hole 'type = "drill"\nname = "d"\nradius = "2 mm"\nratio_radius = "1.5 mm"'
-  expect_input_error ratio_radius_in_hole "$(loc ratio_radius_in_hole stages\\.0\\.ratio_radius):.*0\\.0015 m must exceed the hole radius 0\\.002 m" \
+  expect_input_error ratio_radius_in_hole "$(loc ratio_radius_in_hole stages\\.d\\.ratio_radius):.*0\\.0015 m must exceed the hole radius 0\\.002 m" \
     "$WORK/ratio_radius_in_hole.toml"
   on_specimen risnes_collapse 'type = "measure"\nname = "m"\nregions = "rings"\nradii = ["2 mm", "4 mm"]\nrisnes = { inner_radius = "2 mm", outer_radius = "5 mm", outer_stress = "2000 MPa" }'
-  expect_input_error risnes_collapse "$(loc risnes_collapse stages\\.0\\.risnes\\.outer_stress):.*collapse load" \
+  expect_input_error risnes_collapse "$(loc risnes_collapse stages\\.m\\.risnes\\.outer_stress):.*collapse load" \
     "$WORK/risnes_collapse.toml"
   on_specimen kirsch_in_hole 'type = "measure"\nname = "m"\ninner_radius = "1 mm"\nouter_radius = "3 mm"\nkirsch = { sigma_H = "40 MPa", sigma_h = "20 MPa", sigma_v = "30 MPa", hole_radius = "2 mm" }'
-  expect_input_error kirsch_in_hole "$(loc kirsch_in_hole stages\\.0\\.inner_radius):.*inside the hole" \
+  expect_input_error kirsch_in_hole "$(loc kirsch_in_hole stages\\.m\\.inner_radius):.*inside the hole" \
     "$WORK/kirsch_in_hole.toml"
   # properties_from: the analytic material of a triaxial run's summary.json (MaterialProperties.h)
   printf '{"triaxial": {"cohesion_Pa": 2e6, "friction_angle_deg": 40.0, "peaks": [{"sigma3_Pa": 0.0, "poisson": 6.0}]}}\n' \
@@ -464,25 +464,25 @@ assert s["bonds"]["installed"] > 0' "$OUT/summary.json"
   printf '{"stages": []}\n' >"$WORK/no_triaxial.json"
   risnes_from='type = "measure"\nname = "m"\nregions = "rings"\nradii = ["2 mm", "4 mm"]\nrisnes = { inner_radius = "2 mm", outer_radius = "5 mm", outer_stress = "5 MPa"'
   on_specimen risnes_from_and_value "$risnes_from, cohesion = \"4 MPa\", properties_from = \"$WORK/no_triaxial.json\" }"
-  expect_input_error risnes_from_and_value "$(loc risnes_from_and_value stages\\.0\\.risnes\\.cohesion):.*either this value or properties_from" \
+  expect_input_error risnes_from_and_value "$(loc risnes_from_and_value stages\\.m\\.risnes\\.cohesion):.*either this value or properties_from" \
     "$WORK/risnes_from_and_value.toml"
   on_specimen risnes_from_missing "$risnes_from, properties_from = \"$WORK/nothing.json\" }"
-  expect_input_error risnes_from_missing "$(loc risnes_from_missing stages\\.0\\.risnes\\.properties_from):.*nothing\\.json': no such file" \
+  expect_input_error risnes_from_missing "$(loc risnes_from_missing stages\\.m\\.risnes\\.properties_from):.*nothing\\.json': no such file" \
     "$WORK/risnes_from_missing.toml"
   on_specimen risnes_from_no_triaxial "$risnes_from, properties_from = \"$WORK/no_triaxial.json\" }"
-  expect_input_error risnes_from_no_triaxial "$(loc risnes_from_no_triaxial stages\\.0\\.risnes\\.properties_from):.*no triaxial block" \
+  expect_input_error risnes_from_no_triaxial "$(loc risnes_from_no_triaxial stages\\.m\\.risnes\\.properties_from):.*no triaxial block" \
     "$WORK/risnes_from_no_triaxial.toml"
   on_specimen risnes_from_unconfined "$risnes_from, properties_from = \"$WORK/unconfined_only.json\" }"
-  expect_input_error risnes_from_unconfined "$(loc risnes_from_unconfined stages\\.0\\.risnes\\.properties_from):.*no confined test" \
+  expect_input_error risnes_from_unconfined "$(loc risnes_from_unconfined stages\\.m\\.risnes\\.properties_from):.*no confined test" \
     "$WORK/risnes_from_unconfined.toml"
   on_specimen fit_range_alone "$risnes_from, fit_sigma3_max = \"10 MPa\" }"
-  expect_input_error fit_range_alone "$(loc fit_range_alone stages\\.0\\.risnes\\.fit_sigma3_max):.*only with properties_from" \
+  expect_input_error fit_range_alone "$(loc fit_range_alone stages\\.m\\.risnes\\.fit_sigma3_max):.*only with properties_from" \
     "$WORK/fit_range_alone.toml"
   on_specimen poisson_source_alone "$risnes_from, poisson_source = \"bulk\" }"
-  expect_input_error poisson_source_alone "$(loc poisson_source_alone stages\\.0\\.risnes\\.poisson_source):.*only with properties_from" \
+  expect_input_error poisson_source_alone "$(loc poisson_source_alone stages\\.m\\.risnes\\.poisson_source):.*only with properties_from" \
     "$WORK/poisson_source_alone.toml"
   on_specimen kirsch_fit_range 'type = "measure"\nname = "m"\ninner_radius = "3 mm"\nouter_radius = "4 mm"\nkirsch = { sigma_H = "40 MPa", sigma_h = "20 MPa", sigma_v = "30 MPa", hole_radius = "2 mm", properties_from = "'"$WORK/unconfined_only.json"'", fit_sigma3_max = "10 MPa" }'
-  expect_input_error kirsch_fit_range "$(loc kirsch_fit_range stages\\.0\\.kirsch\\.fit_sigma3_max):.*risnes table only" \
+  expect_input_error kirsch_fit_range "$(loc kirsch_fit_range stages\\.m\\.kirsch\\.fit_sigma3_max):.*risnes table only" \
     "$WORK/kirsch_fit_range.toml"
   printf '[material]\ncontact_modulus = 1e9\n' >>"$WORK/from_specimen.toml"
   expect_input_error specimen_with_material "from_specimen\.toml:[0-9]+:[0-9]+: material: comes from the specimen" \
@@ -501,16 +501,16 @@ expect_input_error triaxial_no_walls "stages\\.0\\.axis: a triaxial test needs e
 # The place and prescribe stages: the key, or the ball (index, key or file line, position) and
 # what it meets; before the run when the scenario alone decides it (the first stage places into the
 # model as the scenario gives it), else when the stage runs.
-expect_input_error place_negative_radius "$(loc place_negative_radius stages\\.0\\.balls\\.1\\.radius): .*out of range" "$BAD/place_negative_radius.toml"
-expect_input_error place_overlap "place_overlap\\.toml: stages\\.0: stage 'pair': ball 1 \\(stages\\.0\\.balls\\.1\\) at \\(0\\.0055, 0\\.005, 0\\.005\\) m, radius 0\\.001 m, overlaps ball 0 of this stage" "$BAD/place_overlap.toml"
-expect_input_error place_outside_wall "place_outside_wall\\.toml: stages\\.0: stage 'ball': ball 0 .* overlaps wall 'zmax' by 0\\.0005 m" "$BAD/place_outside_wall.toml"
-expect_input_error place_into_pack "stage 'extra': ball 0 \\(stages\\.1\\.balls\\.0\\) at \\(0\\.005, 0\\.005, 0\\.005\\) m, radius 0\\.002 m, overlaps ball id [0-9]+" "$BAD/place_into_pack.toml"
-expect_input_error place_file_missing "$(loc place_file stages\\.0\\.file): ball file '[^']*/no-such-balls\\.csv': cannot open it" "$BAD/place_file.toml"
+expect_input_error place_negative_radius "$(loc place_negative_radius stages\\.pair\\.balls\\.1\\.radius): .*out of range" "$BAD/place_negative_radius.toml"
+expect_input_error place_overlap "place_overlap\\.toml: stages\\.pair: stage 'pair': ball 1 \\(stages\\.pair\\.balls\\.1\\) at \\(0\\.0055, 0\\.005, 0\\.005\\) m, radius 0\\.001 m, overlaps ball 0 of this stage" "$BAD/place_overlap.toml"
+expect_input_error place_outside_wall "place_outside_wall\\.toml: stages\\.ball: stage 'ball': ball 0 .* overlaps wall 'zmax' by 0\\.0005 m" "$BAD/place_outside_wall.toml"
+expect_input_error place_into_pack "stage 'extra': ball 0 \\(stages\\.extra\\.balls\\.0\\) at \\(0\\.005, 0\\.005, 0\\.005\\) m, radius 0\\.002 m, overlaps ball id [0-9]+" "$BAD/place_into_pack.toml"
+expect_input_error place_file_missing "$(loc place_file stages\\.from-file\\.file): ball file '[^']*/no-such-balls\\.csv': cannot open it" "$BAD/place_file.toml"
 printf 'x,y,z,radius\n0.005,0.005,0.005,-0.001\n' >"$WORK/negative_radius.csv"
-expect_input_error place_file_negative_radius "stages\\.0\\.file: ball file '.*negative_radius\\.csv':2: radius -0\\.001 m must be positive" \
+expect_input_error place_file_negative_radius "stages\\.from-file\\.file: ball file '.*negative_radius\\.csv':2: radius -0\\.001 m must be positive" \
   "$BAD/place_file.toml" --set "stages.0.file=$WORK/negative_radius.csv"
 expect_input_error prescribe_unknown_id "stage 'hold': ids: ball id 5 does not exist \\(the model holds 2 balls, ids up to 1\\)" "$BAD/prescribe_unknown_id.toml"
-expect_input_error prescribe_two_selections "$(loc prescribe_two_selections stages\\.1\\.id_range): select the balls by exactly one of" "$BAD/prescribe_two_selections.toml"
+expect_input_error prescribe_two_selections "$(loc prescribe_two_selections stages\\.hold\\.id_range): select the balls by exactly one of" "$BAD/prescribe_two_selections.toml"
 
 # ---------------------------------------------------------------- analytic solutions -------
 # analytic ARGS...: dembreak analytic ARGS; sets RC, AOUT (stdout file), AERR (stderr file).
@@ -586,7 +586,7 @@ expect_input_error density_1e-300 "material\.density: value 1e-300 .*outside the
   "$SMALL" --set "material.density=1e-300"
 expect_input_error modulus_1e300 "material\.contact_modulus: value 1e\+300 .*outside the magnitudes" \
   "$SMALL" --set "material.contact_modulus=1e300"
-expect_input_error radius_1e-300 "stages\.0\.radius_min: value 1e-300 .*outside the magnitudes" \
+expect_input_error radius_1e-300 "stages\.pack\.radius_min: value 1e-300 .*outside the magnitudes" \
   "$SMALL" --set "stages.0.radius_min=1e-300"
 expect_input_error timestep_1e-300 "integration\.timestep: value 1e-300 .*outside the magnitudes" \
   "$SMALL" --set "integration.timestep=1e-300"
@@ -604,7 +604,7 @@ check "validate accepts the quick breakout and lists its stages by name" \
   bash -c '[[ $0 -eq 0 ]] && grep -q "valid; 20 stages: generate, expand" "$1"' "$RC" "$VOUT"
 validate hole "$QUICK_BREAKOUT" --set "stages.drill.radius=2.5 cm" --set "stages.drill.ratio_radius=3 cm"
 check "validate refuses a hole that leaves too little rock, naming the stage, within 2 s (exit $RC, ${VSECONDS} s)" \
-  bash -c '[[ $0 -eq 2 && $2 -le 2 ]] && grep -q "stages.12: stage .drill.: radius = 0.025 m leaves" "$1"' "$RC" "$VERR" "$VSECONDS"
+  bash -c '[[ $0 -eq 2 && $2 -le 2 ]] && grep -q "stages.drill: stage .drill.: radius = 0.025 m leaves" "$1"' "$RC" "$VERR" "$VSECONDS"
 validate byname "$QUICK_BREAKOUT" --set "stages.far-field.targets.x=60 MPa" --set "stages.breakout.threshold=0.01"
 check "--set addresses stages by name" bash -c '[[ $0 -eq 0 ]]' "$RC"
 validate badname "$QUICK_BREAKOUT" --set "stages.far-feild.targets.x=60 MPa"
@@ -617,7 +617,7 @@ check "validate prints no input warning for the quick breakout" bash -c '[[ $0 -
 validate plausible "$QUICK_BREAKOUT" --set "stages.far-field.targets.x=50"
 check "validate warns of targets.x = 50 (50 Pa) with the unit meant, and accepts it (exit $RC)" \
   bash -c '[[ $0 -eq 0 ]] && grep -q "valid; 20 stages" "$2" &&
-           grep -Eq "^dembreak: warning: .*stages\.[0-9]+\.targets\.x: 50 \(50 Pa\) is outside the plausible range \[0\.001, 1000\] MPa; did you mean \"50 MPa\"\?$" "$1" &&
+           grep -Eq "^dembreak: warning: .*stages\.far-field\.targets\.x: 50 \(50 Pa\) is outside the plausible range \[0\.001, 1000\] MPa; did you mean \"50 MPa\"\?$" "$1" &&
            [[ $(wc -l < "$1") -eq 1 ]]' "$RC" "$VERR" "$VOUT"
 # A run lists its input warnings in summary.json (a sweep reads them there), and prints them once.
 if run_ok warned "$SCEN/small.toml" --set "material.friction=3"; then
@@ -629,7 +629,7 @@ assert open(sys.argv[2]).read().count("is outside the plausible range") == 1' "$
 fi
 validate hard "$QUICK_BREAKOUT" --set "stages.breakout.threshold=-0.01"
 check "a value outside the hard range of its description is refused with the key and value (exit $RC)" \
-  bash -c '[[ $0 -eq 2 ]] && grep -q "stages\.[0-9]*\.threshold: value -0.01 is out of range: allowed > 0" "$1"' "$RC" "$VERR"
+  bash -c '[[ $0 -eq 2 ]] && grep -q "stages\.breakout\.threshold: value -0.01 is out of range: allowed > 0" "$1"' "$RC" "$VERR"
 # Outputs stay inside --out and never overwrite the run's own files.
 for bad in "stages.drilled.file=../x.ckpt" "stages.drilled.file=/tmp/x.ckpt" "stages.final.directory=../vtk" \
            "stages.fig6.output=../x.png" "stages.drilled.file=summary.json" "stages.breakout.report_file=sub/../../x.json" \

@@ -145,6 +145,13 @@ TEST(unitParameters, EveryDefaultLiesInsideItsRanges) {
     EXPECT_FALSE(r.info.meaning.empty()) << name;
     EXPECT_NO_THROW((void)unit_factor(r.info.unit, r.info.dimension)) << name;
     if (r.info.required || !r.info.default_text.empty()) continue;
+    if (r.vector_fallback) {
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_TRUE(r.info.hard.contains((*r.vector_fallback)[k])) << name << " component " << k;
+        EXPECT_TRUE(r.info.plausible.contains((*r.vector_fallback)[k])) << name << " component " << k;
+      }
+      continue;
+    }
     EXPECT_TRUE(r.info.hard.contains(r.fallback)) << name << " = " << r.fallback;
     EXPECT_TRUE(r.info.plausible.contains(r.fallback)) << name << " = " << r.fallback;
   }
@@ -173,6 +180,42 @@ targets = { x = 50, y = "20 MPa", z = "30 MPa" }
             "w.toml:9:17: crushing.mean_strength: 60 (60 Pa) is outside the plausible range [1, 2000] MPa; did you "
             "mean \"60 MPa\"?");
   EXPECT_EQ(sc.input_warnings[1],
-            "w.toml:14:17: stages.0.targets.x: 50 (50 Pa) is outside the plausible range [0.001, 1000] MPa; did you "
-            "mean \"50 MPa\"?");
+            "w.toml:14:17: stages.far-field.targets.x: 50 (50 Pa) is outside the plausible range [0.001, 1000] MPa; "
+            "did you mean \"50 MPa\"?");
+}
+
+// A named stage's keys are named as --set addresses them; an unnamed stage's by its index.
+TEST(unitParameters, MessagesNameAStageByItsNameOrItsIndex) {
+  const std::string head = "[domain]\nhi = [\"1 cm\", \"1 cm\", \"1 cm\"]\n[material]\ncontact_modulus = \"7 GPa\"\n";
+  EXPECT_CONTAINS(error_of([&] {
+                    (void)parse_scenario(toml::parse(head + "[[stages]]\nname = \"settle\"\ntype = \"cycle\"\n"
+                                                            "steps = -1\n"),
+                                         "s.toml");
+                  }),
+                  "stages.settle.steps");
+  EXPECT_CONTAINS(error_of([&] {
+                    (void)parse_scenario(toml::parse(head + "[[stages]]\ntype = \"cycle\"\nsteps = -1\n"), "s.toml");
+                  }),
+                  "stages.0.steps");
+}
+
+// An [x, y, z] value is checked component by component and a list element by element, each
+// message naming the component or element.
+TEST(unitParameters, VectorsAndListsAreCheckedElementByElement) {
+  const std::string head = "[domain]\nhi = [\"1 cm\", \"1 cm\", \"1 cm\"]\n[material]\ncontact_modulus = \"7 GPa\"\n";
+  const Scenario sc = parse_scenario(toml::parse(head + "[integration]\ngravity = [0, 0, -9810]\n"
+                                                        "[[stages]]\ntype = \"triaxial\"\nstrain_rate = 0.1\n"
+                                                        "confining_stresses = [\"2 MPa\", \"2 GPa\"]\n"
+                                                        "[[stages]]\ntype = \"cycle\"\nsteps = 1\n"),
+                                     "v.toml");
+  ASSERT_EQ(sc.input_warnings.size(), 2u);
+  EXPECT_CONTAINS(sc.input_warnings[0], "integration.gravity: component z: -9810 (-9810 m/s2) is outside");
+  EXPECT_CONTAINS(sc.input_warnings[1], "stages.0.confining_stresses: element 1: 2 GPa (2000000000 Pa) is outside the plausible range [0, 1000] MPa");
+  EXPECT_CONTAINS(error_of([&] {
+                    (void)parse_scenario(toml::parse(head + "[[walls]]\nname = \"w\"\npoint = [0, 0, 0]\n"
+                                                            "normal = [0, 0, 1]\nhalf_extent = [1, -1, 0]\n"
+                                                            "[[stages]]\ntype = \"cycle\"\nsteps = 1\n"),
+                                         "v.toml");
+                  }),
+                  "walls.0.half_extent: component y = -1 m is out of range");
 }

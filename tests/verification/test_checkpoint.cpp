@@ -337,6 +337,11 @@ TEST_F(CheckpointTest, DamagedFilesAreRefusedWithTheirFault) {
   tampered([](Simulation& m) { m.contact_law.model = static_cast<ContactModel>(5); }, "unknown contact law");
   tampered([](Simulation& m) { m.contact_law.linear.convention = static_cast<StiffnessConvention>(9); },
            "unknown stiffness convention");
+  // Settings outside the allowed range of their scenario descriptions (io/ParameterTable.h).
+  tampered([](Simulation& m) { m.crushing.settings.mean_strength = -1.0; },
+           "[crushing] mean_strength = -1 Pa is outside its allowed range");
+  tampered([](Simulation& m) { m.integration.local_damping = 1.5; }, "[integration] local_damping = 1.5");
+  tampered([](Simulation& m) { m.neighbor.skin = -1e-3; }, "[neighbor] skin = -0.001 m");
   // The good file still loads.
   Simulation target;
   RunPosition pos;
