@@ -148,6 +148,12 @@ def value_probes(pr, base, run, specimen=None):
         extra = ("--set", f'specimen="{specimen}"')
 
     def probe(klass, key, value, names):
+        # A named stage's keys are named stages.NAME.… in messages, as --set takes them.
+        m = re.match(r"^stages\.([0-9]+)\.(.*)$", key)
+        stages = table.get("stages", [])
+        if m and int(m.group(1)) < len(stages) and isinstance(stages[int(m.group(1))].get("name"), str):
+            name = stages[int(m.group(1))]["name"]
+            names = names + [n.replace(f"stages.{m.group(1)}.", f"stages.{name}.", 1) for n in names]
         pr.scenario(klass, base, run, key, value, names, extra)
 
     for key, value in leaves(table):

@@ -50,27 +50,29 @@ class BondStage final : public Stage {
 Distribution read_distribution(Config& cfg, const ParameterInfo& p) {
   if (!cfg.is_table(p.key)) return Distribution::constant(read_parameter(cfg, p, std::nullopt));
   Config t = cfg.table(p.key);
-  const auto value = [&](std::string_view key, Range hard) {
+  const auto value = [&](std::string_view key, Range hard, Range plausible) {
     ParameterInfo q = p;
     q.hard = hard;
+    q.plausible = plausible;
     return read_parameter(t, key, q, std::nullopt);
   };
   Distribution d;
   const std::string kind = t.choice("distribution", std::nullopt, {"constant", "uniform", "normal", "weibull"});
   if (kind == "constant") {
-    d = Distribution::constant(value("value", p.hard));
+    d = Distribution::constant(value("value", p.hard, p.plausible));
   } else if (kind == "uniform") {
     d.kind = Distribution::Kind::uniform;
-    d.a = value("min", p.hard);
-    d.b = value("max", p.hard);
+    d.a = value("min", p.hard, p.plausible);
+    d.b = value("max", p.hard, p.plausible);
     if (!(d.b > d.a)) t.fail("max", fmt::format("{} must exceed min = {}", d.b, d.a));
   } else if (kind == "normal") {
     d.kind = Distribution::Kind::normal;
-    d.a = value("mean", p.hard);
-    d.b = value("sd", Range::non_negative());
+    d.a = value("mean", p.hard, p.plausible);
+    // A spread of 0 is the constant law.
+    d.b = value("sd", Range::non_negative(), Range::closed(0.0, p.plausible.hi));
   } else {
     d.kind = Distribution::Kind::weibull;
-    d.a = value("mean", Range::positive());
+    d.a = value("mean", Range::positive(), p.plausible);
     d.b = read_parameter(t, weibull_modulus_parameter, default_weibull_modulus);
   }
   t.finish();
