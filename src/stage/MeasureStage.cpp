@@ -625,8 +625,9 @@ std::unique_ptr<Stage> make_measure_stage(Config& cfg, const StageSetting&) {
 
 void describe_measure_parameters(std::vector<DescribedParameter>& rows) {
   describe_parameters(rows, "`measure`", measure_parameters);
-  for (const std::size_t k : {0, 1, 5}) rows.push_back({"`measure`", measure_region_parameters[k], 0.0, std::nullopt});
-  for (const std::size_t k : {2, 3, 4})
+  for (const std::size_t k : {std::size_t{0}, std::size_t{1}, std::size_t{5}})
+    rows.push_back({"`measure`", measure_region_parameters[k], 0.0, std::nullopt});
+  for (const std::size_t k : {std::size_t{2}, std::size_t{3}, std::size_t{4}})
     rows.push_back({"`measure` `grid`", measure_region_parameters[k], 0.0, std::nullopt});
   describe_parameters(rows, "`measure` `kirsch`", kirsch_parameters);
   rows.push_back({"`measure` `kirsch`, `risnes`", analytic_poisson_parameter, default_poisson_ratio, std::nullopt});
