@@ -131,11 +131,6 @@ void parse_walls(Config& root, Simulation& sim) {
     for (const auto& other : sim.walls)
       if (other.name == name) w.fail("name", fmt::format("a wall named '{}' already exists", name));
     const std::string shape = w.choice("type", "plane", {"plane", "cylinder"});
-    const auto info = [](std::string_view key) -> const ParameterInfo& {
-      for (const ParameterInfo& p : wall_optional_parameters)
-        if (p.key == key) return p;
-      throw std::logic_error("no wall parameter " + std::string(key));
-    };
     Wall wall;
     ParameterReader read(w, wall_parameters, wall);
     if (shape == "plane") {
@@ -143,7 +138,7 @@ void parse_walls(Config& root, Simulation& sim) {
       const Vec3 normal = read.vector("normal", std::nullopt);
       wall = Wall(name, point, normal);
       if (w.has("half_extent")) {
-        const Vec3 e = read_vector_parameter(w, info("half_extent"), std::nullopt);
+        const Vec3 e = read_vector_parameter(w, wall_optional_parameters[0], std::nullopt);
         if (!(e.x > 0 && e.y > 0)) w.fail("half_extent", "the first two half-extents must be positive");
         wall.half_extent = std::array<double, 2>{e.x, e.y};
       }
@@ -152,12 +147,12 @@ void parse_walls(Config& root, Simulation& sim) {
       const Vec3 axis = read.vector("axis");
       if (!(norm(axis) > 0.0)) w.fail("axis", "must be a non-zero vector");
       wall = Wall::cylinder(name, point, axis, read("radius"), w.boolean("inside", true));
-      if (const auto half_length = read_parameter_if_given(w, info("half_length")))
+      if (const auto half_length = read_parameter_if_given(w, wall_optional_parameters[1]))
         wall.half_extent = std::array<double, 2>{*half_length, 0.0};
     }
     read("velocity");
     read("friction");
-    wall.area = read_parameter_if_given(w, info("area"));
+    wall.area = read_parameter_if_given(w, wall_optional_parameters[2]);
     w.finish();
     sim.walls.push_back(std::move(wall));
   }

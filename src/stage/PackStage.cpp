@@ -155,8 +155,8 @@ std::unique_ptr<Stage> make_pack_stage(Config& cfg, const StageSetting& setting)
                                             p.target_porosity));
   // The ball count is bounded before anything is allocated: (1 − n_t) V / ⟨V⟩ balls (§5.1 step 2)
   // at about 1.5 kB each (the full-scale far field's resident memory per ball).
-  const std::uint64_t max_particles =
-      static_cast<std::uint64_t>(ParameterReader(cfg, pack_stage_parameters, *s)("max_particles"));
+  ParameterReader(cfg, pack_stage_parameters, *s)("max_particles");
+  const std::uint64_t max_particles = s->max_particles;
   {
     const double mean_volume = p.size_distribution
                                    ? p.size_distribution->mean_volume()
