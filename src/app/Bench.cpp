@@ -12,6 +12,8 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include "checkpoint/Checkpoint.h"
+#include "core/Error.h"
 #include "core/Random.h"
 #include "engine/Simulation.h"
 #include "io/PackingFile.h"
@@ -126,6 +128,33 @@ std::uint64_t peak_resident_bytes() {
   return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024;  // kB on Linux
 }
 
+/// The dense packing of `o.particles` balls from `o.seed`: read from the checkpoint
+/// `o.dense_packing` when that file exists (and was written for the same N and seed), else built
+/// and, with the option, written there, so that repeated runs at a large N skip the construction
+/// (18 min at a million balls). Returns whether it was read.
+bool dense_packing(Simulation& sim, const BenchOptions& o) {
+  const std::string tag = fmt::format("dembreak bench dense packing: particles = {}, seed = {}", o.particles, o.seed);
+  if (o.dense_packing && std::filesystem::exists(*o.dense_packing)) {
+    RunPosition pos;
+    read_checkpoint(*o.dense_packing, sim, pos);
+    if (pos.resolved_scenario != tag) {
+      const bool from_bench = pos.resolved_scenario.starts_with("dembreak bench dense packing: ");
+      throw InputError("--dense-packing " + o.dense_packing->string() + ": the file holds " +
+                       (from_bench ? "the packing of " + pos.resolved_scenario.substr(30) : std::string("another model")) +
+                       ", not that of particles = " + std::to_string(o.particles) + ", seed = " +
+                       std::to_string(o.seed) + "; remove it or give another file");
+    }
+    return true;
+  }
+  build_dense_packing(sim, o.particles, o.seed);
+  if (o.dense_packing) {
+    RunPosition pos;
+    pos.resolved_scenario = tag;
+    write_checkpoint(*o.dense_packing, sim, pos);
+  }
+  return false;
+}
+
 }  // namespace
 
 nlohmann::json run_benchmark(const BenchOptions& o) {
@@ -137,10 +166,11 @@ nlohmann::json run_benchmark(const BenchOptions& o) {
 #endif
   Simulation sim;
   const auto t_setup = std::chrono::steady_clock::now();
+  bool packing_read = false;
   if (o.packing)
     build_peer_packing(sim, o);
   else
-    build_dense_packing(sim, o.particles, o.seed);
+    packing_read = dense_packing(sim, o);
   const double bonded_fraction = o.production ? 0.3 : o.bonded_fraction;
   if (o.production)
     for (std::size_t i = 0; i < sim.particles.size(); ++i) sim.particles.friction[i] = 1.5;  // Table 1
@@ -227,6 +257,8 @@ nlohmann::json run_benchmark(const BenchOptions& o) {
       {"steps", o.steps},
       {"seconds", seconds},
       {"setup_seconds", setup_s},
+      {"dense_packing", o.dense_packing ? o.dense_packing->string() : ""},
+      {"dense_packing_read", packing_read},
       {"neighbor_rebuilds", sim.counters.rebuilds - rebuilds0},
       {"bonded_fraction", bonded_fraction},
       {"bonds_intact", sim.bonds.intact_count()},

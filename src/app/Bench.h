@@ -16,6 +16,8 @@ struct BenchOptions {
   int threads = 0;
   std::uint64_t seed = 1;
   std::optional<std::filesystem::path> packing;
+  /// Checkpoint of the dense packing: read when it exists, else written after the construction.
+  std::optional<std::filesystem::path> dense_packing;
   double bonded_fraction = 0.0;  ///< fraction of contacts given a parallel bond before timing
   bool crushing = false;         ///< the crushing test every step (no grain strong enough to crush)
   /// The base case's mix on the dense packing: 30 % of the contacts bonded with Table 1 cement,

@@ -150,6 +150,11 @@ int main(int argc, char** argv) {
   bench->add_option("--threads", bo.threads, "OpenMP threads (0 = all cores)")->check(whole_number(0));
   bench->add_option("--seed", bo.seed, "seed of the packing")->capture_default_str();
   bench->add_option("--packing", packing, "packing file '# Lx Ly Lz N' + 'x y z r' (periodic, peers' setup)");
+  std::string dense_packing;
+  bench->add_option("--dense-packing", dense_packing,
+                    "checkpoint of the dense packing: read if FILE exists (written for the same --particles and "
+                    "--seed), else built and written there, so that repeated runs skip the construction")
+      ->excludes("--packing");
   bench->add_option("--bonded-fraction", bo.bonded_fraction, "fraction of contacts bonded (Table 1 cement)")
       ->check(CLI::Range(0.0, 1.0));
   bench->add_flag("--crushing", bo.crushing, "run the grain-crushing test every step (strengths too high to crush)");
@@ -274,6 +279,7 @@ int main(int argc, char** argv) {
     if (*bench) {
       set_threads(bo.threads);
       if (!packing.empty()) bo.packing = packing;
+      if (!dense_packing.empty()) bo.dense_packing = dense_packing;
       if (bo.particles < 2) throw InputError("--particles must be at least 2");
       if (!write_packing_path.empty()) {
         const nlohmann::json w = write_peer_packing(bo, write_packing_path);
