@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string_view>
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -133,14 +134,16 @@ std::uint64_t peak_resident_bytes() {
 /// and, with the option, written there, so that repeated runs at a large N skip the construction
 /// (18 min at a million balls). Returns whether it was read.
 bool dense_packing(Simulation& sim, const BenchOptions& o) {
-  const std::string tag = fmt::format("dembreak bench dense packing: particles = {}, seed = {}", o.particles, o.seed);
+  constexpr std::string_view prefix = "dembreak bench dense packing: ";
+  const std::string tag = fmt::format("{}particles = {}, seed = {}", prefix, o.particles, o.seed);
   if (o.dense_packing && std::filesystem::exists(*o.dense_packing)) {
     RunPosition pos;
     read_checkpoint(*o.dense_packing, sim, pos);
     if (pos.resolved_scenario != tag) {
-      const bool from_bench = pos.resolved_scenario.starts_with("dembreak bench dense packing: ");
+      const bool from_bench = pos.resolved_scenario.starts_with(prefix);
       throw InputError("--dense-packing " + o.dense_packing->string() + ": the file holds " +
-                       (from_bench ? "the packing of " + pos.resolved_scenario.substr(30) : std::string("another model")) +
+                       (from_bench ? "the packing of " + pos.resolved_scenario.substr(prefix.size())
+                                   : std::string("another model")) +
                        ", not that of particles = " + std::to_string(o.particles) + ", seed = " +
                        std::to_string(o.seed) + "; remove it or give another file");
     }
