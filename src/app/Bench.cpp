@@ -263,6 +263,7 @@ nlohmann::json run_benchmark(const BenchOptions& o) {
       {"dense_packing", o.dense_packing ? o.dense_packing->string() : ""},
       {"dense_packing_read", packing_read},
       {"neighbor_rebuilds", sim.counters.rebuilds - rebuilds0},
+      {"kinetic_energy_J", sim.kinetic_energy()},  // the end state, to compare runs bit for bit
       {"bonded_fraction", bonded_fraction},
       {"bonds_intact", sim.bonds.intact_count()},
       {"crushing", o.crushing || o.production},

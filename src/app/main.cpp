@@ -166,7 +166,8 @@ int main(int argc, char** argv) {
   bench->add_option("--write-packing", write_packing_path,
                     "build the peers' periodic packing of --particles balls (--seed) and write it as FILE, FILE.lammps "
                     "(LAMMPS/LIGGGHTS data) and FILE.contacts; time nothing")
-      ->excludes("--packing");
+      ->excludes("--packing")
+      ->excludes("--dense-packing");
   add_analytic_command(app);
 
   auto* calibrate = app.add_subcommand(

@@ -757,7 +757,7 @@ check "bench --production: exit 0, about 30 % of the contacts bonded and 1–5 %
 assert r["benchmark"] == "production" and r["bonded_fraction"] == 0.3 and r["bonds_intact"] > 0.2 * r["contacts"], r
 assert 0.01 * n <= r["crushed"] <= 0.05 * n, r["crushed"]' "$WORK/bench.json"
 # --dense-packing: the first run builds the packing and writes it, the second reads it and runs the
-# same model (the same contacts, crushed grains, bonds and time step); another N is refused.
+# same model (the same end state, to the last bit of its kinetic energy); another N is refused.
 for k in 1 2; do
   timeout 120 "$DEMBREAK" bench --production --particles 2000 --steps 100 --warmup 50 --threads 1 --json \
     --dense-packing "$WORK/dense-2000.ckpt" >"$WORK/bench-dense-$k.json" 2>"$WORK/bench-dense-$k.stderr"
@@ -765,7 +765,8 @@ done
 check "bench --dense-packing: written once, then read; both runs equal to the one without it" \
   python3 -c 'import json,sys; a, b, c = (json.load(open(f)) for f in sys.argv[1:4])
 assert not a["dense_packing_read"] and b["dense_packing_read"], (a, b)
-for k in ("contacts", "crushed", "bonds_intact", "timestep_s", "candidate_pairs", "neighbor_rebuilds"):
+for k in ("kinetic_energy_J", "contacts", "crushed", "bonds_intact", "timestep_s", "candidate_pairs",
+          "neighbor_rebuilds"):
     assert a[k] == b[k] == c[k], (k, a[k], b[k], c[k])' \
   "$WORK/bench-dense-1.json" "$WORK/bench-dense-2.json" "$WORK/bench.json"
 timeout 60 "$DEMBREAK" bench --particles 2001 --steps 10 --threads 1 --dense-packing "$WORK/dense-2000.ckpt" \
