@@ -126,6 +126,12 @@ string(TOUPPER "${CMAKE_BUILD_TYPE}" DEMBREAK_BUILD_TYPE_UPPER)
 set(DEMBREAK_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${DEMBREAK_BUILD_TYPE_UPPER}}")
 if(DEMBREAK_NATIVE)
   string(APPEND DEMBREAK_FLAGS " -march=native")
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-mtune-ctrl=use_gather_2parts,use_gather_4parts,use_gather" DEMBREAK_HAS_GATHER_TUNE)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND DEMBREAK_HAS_GATHER_TUNE)
+    set(DEMBREAK_GATHER_TUNE -mtune-ctrl=use_gather_2parts,use_gather_4parts,use_gather)
+    string(APPEND DEMBREAK_FLAGS " ${DEMBREAK_GATHER_TUNE}")
+  endif()
 endif()
 string(APPEND DEMBREAK_FLAGS " -ffp-contract=fast -fno-math-errno")
 string(STRIP "${DEMBREAK_FLAGS}" DEMBREAK_FLAGS)
@@ -146,6 +152,13 @@ target_link_libraries(dembreak_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_j
 target_link_libraries(dembreak_lib PRIVATE CLI11::CLI11 ZLIB::ZLIB OpenSSL::Crypto)
 if(DEMBREAK_NATIVE)
   target_compile_options(dembreak_lib PUBLIC -march=native)
+  # GCC 12 tunes AMD Zen (znver3, also chosen for later Zen) to emulate vector gathers with scalar
+  # loads and inserts; the contact law gathers 24 values per contact. Hardware gathers load the
+  # same values, so results stay bit-identical; the kernel ran 5–9 % faster on an EPYC (medians of
+  # 10–12 interleaved pairs, docs/performance.md).
+  if(DEMBREAK_GATHER_TUNE)
+    target_compile_options(dembreak_lib PUBLIC ${DEMBREAK_GATHER_TUNE})
+  endif()
 endif()
 # Fused multiply-add where the compiler finds it (~15 % faster force loop). Contraction is
 # decided at compile time, so one binary still gives bit-identical results for a given input and
