@@ -416,6 +416,13 @@ set_tests_properties(triaxial.quick.calibrate_checks PROPERTIES FIXTURES_REQUIRE
 # against the summaries, the figures; then on its folder a missing and a corrupt summary rerun, a
 # SIGINT mid-run and the resume, byte-identical; and --print-commands run by hand with --collect.
 set(SWEEP_QUICK ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenarios/quick-sweep.toml)
+# The sweep figures of the committed full-scale tables (docs/figures/): the hole figures appear
+# when the hole or the specimen's width varies, and only then.
+add_test(NAME sweep.figures
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_sweep_figures.py ${DEMBREAK_VTK_PYTHON}
+                 ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/docs/figures/hole-sweep/sweep.csv
+                 ${PROJECT_SOURCE_DIR}/docs/figures/full-sweep/sweep.csv ${CMAKE_BINARY_DIR}/fixtures/sweep-figures)
+set_tests_properties(sweep.figures PROPERTIES TIMEOUT 120 LABELS sweep)
 set(SWEEP_QUICK_DIR ${CMAKE_BINARY_DIR}/fixtures/sweep-quick)
 add_test(NAME sweep.quick.run
          COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive

@@ -10,6 +10,7 @@ L/r = 0 and is drawn at 0 with its own marker, and listed.
   crushed_vs_mean_stress.png   grains crushed after P (and in the band) against the mean stress (Fig. 10b)
   width_vs_stress.png          band width against σH, σh and σv, in mm and in mean grain diameters
   lr_vs_hole_radius.png        L/r against the hole radius a and against W/(2a), when the hole is swept
+  metrics_vs_hole.png          broken bonds, crushed grains and band width against a and W/(2a), likewise
 
 Usage: plot_sweep.py sweep.csv FOLDER [--quiet]"""
 import csv
@@ -234,9 +235,13 @@ def main():
     plt.close(fig)
     written.append(path)
 
+    # The hole figures when the drilled radius or the specimen's width was swept. W is measured
+    # between the walls at the end, which the far field moves by a few per cent (7 % in the runaway
+    # 60/30/20 MPa case), so a width counts as swept only when the widths span more than 20 %.
     radii = {round(r["a_mm"], 3) for r in rows if not math.isnan(r["a_mm"])}
-    ratios = {round(r["W_over_2a"], 1) for r in rows if not math.isnan(r["W_over_2a"])}
-    if len(radii) > 1 or len(ratios) > 1:
+    widths = [number(r["specimen_size_x_m"]) for r in rows if not math.isnan(number(r["specimen_size_x_m"]))]
+    widths_swept = bool(widths) and max(widths) > 1.2 * min(widths)
+    if len(radii) > 1 or widths_swept:
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.5))
         hole_colours = {}
         plot_series(a1, cases, lambda r: r["a_mm"], lambda r: r["lr"],
@@ -258,10 +263,41 @@ def main():
         a2.set_xlabel("specimen width over hole diameter W/(2a)")
         y_from(a2, -0.3)
         a2.grid(alpha=0.3)
-        a2.legend(fontsize=7, loc="lower right")
+        a2.legend(fontsize=7, loc="best")
         fig.suptitle("breakout length against the hole radius and the specimen width", fontsize=10)
         fig.tight_layout(rect=(0, footer(fig, [r["case"] for r in rows if not r["found"]]), 1, 1))
         path = os.path.join(folder, "lr_vs_hole_radius.png")
+        fig.savefig(path, dpi=150)
+        plt.close(fig)
+        written.append(path)
+
+        # The other metrics against the same two variables: does the damage follow the hole's size
+        # in grains (a) or the walls' distance in hole radii (W/(2a))?
+        fig, axes = plt.subplots(2, 3, figsize=(12, 7))
+        metrics = ((lambda r: r["bonds"], "bonds broken after P"),
+                   (lambda r: number(r["crushed_total"]), "grains crushed after P"),
+                   (lambda r: r["width_mm"], "band width [mm] (bands only)"))
+        variables = ((lambda r: r["a_mm"], "hole radius a [mm]",
+                      lambda g: (round(statistics.fmean(r["W_over_2a"] for r in g), 1),
+                                 round(statistics.fmean(r["H_mm"] for r in g))),
+                      lambda k: f"W/(2a) = {k[0]:g}, slab {k[1]:g} mm"),
+                     (lambda r: r["W_over_2a"], "specimen width over hole diameter W/(2a)",
+                      lambda g: (round(statistics.fmean(r["a_mm"] for r in g), 2),
+                                 round(statistics.fmean(r["H_mm"] for r in g))),
+                      lambda k: f"a = {k[0]:g} mm, slab {k[1]:g} mm"))
+        for i, (x, xlabel, key, label) in enumerate(variables):
+            for j, (y, ylabel) in enumerate(metrics):
+                ax = axes[i][j]
+                plot_series(ax, cases, x, y, key, label, {})
+                ax.set_xlabel(xlabel, fontsize=8)
+                ax.set_ylabel(ylabel, fontsize=8)
+                y_from(ax, 0, least_top=0.0)
+                ax.grid(alpha=0.3)
+                if j == 0:
+                    ax.legend(fontsize=7, loc="best")
+        fig.suptitle("damage against the hole radius and the specimen width (mean and spread over seeds)", fontsize=10)
+        fig.tight_layout()
+        path = os.path.join(folder, "metrics_vs_hole.png")
         fig.savefig(path, dpi=150)
         plt.close(fig)
         written.append(path)

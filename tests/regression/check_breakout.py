@@ -75,10 +75,15 @@ for r in reports:
 for png in ("breakout_section.png", "breakout_section_th0015.png", "bond_density_th0015.png"):
     path = os.path.join(out, png)
     check(os.path.exists(path) and os.path.getsize(path) > 10000, f"figure {png} written")
-# A title's {stress_*_MPa} placeholders take the far field the run holds (the servo targets).
+# A title's {stress_*_MPa} placeholders take the far field the run holds (the servo targets), its
+# {size_*_cm} ones the distance between the walls normal to the axis (here when the figure is
+# drawn, after the drilling: the walls of the final state).
 titles = {st["name"]: st.get("title") for st in summary["stages"] if st.get("type") == "figure"}
-check(titles.get("fig6") == "quick specimen, 4 mm hole, 50/30/20 MPa, bonds at 1/4 strength",
-      f"the figure's title holds the run's far field: {titles.get('fig6')!r}")
+walls = summary["walls"]
+size_x = 100 * (walls["xmax"]["position_m"][0] - walls["xmin"]["position_m"][0])
+size_z = 100 * (walls["zmax"]["position_m"][2] - walls["zmin"]["position_m"][2])
+check(titles.get("fig6") == f"quick specimen {size_x:.3g} × {size_z:.3g} cm, 4 mm hole, 50/30/20 MPa, bonds at 1/4 strength",
+      f"the figure's title holds the run's far field and size ({size_x:.3g} × {size_z:.3g} cm): {titles.get('fig6')!r}")
 
 # VTK: the collection lists both snapshots, four pieces each; every piece reads without an error.
 messages = vtk.vtkStringOutputWindow()
