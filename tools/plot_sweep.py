@@ -77,6 +77,12 @@ def mean_sd(values):
     return statistics.fmean(v), statistics.stdev(v) if len(v) > 1 else 0.0
 
 
+def nominal_ratio(w_over_2a):
+    """W/(2a) to the nearest 0.2 for a series label: the walls' distance at the end differs from
+    the box's by the far field's strain (7.14–7.19 for the study's 7.2)."""
+    return round(5 * w_over_2a) / 5
+
+
 def series_key(g):
     """(σh, σv) to the MPa, mean over the seeds."""
     return (round(statistics.fmean(r["sh"] for r in g)), round(statistics.fmean(r["sv"] for r in g)))
@@ -245,7 +251,7 @@ def main():
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.5))
         hole_colours = {}
         plot_series(a1, cases, lambda r: r["a_mm"], lambda r: r["lr"],
-                    lambda g: (round(statistics.fmean(r["W_over_2a"] for r in g), 1),
+                    lambda g: (nominal_ratio(statistics.fmean(r["W_over_2a"] for r in g)),
                                round(statistics.fmean(r["H_mm"] for r in g))),
                     lambda k: f"W/(2a) = {k[0]:g}, slab {k[1]:g} mm", hole_colours)
         no_band_marks(a1, rows, lambda r: r["a_mm"], listed)
@@ -278,7 +284,7 @@ def main():
                    (lambda r: number(r["crushed_total"]), "grains crushed after P"),
                    (lambda r: r["width_mm"], "band width [mm] (bands only)"))
         variables = ((lambda r: r["a_mm"], "hole radius a [mm]",
-                      lambda g: (round(statistics.fmean(r["W_over_2a"] for r in g), 1),
+                      lambda g: (nominal_ratio(statistics.fmean(r["W_over_2a"] for r in g)),
                                  round(statistics.fmean(r["H_mm"] for r in g))),
                       lambda k: f"W/(2a) = {k[0]:g}, slab {k[1]:g} mm"),
                      (lambda r: r["W_over_2a"], "specimen width over hole diameter W/(2a)",

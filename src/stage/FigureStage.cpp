@@ -1,9 +1,9 @@
 // The `figure` stage: a plotting script of tools/ run on a CSV of this run.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <algorithm>
 #include <filesystem>
 #include <optional>
 
