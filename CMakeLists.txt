@@ -154,7 +154,7 @@ if(DEMBREAK_NATIVE)
   target_compile_options(dembreak_lib PUBLIC -march=native)
   # GCC 12 tunes AMD Zen (znver3, also chosen for later Zen) to emulate vector gathers with scalar
   # loads and inserts; the contact law gathers 24 values per contact. Hardware gathers load the
-  # same values, so results stay bit-identical; the kernel ran 5–9 % faster on an EPYC (medians of
+  # same values, so results stay bit-identical; the kernel ran 5–10 % faster on an EPYC (medians of
   # 10–12 interleaved pairs, docs/performance.md).
   if(DEMBREAK_GATHER_TUNE)
     target_compile_options(dembreak_lib PUBLIC ${DEMBREAK_GATHER_TUNE})

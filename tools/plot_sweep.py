@@ -248,12 +248,23 @@ def main():
     widths = [number(r["specimen_size_x_m"]) for r in rows if not math.isnan(number(r["specimen_size_x_m"]))]
     widths_swept = bool(widths) and max(widths) > 1.2 * min(widths)
     if len(radii) > 1 or widths_swept:
+        # Series over a (one per W/(2a) and slab) and over W/(2a) (one per a and slab).
+        def by_ratio(g):
+            return (nominal_ratio(statistics.fmean(r["W_over_2a"] for r in g)),
+                    round(statistics.fmean(r["H_mm"] for r in g)))
+
+        def by_radius(g):
+            return (round(statistics.fmean(r["a_mm"] for r in g), 2), round(statistics.fmean(r["H_mm"] for r in g)))
+
+        def ratio_label(k):
+            return f"W/(2a) = {k[0]:g}, slab {k[1]:g} mm"
+
+        def radius_label(k):
+            return f"a = {k[0]:g} mm, slab {k[1]:g} mm"
+
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.5))
         hole_colours = {}
-        plot_series(a1, cases, lambda r: r["a_mm"], lambda r: r["lr"],
-                    lambda g: (nominal_ratio(statistics.fmean(r["W_over_2a"] for r in g)),
-                               round(statistics.fmean(r["H_mm"] for r in g))),
-                    lambda k: f"W/(2a) = {k[0]:g}, slab {k[1]:g} mm", hole_colours)
+        plot_series(a1, cases, lambda r: r["a_mm"], lambda r: r["lr"], by_ratio, ratio_label, hole_colours)
         no_band_marks(a1, rows, lambda r: r["a_mm"], listed)
         a1.set_xlabel("hole radius a [mm]")
         a1.set_ylabel("breakout length L/r")
@@ -261,10 +272,7 @@ def main():
         a1.grid(alpha=0.3)
         a1.legend(fontsize=7)
         hole_colours = {}
-        plot_series(a2, cases, lambda r: r["W_over_2a"], lambda r: r["lr"],
-                    lambda g: (round(statistics.fmean(r["a_mm"] for r in g), 2),
-                               round(statistics.fmean(r["H_mm"] for r in g))),
-                    lambda k: f"a = {k[0]:g} mm, slab {k[1]:g} mm", hole_colours)
+        plot_series(a2, cases, lambda r: r["W_over_2a"], lambda r: r["lr"], by_radius, radius_label, hole_colours)
         no_band_marks(a2, rows, lambda r: r["W_over_2a"], listed)
         a2.set_xlabel("specimen width over hole diameter W/(2a)")
         y_from(a2, -0.3)
@@ -283,14 +291,8 @@ def main():
         metrics = ((lambda r: r["bonds"], "bonds broken after P"),
                    (lambda r: number(r["crushed_total"]), "grains crushed after P"),
                    (lambda r: r["width_mm"], "band width [mm] (bands only)"))
-        variables = ((lambda r: r["a_mm"], "hole radius a [mm]",
-                      lambda g: (nominal_ratio(statistics.fmean(r["W_over_2a"] for r in g)),
-                                 round(statistics.fmean(r["H_mm"] for r in g))),
-                      lambda k: f"W/(2a) = {k[0]:g}, slab {k[1]:g} mm"),
-                     (lambda r: r["W_over_2a"], "specimen width over hole diameter W/(2a)",
-                      lambda g: (round(statistics.fmean(r["a_mm"] for r in g), 2),
-                                 round(statistics.fmean(r["H_mm"] for r in g))),
-                      lambda k: f"a = {k[0]:g} mm, slab {k[1]:g} mm"))
+        variables = ((lambda r: r["a_mm"], "hole radius a [mm]", by_ratio, ratio_label),
+                     (lambda r: r["W_over_2a"], "specimen width over hole diameter W/(2a)", by_radius, radius_label))
         for i, (x, xlabel, key, label) in enumerate(variables):
             for j, (y, ylabel) in enumerate(metrics):
                 ax = axes[i][j]

@@ -1,18 +1,16 @@
 // The `figure` stage: a plotting script of tools/ run on a CSV of this run.
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <optional>
 
 #include "core/Error.h"
 #include "io/AtomicFile.h"
+#include "measure/Measurement.h"
 #include "stage/HistoryWriter.h"
 #include "stage/StageRegistry.h"
 #include "stage/StageSupport.h"
-#include "wall/Wall.h"
 
 namespace dembreak {
 
@@ -23,31 +21,20 @@ void replace_all(std::string& text, const std::string& key, const std::string& v
     text.replace(at, key.size(), value);
 }
 
-/// The distance between the outermost plane walls normal to `axis`, or empty with fewer than two.
-std::optional<double> axis_wall_span(const Simulation& sim, int axis) {
-  double lo = 0.0, hi = 0.0;
-  int walls = 0;
-  for (const Wall& wall : sim.walls) {
-    if (!wall.is_plane() || !(std::abs(wall.normal[axis]) > 1.0 - 1e-12)) continue;
-    lo = walls == 0 ? wall.point[axis] : std::min(lo, wall.point[axis]);
-    hi = walls == 0 ? wall.point[axis] : std::max(hi, wall.point[axis]);
-    ++walls;
-  }
-  if (walls < 2) return std::nullopt;
-  return hi - lo;
-}
-
 /// The title with {stress_x_MPa}, {stress_y_MPa} and {stress_z_MPa} replaced by the stress on the
 /// plane walls normal to that axis when the figure is drawn (their servo target where one holds
 /// them, else the stress they carry; docs/model.md §4.3–4.4), and {size_x_cm}, {size_y_cm},
-/// {size_z_cm} by the distance between them, so that a title stays true when `--set` or a sweep
-/// changes the far field or the specimen. An axis without such walls keeps its placeholders.
+/// {size_z_cm} by the specimen's size as the measurements take it (lateral_extent and
+/// specimen_height: the walls' distance, else the domain's), so that a title stays true when
+/// `--set` or a sweep changes the far field or the specimen. An axis without plane walls keeps its
+/// stress placeholder.
 std::string title_with_stresses(std::string title, const Simulation& sim) {
+  const LateralExtent e = lateral_extent(sim);
+  const double size[3] = {e.box[2] - e.box[0], e.box[3] - e.box[1], specimen_height(sim)};
   for (int axis = 0; axis < 3; ++axis) {
     if (const auto stress = axis_wall_stress(sim, axis, true))
       replace_all(title, fmt::format("{{stress_{}_MPa}}", "xyz"[axis]), fmt::format("{:.4g}", *stress / 1e6));
-    if (const auto span = axis_wall_span(sim, axis))
-      replace_all(title, fmt::format("{{size_{}_cm}}", "xyz"[axis]), fmt::format("{:.3g}", *span * 100.0));
+    replace_all(title, fmt::format("{{size_{}_cm}}", "xyz"[axis]), fmt::format("{:.3g}", size[axis] * 100.0));
   }
   return title;
 }
