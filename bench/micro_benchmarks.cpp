@@ -1,10 +1,12 @@
 // Google Benchmark micro-benchmarks: the linear contact kernel (one full force cycle on a dense
-// packing) and the neighbour build.
+// packing), the neighbour build, and the crushing model's local column porosity from one lattice
+// deposit (docs/model.md §6.4, §7.3).
 #include <benchmark/benchmark.h>
 
 #include "core/Random.h"
 #include "engine/Simulation.h"
 #include "neighbor/NeighborGrid.h"
+#include "region/ColumnPorosity.h"
 #include "specimen/DensePacking.h"
 
 using namespace dembreak;
@@ -53,5 +55,21 @@ static void BM_LinearContactKernel(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LinearContactKernel);
+
+// The recovery update's columns (R_loc = 3 mm, δ = 0.1 mm, as the base case) about every 50th ball,
+// summed from one deposit of all balls on the lattice.
+static void BM_ColumnPorosityLattice(benchmark::State& state) {
+  Simulation& sim = dense_packing();
+  std::vector<std::uint32_t> slots;
+  for (std::uint32_t i = 0; i < sim.particles.size(); i += 50) slots.push_back(i);
+  const double height = sim.domain.hi.z - sim.domain.lo.z;
+  for (auto _ : state) {
+    auto phi = local_column_porosity(sim.particles, sim.domain, height, slots, 3e-3, 1e-4, ColumnSum::lattice);
+    benchmark::DoNotOptimize(phi.data());
+  }
+  state.counters["particles"] = static_cast<double>(sim.particles.size());
+  state.counters["columns"] = static_cast<double>(slots.size());
+}
+BENCHMARK(BM_ColumnPorosityLattice)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -160,17 +160,25 @@ std::vector<double> column_porosity_by_lattice(const ParticleStore& p, double co
   for (int band = 0; band < bands; ++band) {
     const long band_lo = j_lo + static_cast<long>(ny) * band / bands;
     const long band_hi = j_lo + static_cast<long>(ny) * (band + 1) / bands;  // exclusive
+    std::vector<double> chord;  // the particle's weights 2 sqrt(R² − s²), −1 outside its disc
     for (std::size_t q = 0; q < n; ++q) {
       const double x = p.position[q].x, y = p.position[q].y, r = p.radius[q];
       const long a0 = first(x - r), a1 = last(x + r), b0 = first(y - r), b1 = last(y + r);
       const long home = static_cast<long>(std::floor(y / spacing));
       if (std::max(b1, home) < band_lo || std::min(b0, home) >= band_hi) continue;
       const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+      const long rows = std::max(b1 - b0 + 1, 0L);
+      chord.resize(static_cast<std::size_t>(std::max(a1 - a0 + 1, 0L) * rows));
       double total = 0.0;
       for (long i = a0; i <= a1; ++i)
         for (long j = b0; j <= b1; ++j) {
           const double s2 = (point(i) - x) * (point(i) - x) + (point(j) - y) * (point(j) - y);
-          if (s2 < r * r) total += 2.0 * std::sqrt(r * r - s2);
+          double& w = chord[static_cast<std::size_t>((i - a0) * rows + (j - b0))];
+          w = -1.0;
+          if (s2 < r * r) {
+            w = 2.0 * std::sqrt(r * r - s2);
+            total += w;
+          }
         }
       if (total == 0.0) {
         if (home >= band_lo && home < band_hi) cell(static_cast<long>(std::floor(x / spacing)), home) += volume;
@@ -178,8 +186,8 @@ std::vector<double> column_porosity_by_lattice(const ParticleStore& p, double co
       }
       for (long i = a0; i <= a1; ++i)
         for (long j = std::max(b0, band_lo); j <= std::min(b1, band_hi - 1); ++j) {
-          const double s2 = (point(i) - x) * (point(i) - x) + (point(j) - y) * (point(j) - y);
-          if (s2 < r * r) cell(i, j) += volume * (2.0 * std::sqrt(r * r - s2) / total);
+          const double w = chord[static_cast<std::size_t>((i - a0) * rows + (j - b0))];
+          if (w >= 0.0) cell(i, j) += volume * (w / total);
         }
     }
   }

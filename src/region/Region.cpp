@@ -18,7 +18,13 @@ template <class... F>
 Overloaded(F...) -> Overloaded<F...>;
 
 bool in_cross_section(const DiscColumn& d, double x, double y) {
-  return std::hypot(x - d.x, y - d.y) < d.radius;
+  // The predicate is hypot(Δx, Δy) < R. Away from the rim s² = Δx² + Δy² decides it (s² and
+  // hypot are both within a few ulp, the margin is 1e-9 R²); hypot itself only at the rim.
+  const double dx = x - d.x, dy = y - d.y;
+  const double s2 = dx * dx + dy * dy, r2 = d.radius * d.radius;
+  if (s2 < r2 * (1.0 - 1e-9)) return true;
+  if (s2 > r2 * (1.0 + 1e-9)) return false;
+  return std::hypot(dx, dy) < d.radius;
 }
 bool in_cross_section(const RectangleColumn& r, double x, double y) {
   return x >= r.x_lo && x < r.x_hi && y >= r.y_lo && y < r.y_hi;
@@ -107,13 +113,11 @@ double sphere_lens_volume(double region_radius, double particle_radius, double d
          (12.0 * d);
 }
 
-double column_partial_volume(const Region& region, double x, double y, double radius, double spacing) {
-  if (!is_column(region)) throw std::logic_error("column_partial_volume needs a column region");
-  const auto box = bounding_box(region);
-  if (x + radius <= box[0] || x - radius >= box[2] || y + radius <= box[1] || y - radius >= box[3]) return 0.0;
-  auto inside = [&](double px, double py) {
-    return std::visit([&](const auto& shape) { return in_cross_section(shape, px, py); }, region);
-  };
+namespace {
+/// column_partial_volume for one cross-section type: the shape is resolved once per particle,
+/// not once per lattice point.
+template <class Shape>
+double shape_partial_volume(const Shape& shape, double x, double y, double radius, double spacing) {
   const double volume = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
   // Lattice points (i + ½)δ within the disc's bounding box (docs/model.md §7.3).
   auto first = [&](double lo) { return static_cast<long>(std::ceil(lo / spacing - 0.5)); };
@@ -129,14 +133,22 @@ double column_partial_volume(const Region& region, double x, double y, double ra
       // The common δ² cancels in the rescaling; the chord 2 sqrt(R² − s²) is the weight.
       const double w = 2.0 * std::sqrt(radius * radius - s2);
       total += w;
-      if (inside(px, py)) in_region += w;
+      if (in_cross_section(shape, px, py)) in_region += w;
     }
   }
   if (total == 0.0) {
     const double px = (std::floor(x / spacing) + 0.5) * spacing, py = (std::floor(y / spacing) + 0.5) * spacing;
-    return inside(px, py) ? volume : 0.0;
+    return in_cross_section(shape, px, py) ? volume : 0.0;
   }
   return volume * (in_region / total);
+}
+}  // namespace
+
+double column_partial_volume(const Region& region, double x, double y, double radius, double spacing) {
+  if (!is_column(region)) throw std::logic_error("column_partial_volume needs a column region");
+  const auto box = bounding_box(region);
+  if (x + radius <= box[0] || x - radius >= box[2] || y + radius <= box[1] || y - radius >= box[3]) return 0.0;
+  return std::visit([&](const auto& shape) { return shape_partial_volume(shape, x, y, radius, spacing); }, region);
 }
 
 }  // namespace dembreak
