@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -197,7 +198,19 @@ struct ForceLoopInput {
   Vec3 period;       ///< cell length on periodic axes, 0 on the others
   Vec3 half_period;  ///< half the cell length on periodic axes, +∞ on the others
   double h;
+  double mu_uniform;  ///< every ball's μ, when they are all equal (UniformFriction)
+  double sf_uniform;  ///< every ball's stiffness factor, when they are all equal (UniformStiffness)
 };
+
+/// Whether every value equals the first bit for bit (so that reading the first for any ball
+/// gives the same results, signed zeros included).
+bool uniform_values(const std::vector<double>& v) {
+  if (v.empty()) return true;
+  const auto first = std::bit_cast<std::uint64_t>(v[0]);
+  std::uint64_t differ = 0;
+  for (const double x : v) differ |= std::bit_cast<std::uint64_t>(x) ^ first;
+  return differ == 0;
+}
 
 /// The crushing test of docs/model.md §6.1 on contacts [c0, c1) of a chunk: appends (slot, F·n) for
 /// each end whose crushing force σ_crush D² (`threshold`) the compressive normal force reaches.
@@ -232,8 +245,11 @@ inline double wrap_select(double d, double len, double half) {
 /// (force on B) to out_f and the moments on A and B to the scratch. Open contacts get zero
 /// force and history. Every lane does the same arithmetic, so results do not depend on where a
 /// contact falls in a vector. Kept out of line: inlined into the block loop, the 50k-ball bench
-/// ran 12 % slower (17.9 against 20.4 M particle-steps/s on 2 threads).
-template <bool Periodic, bool Bonded, class Law>
+/// ran 12 % slower (17.9 against 20.4 M particle-steps/s on 2 threads). The law is bound by its
+/// gathered loads: where every ball has the same μ (UniformFriction) or the same stiffness factor
+/// (UniformStiffness, no grain crushed or softened) it reads the one value instead of gathering
+/// two per contact, which cut the law's time by about a fifth for both (perf, 50k balls).
+template <bool Periodic, bool Bonded, bool UniformFriction, bool UniformStiffness, class Law>
 [[gnu::noinline]] void ball_contacts(const ForceLoopInput& in, const Law& law, std::uint32_t c0, std::uint32_t c1, ChunkScratch& s) {
   const Vec3* x = in.x;
   const Vec3* v = in.v;
@@ -274,8 +290,10 @@ template <bool Periodic, bool Bonded, class Law>
     const double vn = dot(vrel, n);
     const Vec3 vs = vrel - vn * n;
     const double spin = 0.5 * dot(wi + wj, n) * h;
-    const ContactForce cf = ball_ball_contact(
-        law, BallBallKinematics{ri, rj, sf[i], sf[j], overlap, n, vs, spin, std::min(mu[i], mu[j])}, shear[c], h);
+    const double sa = UniformStiffness ? in.sf_uniform : sf[i], sb = UniformStiffness ? in.sf_uniform : sf[j];
+    const double friction = UniformFriction ? in.mu_uniform : std::min(mu[i], mu[j]);
+    const ContactForce cf =
+        ball_ball_contact(law, BallBallKinematics{ri, rj, sa, sb, overlap, n, vs, spin, friction}, shear[c], h);
     const Vec3 fs = cf.fs;
     // Component stores: an aggregate store goes through memory and stops vectorisation.
     shear[c].x = fs.x;
@@ -341,6 +359,9 @@ void Simulation::compute_ball_forces_impl(const Law& law, const double* contact_
   in.out_f = contacts.force_on_b.data();
   in.grad = domain.velocity_gradient();
   in.h = dt;
+  const bool uniform_mu = uniform_values(particles.friction), uniform_sf = uniform_values(particles.stiffness_factor);
+  in.mu_uniform = np > 0 ? particles.friction[0] : 0.0;
+  in.sf_uniform = np > 0 ? particles.stiffness_factor[0] : 1.0;
   for (int k = 0; k < 3; ++k) {
     const bool p = Periodic && domain.periodic[k];
     in.period[k] = p ? domain.hi[k] - domain.lo[k] : 0.0;
@@ -397,7 +418,14 @@ void Simulation::compute_ball_forces_impl(const Law& law, const double* contact_
           if (c == chunk_end) {
             chunk_begin = c;
             chunk_end = std::min(block_end, c + chunk_contacts);
-            ball_contacts<Periodic, Bonded>(in, law, chunk_begin, chunk_end, scratch);
+            if (uniform_mu && uniform_sf)
+              ball_contacts<Periodic, Bonded, true, true>(in, law, chunk_begin, chunk_end, scratch);
+            else if (uniform_mu)
+              ball_contacts<Periodic, Bonded, true, false>(in, law, chunk_begin, chunk_end, scratch);
+            else if (uniform_sf)
+              ball_contacts<Periodic, Bonded, false, true>(in, law, chunk_begin, chunk_end, scratch);
+            else
+              ball_contacts<Periodic, Bonded, false, false>(in, law, chunk_begin, chunk_end, scratch);
             if constexpr (Bonded) {
               // Parallel bonds (docs/model.md §2.3): the chunk's bonded contacts, then one pass over their bonds.
               BondScratch& t = bond_scratch;
