@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <string_view>
 #include <algorithm>
 #include <iostream>
 #include <thread>
@@ -63,7 +64,9 @@ void set_threads(int threads) {
 
 /// A new run into a folder that holds an earlier run's outputs would mix the two (a failed run
 /// would leave the old summary.json beside its own partial files): refused unless --overwrite,
-/// which removes them first. --resume continues its own folder.
+/// which removes them first, and the earlier run's checkpoints with them (a numbered checkpoint
+/// past this run's end, or an interrupted.ckpt, would otherwise pass for this run's own and be
+/// resumed). --resume continues its own folder.
 void clear_earlier_run(const std::filesystem::path& out, bool overwrite) {
   static constexpr const char* outputs[] = {"summary.json", "history.csv", "history.csv.part", "timing.json",
                                             "scenario.resolved.toml"};
@@ -83,6 +86,19 @@ void clear_earlier_run(const std::filesystem::path& out, bool overwrite) {
                                  "them, --resume CHECKPOINT to continue it, or another --out",
                                  out.string(), fmt::join(found, ", ")));
   for (const std::string& name : found) std::filesystem::remove(out / name, ec);
+  // The checkpoints stages write (stage/StageSupport.cpp): checkpoint.ckpt, interrupted.ckpt,
+  // failed.ckpt and checkpoint-<step>-<stage>.ckpt.
+  auto is_checkpoint = [](const std::string& f) {
+    if (f == "checkpoint.ckpt" || f == "interrupted.ckpt" || f == "failed.ckpt") return true;
+    constexpr std::string_view prefix = "checkpoint-", suffix = ".ckpt";
+    if (f.size() <= prefix.size() + 11 + suffix.size() || !f.starts_with(prefix) || !f.ends_with(suffix)) return false;
+    const std::string_view step = std::string_view(f).substr(prefix.size(), 10);
+    return std::all_of(step.begin(), step.end(), [](char c) { return c >= '0' && c <= '9'; }) && f[prefix.size() + 10] == '-';
+  };
+  std::vector<std::filesystem::path> stale;
+  for (const auto& entry : std::filesystem::directory_iterator(out, ec))
+    if (entry.is_regular_file(ec) && is_checkpoint(entry.path().filename().string())) stale.push_back(entry.path());
+  for (const auto& file : stale) std::filesystem::remove(file, ec);
 }
 
 void print_summary(const nlohmann::json& s) {

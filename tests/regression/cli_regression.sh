@@ -649,8 +649,13 @@ RUN_OVERWRITE="" run again.first "$SMALL" --threads 1
 RUN_OVERWRITE="" run again.first "$SMALL" --threads 1
 check "a second run into the same --out without --overwrite is refused with exit 2 (exit $RC)" \
   bash -c '[[ $0 -eq 2 ]] && grep -q "holds the outputs of an earlier run (summary.json" "$1"' "$RC" "$ERR"
+printf 'stale' >"$OUT/checkpoint-0099999999-settle.ckpt"
+printf 'stale' >"$OUT/interrupted.ckpt"
+printf 'kept' >"$OUT/notes.txt"
 run again.first "$SMALL" --threads 1
 check "with --overwrite it runs (exit $RC)" bash -c '[[ $0 -eq 0 && -s "$1/summary.json" ]]' "$RC" "$OUT"
+check "--overwrite removes the earlier run's checkpoints (a numbered one past this run's end, interrupted.ckpt) and keeps other files" \
+  bash -c '[[ ! -e "$0/checkpoint-0099999999-settle.ckpt" && ! -e "$0/interrupted.ckpt" && -s "$0/notes.txt" ]]' "$OUT"
 # Sizes that would take the host's memory are refused before any allocation (under a 2 GB
 # address-space limit, so a regression allocates and fails instead of passing; not in a sanitizer
 # build, whose shadow memory reserves far more address space).
