@@ -246,9 +246,10 @@ inline double wrap_select(double d, double len, double half) {
 /// force and history. Every lane does the same arithmetic, so results do not depend on where a
 /// contact falls in a vector. Kept out of line: inlined into the block loop, the 50k-ball bench
 /// ran 12 % slower (17.9 against 20.4 M particle-steps/s on 2 threads). The law is bound by its
-/// gathered loads: where every ball has the same μ (UniformFriction) or the same stiffness factor
-/// (UniformStiffness, no grain crushed or softened) it reads the one value instead of gathering
-/// two per contact, which cut the law's time by about a fifth for both (perf, 50k balls).
+/// gathered loads: where every ball has the same μ (UniformFriction) or the same positive stiffness
+/// factor (UniformStiffness: no grain crushed or softened) it reads the one value instead of
+/// gathering two per contact, which cut the law's time by about a fifth for both (perf, 50k balls).
+/// Every instantiation must stay vectorised (docs/performance.md: `-fdump-tree-vect-details`).
 template <bool Periodic, bool Bonded, bool UniformFriction, bool UniformStiffness, class Law>
 [[gnu::noinline]] void ball_contacts(const ForceLoopInput& in, const Law& law, std::uint32_t c0, std::uint32_t c1, ChunkScratch& s) {
   const Vec3* x = in.x;
@@ -262,7 +263,7 @@ template <bool Periodic, bool Bonded, bool UniformFriction, bool UniformStiffnes
   Vec3* shear = in.shear;
   Vec3* out_f = in.out_f;
   const Vec3 grad = in.grad, period = in.period, half = in.half_period;
-  const double h = in.h;
+  const double h = in.h, mu_uniform = in.mu_uniform, sf_uniform = in.sf_uniform;
   const std::int64_t nk = c1 - c0;
   for (std::int64_t k = 0; k < nk; ++k) {
     s.ia[k] = ca[c0 + k];
@@ -290,8 +291,12 @@ template <bool Periodic, bool Bonded, bool UniformFriction, bool UniformStiffnes
     const double vn = dot(vrel, n);
     const Vec3 vs = vrel - vn * n;
     const double spin = 0.5 * dot(wi + wj, n) * h;
-    const double sa = UniformStiffness ? in.sf_uniform : sf[i], sb = UniformStiffness ? in.sf_uniform : sf[j];
-    const double friction = UniformFriction ? in.mu_uniform : std::min(mu[i], mu[j]);
+    // A uniform factor is made to vary per lane (0·R = +0 exactly, R > 0; s > 0, so s + 0·R is s bit
+    // for bit): the laws' series factor selects on it, and GCC 12 vectorises no select of a loop
+    // invariant under a lane mask, which left the loop scalar for every law but pfc4.
+    const double sa = UniformStiffness ? sf_uniform + 0.0 * ri : sf[i];
+    const double sb = UniformStiffness ? sf_uniform + 0.0 * rj : sf[j];
+    const double friction = UniformFriction ? mu_uniform : std::min(mu[i], mu[j]);
     const ContactForce cf =
         ball_ball_contact(law, BallBallKinematics{ri, rj, sa, sb, overlap, n, vs, spin, friction}, shear[c], h);
     const Vec3 fs = cf.fs;
@@ -359,7 +364,8 @@ void Simulation::compute_ball_forces_impl(const Law& law, const double* contact_
   in.out_f = contacts.force_on_b.data();
   in.grad = domain.velocity_gradient();
   in.h = dt;
-  const bool uniform_mu = uniform_values(particles.friction), uniform_sf = uniform_values(particles.stiffness_factor);
+  const bool uniform_mu = uniform_values(particles.friction);
+  const bool uniform_sf = uniform_values(particles.stiffness_factor) && np > 0 && particles.stiffness_factor[0] > 0.0;
   in.mu_uniform = np > 0 ? particles.friction[0] : 0.0;
   in.sf_uniform = np > 0 ? particles.stiffness_factor[0] : 1.0;
   for (int k = 0; k < 3; ++k) {
