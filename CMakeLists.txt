@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(dembreak VERSION 0.1.0 LANGUAGES CXX)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)  # tools/check_vectorised.py compiles with the build's own command
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

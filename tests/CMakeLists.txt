@@ -39,6 +39,11 @@ add_test(NAME docs.parameter_reference
                  ${PROJECT_SOURCE_DIR}/docs/user-guide.md)
 set_tests_properties(docs.parameter_reference PROPERTIES TIMEOUT 60 LABELS unit)
 
+# The contact law's loop vectorised in every instantiation (GCC; skipped for other compilers).
+add_test(NAME build.law_vectorised
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check_vectorised.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(build.law_vectorised PROPERTIES TIMEOUT 600 LABELS build SKIP_RETURN_CODE 77)
+
 # The checks that read VTK files with VTK's reader run on Debian's Python, where python3-vtk9 installs
 # (the figure stage's rule); another Python with the vtk module may be given.
 if(EXISTS /usr/bin/python3)
