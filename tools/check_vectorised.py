@@ -8,7 +8,7 @@ half speed with other FMA contractions (docs/performance.md, "Uniform μ and sti
 Compiles Simulation.cpp with the build's own command (BUILD_DIR/compile_commands.json) and
 -fdump-tree-vect-details, and requires a 'LOOP VECTORIZED' note at the law's loop (the first loop
 under '#pragma GCC ivdep' in ball_contacts) in every ';; Function …ball_contacts<…>' section.
-Exits 77 (skipped) for a compiler other than GCC.
+Exits 77 (skipped) for a compiler other than GCC and for a build without -march=native.
 """
 import json
 import pathlib
@@ -28,6 +28,11 @@ argv = entry["arguments"] if "arguments" in entry else shlex.split(entry["comman
 version = subprocess.run([argv[0], "--version"], capture_output=True, text=True).stdout
 if "clang" in version.lower() or "Free Software Foundation" not in version:
     print(f"check_vectorised: {argv[0]} is not GCC; skipped")
+    sys.exit(77)
+if "-march=native" not in argv:
+    # Without the machine's vector gathers (DEMBREAK_NATIVE=OFF) the loop's vectorisation is
+    # the compiler's choice for a baseline target, not the build this check guards.
+    print("check_vectorised: the build does not use -march=native; skipped")
     sys.exit(77)
 
 lines = target.read_text().split("\n")
