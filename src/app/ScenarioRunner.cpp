@@ -14,6 +14,7 @@
 #include "checkpoint/Checkpoint.h"
 #include "core/Error.h"
 #include "io/AtomicFile.h"
+#include "io/RunFiles.h"
 #include "measure/InertialNumber.h"
 #include "stage/HistoryWriter.h"
 #include "stage/Interrupt.h"
@@ -169,7 +170,7 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
     try {
       report = stage.run(ctx);
     } catch (const SimulationError& e) {
-      const std::filesystem::path kept = options.out_dir / "failed.ckpt";
+      const std::filesystem::path kept = options.out_dir / run_files::failed_checkpoint;
       ctx.save_checkpoint(kept, nullptr);
       throw SimulationError(fmt::format("{} (state kept in {})", e.what(), kept.string()));
     } catch (const InputError&) {

@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <string_view>
 #include <algorithm>
 #include <iostream>
 #include <thread>
@@ -20,6 +19,7 @@
 #include "app/Scenario.h"
 #include "app/Sweep.h"
 #include "core/Error.h"
+#include "io/RunFiles.h"
 #include "sweep/SweepPlan.h"
 
 #ifdef _OPENMP
@@ -68,8 +68,6 @@ void set_threads(int threads) {
 /// past this run's end, or an interrupted.ckpt, would otherwise pass for this run's own and be
 /// resumed). --resume continues its own folder.
 void clear_earlier_run(const std::filesystem::path& out, bool overwrite) {
-  static constexpr const char* outputs[] = {"summary.json", "history.csv", "history.csv.part", "timing.json",
-                                            "scenario.resolved.toml"};
   std::error_code ec;
   if (out.empty()) throw InputError("--out '': an output folder is needed");
   if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec))
@@ -78,7 +76,7 @@ void clear_earlier_run(const std::filesystem::path& out, bool overwrite) {
     if (std::filesystem::exists(up, ec) && !std::filesystem::is_directory(up, ec))
       throw InputError(fmt::format("--out '{}': '{}' is a file, not a folder", out.string(), up.string()));
   std::vector<std::string> found;
-  for (const char* name : outputs)
+  for (const std::string_view name : run_files::outputs)
     if (std::filesystem::exists(out / name, ec)) found.emplace_back(name);
   if (found.empty()) return;
   if (!overwrite)
@@ -86,18 +84,10 @@ void clear_earlier_run(const std::filesystem::path& out, bool overwrite) {
                                  "them, --resume CHECKPOINT to continue it, or another --out",
                                  out.string(), fmt::join(found, ", ")));
   for (const std::string& name : found) std::filesystem::remove(out / name, ec);
-  // The checkpoints stages write (stage/StageSupport.cpp): checkpoint.ckpt, interrupted.ckpt,
-  // failed.ckpt and checkpoint-<step>-<stage>.ckpt.
-  auto is_checkpoint = [](const std::string& f) {
-    if (f == "checkpoint.ckpt" || f == "interrupted.ckpt" || f == "failed.ckpt") return true;
-    constexpr std::string_view prefix = "checkpoint-", suffix = ".ckpt";
-    if (f.size() <= prefix.size() + 11 + suffix.size() || !f.starts_with(prefix) || !f.ends_with(suffix)) return false;
-    const std::string_view step = std::string_view(f).substr(prefix.size(), 10);
-    return std::all_of(step.begin(), step.end(), [](char c) { return c >= '0' && c <= '9'; }) && f[prefix.size() + 10] == '-';
-  };
   std::vector<std::filesystem::path> stale;
   for (const auto& entry : std::filesystem::directory_iterator(out, ec))
-    if (entry.is_regular_file(ec) && is_checkpoint(entry.path().filename().string())) stale.push_back(entry.path());
+    if (entry.is_regular_file(ec) && run_files::is_checkpoint(entry.path().filename().string()))
+      stale.push_back(entry.path());
   for (const auto& file : stale) std::filesystem::remove(file, ec);
 }
 

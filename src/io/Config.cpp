@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "core/Error.h"
+#include "io/RunFiles.h"
 
 namespace dembreak {
 
@@ -234,13 +235,14 @@ std::string Config::run_file_name(std::string_view key, std::optional<std::strin
 
 std::string Config::output_name(std::string_view key, std::optional<std::string> fallback) {
   const std::string name = run_file_name(key, std::move(fallback));
-  static constexpr const char* reserved[] = {"summary.json",  "history.csv",      "history.csv.part", "timing.json",
-                                             "scenario.resolved.toml", "cracks.csv", "crushing.csv", "psd.csv",
-                                             "checkpoint.ckpt", "interrupted.ckpt", "failed.ckpt"};
+  // The logs every run writes (stage/DamageEvents.cpp, the crushing log, the specimen's psd.csv).
+  static constexpr std::string_view logs[] = {"cracks.csv", "crushing.csv", "psd.csv"};
   const std::string normal = std::filesystem::path(name).lexically_normal().string();
-  for (const char* r : reserved)
-    if (normal == r)
-      fail(key, fmt::format("'{}' is a file the run writes itself; choose another name", name));
+  const bool reserved = std::find(run_files::outputs.begin(), run_files::outputs.end(), normal) != run_files::outputs.end() ||
+                        std::find(std::begin(logs), std::end(logs), normal) != std::end(logs) ||
+                        normal == run_files::periodic_checkpoint || normal == run_files::interrupted_checkpoint ||
+                        normal == run_files::failed_checkpoint;
+  if (reserved) fail(key, fmt::format("'{}' is a file the run writes itself; choose another name", name));
   return name;
 }
 

@@ -8,6 +8,7 @@
 
 #include "core/Error.h"
 #include "io/ParameterReader.h"
+#include "io/RunFiles.h"
 #include "specimen/RandomPacking.h"
 #include "specimen/SpecimenParameters.h"
 #include "stage/Interrupt.h"
@@ -40,7 +41,7 @@ class PackStage final : public Stage {
       ctx.rng = before;
       packing.insertion_begun = true;
       ctx.stage_state.store(packing);
-      const std::filesystem::path file = ctx.out_dir / "interrupted.ckpt";
+      const std::filesystem::path file = ctx.out_dir / run_files::interrupted_checkpoint;
       ctx.save_checkpoint(file, nullptr);
       throw RunInterrupted{interrupt_requested(), file};
     }

@@ -11,6 +11,7 @@
 #include "core/Error.h"
 #include "io/Config.h"
 #include "io/ParameterReader.h"
+#include "io/RunFiles.h"
 #include "measure/InertialNumber.h"
 #include "stage/HistoryWriter.h"
 #include "stage/Interrupt.h"
@@ -106,14 +107,13 @@ std::uint64_t run_cycles(StageContext& ctx, std::uint64_t steps, double until_ra
     if (ctx.vtk_interval > 0 && sim.step % ctx.vtk_interval == 0 && ctx.write_vtk_frame) ctx.write_vtk_frame(sim);
     if (check && ratio < until_ratio) break;
     if (const int sig = interrupt_requested()) {
-      const std::filesystem::path file = ctx.out_dir / "interrupted.ckpt";
+      const std::filesystem::path file = ctx.out_dir / run_files::interrupted_checkpoint;
       ctx.save_checkpoint(file, nullptr);
       throw RunInterrupted{sig, file};
     }
     if (ctx.checkpoint_interval > 0 && sim.step % ctx.checkpoint_interval == 0)
-      ctx.save_checkpoint(ctx.out_dir / (ctx.keep_checkpoints
-                                             ? fmt::format("checkpoint-{:010d}-{}.ckpt", sim.step, ctx.stage_name)
-                                             : std::string("checkpoint.ckpt")),
+      ctx.save_checkpoint(ctx.out_dir / (ctx.keep_checkpoints ? run_files::numbered_checkpoint(sim.step, ctx.stage_name)
+                                                              : std::string(run_files::periodic_checkpoint)),
                           nullptr);
   }
   if (steps > 0) check_finite(ctx);

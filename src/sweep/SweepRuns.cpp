@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "io/AtomicFile.h"
+#include "io/RunFiles.h"
 
 extern char** environ;
 
@@ -173,7 +174,7 @@ SweepFolder sweep_folder_state(const SweepRun& run, const SweepResolver& resolve
 std::optional<std::filesystem::path> sweep_resume_checkpoint(const SweepRun& run) {
   std::optional<std::filesystem::path> newest;
   std::filesystem::file_time_type newest_time{};
-  for (const char* name : {"interrupted.ckpt", "checkpoint.ckpt"}) {
+  for (const std::string_view name : {run_files::interrupted_checkpoint, run_files::periodic_checkpoint}) {
     const std::filesystem::path f = run.dir / name;
     std::error_code ec;
     const auto t = std::filesystem::last_write_time(f, ec);
