@@ -17,21 +17,24 @@ struct Overloaded : F... {
 template <class... F>
 Overloaded(F...) -> Overloaded<F...>;
 
-bool in_cross_section(const DiscColumn& d, double x, double y) {
-  // The predicate is hypot(Δx, Δy) < R. Away from the rim s² = Δx² + Δy² decides it (s² and
-  // hypot are both within a few ulp, the margin is 1e-9 R²); hypot itself only at the rim.
-  const double dx = x - d.x, dy = y - d.y;
-  const double s2 = dx * dx + dy * dy, r2 = d.radius * d.radius;
+/// hypot(Δx, Δy) < R, the membership of discs and rings. Away from the rim s² = Δx² + Δy² decides
+/// it (s² and hypot are both within a few ulp, the margin is 1e-9 R²); hypot itself only at the
+/// rim, where it costs most of a lattice point's work otherwise.
+bool within_radius(double dx, double dy, double radius) {
+  const double s2 = dx * dx + dy * dy, r2 = radius * radius;
   if (s2 < r2 * (1.0 - 1e-9)) return true;
   if (s2 > r2 * (1.0 + 1e-9)) return false;
-  return std::hypot(dx, dy) < d.radius;
+  return std::hypot(dx, dy) < radius;
 }
+
+bool in_cross_section(const DiscColumn& d, double x, double y) { return within_radius(x - d.x, y - d.y, d.radius); }
 bool in_cross_section(const RectangleColumn& r, double x, double y) {
   return x >= r.x_lo && x < r.x_hi && y >= r.y_lo && y < r.y_hi;
 }
 bool in_cross_section(const AnnularColumn& a, double x, double y) {
-  const double rho = std::hypot(x - a.axis.x, y - a.axis.y);
-  if (!(rho >= a.inner_radius && rho < a.outer_radius)) return false;
+  // inner ≤ ρ < outer, ρ = hypot(Δx, Δy)
+  const double dx = x - a.axis.x, dy = y - a.axis.y;
+  if (within_radius(dx, dy, a.inner_radius) || !within_radius(dx, dy, a.outer_radius)) return false;
   if (a.theta_width >= 360.0) return true;
   const double theta = std::atan2(y - a.axis.y, x - a.axis.x) * 180.0 / std::numbers::pi;
   double offset = std::fmod(theta - a.theta_from, 360.0);

@@ -116,30 +116,34 @@ TEST(verificationMeasurement, RegionAreasAndMembership) {
   EXPECT_FALSE(contains(annular_ring({0, 0}, 0.0, 1.0), Vec3{1.0, 0.0, 0.0}));
 }
 
-// A disc column's membership is hypot(Δx, Δy) < R; it is decided from Δx² + Δy² away from the rim
-// and by hypot only within 1e-9 R² of it. Points on the rim and up to 2 ulp of R inside or outside
-// it, at every angle, and at random must give hypot's answer.
-TEST(verificationMeasurement, DiscMembershipIsHypotsAtTheRimAndEverywhere) {
+// Disc and ring membership is hypot(Δx, Δy) against the radii, decided from Δx² + Δy² away from a
+// rim and by hypot only within 1e-9 R² of it. Points on each rim and up to 2 ulp of it inside or
+// outside, at every angle, and at random must give hypot's answer.
+TEST(verificationMeasurement, DiscAndRingMembershipIsHypotsAtTheRimAndEverywhere) {
   Random rng(11);
   for (const double radius : {3e-3, 1.0, 7.5e4}) {
-    const DiscColumn disc{0.25 * radius, -0.5 * radius, radius};
+    const double cx = 0.25 * radius, cy = -0.5 * radius;
+    const DiscColumn disc{cx, cy, radius};
+    const AnnularColumn ring = annular_ring({cx, cy}, 0.5 * radius, radius);
     int rim_points = 0, inside = 0;
     for (int k = 0; k < 20000; ++k) {
       const double theta = 2.0 * pi * rng.uniform();
-      double rho = radius;
+      const double rim = k % 3 == 0 ? 0.5 * radius : radius;  // the ring's inner rim, or both outer ones
+      double rho = rim;
       if (k % 2 == 0) {
-        const int ulps = static_cast<int>(rng.uniform() * 5.0) - 2;  // −2 … 2 ulp of R
+        const int ulps = static_cast<int>(rng.uniform() * 5.0) - 2;  // −2 … 2 ulp of the rim
         for (int m = std::abs(ulps); m > 0; --m) rho = std::nextafter(rho, ulps < 0 ? 0.0 : 2.0 * radius);
       } else {
-        rho = radius * (1.0 + 1e-8 * (2.0 * rng.uniform() - 1.0)) * (k % 4 == 1 ? 1.0 : 2.0 * rng.uniform());
+        rho = rim * (1.0 + 1e-8 * (2.0 * rng.uniform() - 1.0)) * (k % 4 == 1 ? 1.0 : 2.0 * rng.uniform());
       }
-      const Vec3 x{disc.x + rho * std::cos(theta), disc.y + rho * std::sin(theta), 0.0};
-      const bool expected = std::hypot(x.x - disc.x, x.y - disc.y) < radius;
-      ASSERT_EQ(contains(disc, x), expected) << "R " << radius << ", point at " << rho / radius << " R";
-      rim_points += std::abs(rho - radius) < 1e-8 * radius;
-      inside += expected;
+      const Vec3 x{cx + rho * std::cos(theta), cy + rho * std::sin(theta), 0.0};
+      const double h = std::hypot(x.x - cx, x.y - cy);
+      ASSERT_EQ(contains(disc, x), h < radius) << "R " << radius << ", point at " << rho / radius << " R";
+      ASSERT_EQ(contains(ring, x), h >= 0.5 * radius && h < radius) << "R " << radius << ", point at " << rho / radius << " R";
+      rim_points += std::abs(rho - rim) < 1e-8 * rim;
+      inside += h < radius;
     }
-    EXPECT_GT(rim_points, 10000);  // the rim's neighbourhood was sampled, on both sides
+    EXPECT_GT(rim_points, 10000);  // the rims' neighbourhood was sampled, on both sides
     EXPECT_GT(inside, 1000);
     EXPECT_LT(inside, 19000);
   }
