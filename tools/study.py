@@ -282,12 +282,16 @@ class Study:
         log = (step.folder / "stderr.log") if step.kind == "run" else (self.out / "steps" / "sweep.stderr.log")
         log.parent.mkdir(parents=True, exist_ok=True)
         start = time.monotonic()
+        finished_before = self.sweep_finished(runs) if step.kind == "sweep" else 0
+        interval = self.args.progress_interval
         with open(log, "a") as err:
             self.child = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=err, start_new_session=True)
             while True:
                 try:
-                    rc = self.child.wait()
+                    rc = self.child.wait(timeout=interval if interval > 0 else None)
                     break
+                except subprocess.TimeoutExpired:
+                    print(self.progress_line(step, runs, time.monotonic() - start, finished_before), flush=True)
                 except InterruptedError:
                     continue
         self.child = None
@@ -309,6 +313,31 @@ class Study:
         else:
             print(f"study: {step.name}: finished in {seconds:.0f} s", flush=True)
         return rc
+
+    def sweep_finished(self, runs):
+        """How many of the sweep's runs are finished and current (as `complete` counts them)."""
+        done = 0
+        for folder, argv in runs.items():
+            key = None if folder.parent.name == "genesis" else "breakout"
+            if self.run_complete(folder, key, ["specimen.ckpt"] if key is None else []) and self.current(None, argv):
+                done += 1
+        return done
+
+    def progress_line(self, step, runs, elapsed, finished_before):
+        """A line for a step still running after --progress-interval: a run's stages finished so far (its
+        timing.json), or the sweep's runs finished and an ETA at this invocation's rate."""
+        if step.kind == "sweep":
+            done = self.sweep_finished(runs)
+            here, left = done - finished_before, len(runs) - done
+            eta = duration(elapsed / here * left) if here > 0 else "? (no run finished yet in this invocation)"
+            return (f"study: {step.name}: {done} of {len(runs)} runs finished ({here} in this invocation), "
+                    f"{duration(elapsed)} elapsed, ETA {eta}")
+        try:
+            stages = [t["name"] for t in json.loads((step.folder / "timing.json").read_text())]
+        except (OSError, ValueError, KeyError, TypeError):
+            stages = []
+        after = f"stages finished: {len(stages)}, the last {stages[-1]}" if stages else "no stage finished yet"
+        return f"study: {step.name}: running, {duration(elapsed)} elapsed, {after}"
 
     @staticmethod
     def write_case_record(step, rec):
@@ -334,6 +363,14 @@ class Study:
 
 
 # --- reading the runs ------------------------------------------------------------------------------------------
+
+
+def duration(seconds):
+    """`1 h 05 min`, `12 min`, `40 s`."""
+    seconds = int(round(seconds))
+    if seconds >= 3600:
+        return f"{seconds // 3600} h {seconds % 3600 // 60:02d} min"
+    return f"{seconds // 60} min" if seconds >= 60 else f"{seconds} s"
 
 
 def num(v, d=1):
@@ -918,6 +955,8 @@ def main():
                     help="threads of each run; the sweep runs as many cases at a time, one thread each")
     ap.add_argument("--steps", help="run only these steps (comma-separated); the report covers all")
     ap.add_argument("--report-only", action="store_true", help="run nothing, write the report from the folders")
+    ap.add_argument("--progress-interval", type=float, default=600, metavar="SECONDS",
+                    help="print a progress line for a step still running after every SECONDS (0: none)")
     args = ap.parse_args()
     study = Study(args)
     study.out.mkdir(parents=True, exist_ok=True)

@@ -3,7 +3,8 @@
 
   check_study.py resume DEMBREAK WORK_DIR
       The orchestrator's resume logic on its quick triaxial step alone (--steps triaxial, one thread):
-      a finished step is skipped; one whose summary.json is corrupt runs again, afresh; a study
+      progress lines while the step runs (--progress-interval 1); a finished step is skipped; one
+      whose summary.json is corrupt runs again, afresh; a study
       stopped by SIGINT inside that run stops with 130, the run leaves interrupted.ckpt, and the same
       command resumes the run from it to the first run's summary.json, byte for byte.
   check_study.py quick DEMBREAK WORK_DIR [THREADS]
@@ -42,9 +43,13 @@ def resume(dembreak, work):
     out = work / "study"
     args = ("--steps", "triaxial", "--threads", "1")
     run = out / "triaxial"
-    first = study(dembreak, out, *args)
+    first = study(dembreak, out, *args, "--progress-interval", "1")
     expect(first.returncode == 0 and (run / "triaxial.png").is_file(),
            f"the triaxial step runs and draws its figure (exit {first.returncode})")
+    progress = re.findall(r"^study: triaxial: running, .* elapsed, (?:no stage finished yet|stages finished: \d+, "
+                          r"the last \S+)$", first.stdout, re.M)
+    expect(len(progress) >= 1 and first.stdout.index(progress[0]) < first.stdout.index("triaxial: finished"),
+           f"a step that runs past --progress-interval prints progress lines while it runs ({len(progress)})")
     straight = (run / "summary.json").read_bytes()
     again = study(dembreak, out, *args)
     expect(again.returncode == 0 and "triaxial: done before" in again.stdout and
