@@ -221,14 +221,16 @@ class Study:
         if not table.is_file() or not all((self.sweep_dir / f).is_file() for f in step.figures):
             return False
         for folder, argv in runs.items():
-            kind = folder.parent.name
-            key = None if kind == "genesis" else "breakout"
-            files = ["specimen.ckpt"] if key is None else []
-            if not (self.current(step, argv) and self.run_complete(folder, key, files)):
+            if not self.sweep_run_finished(folder, argv):
                 return False
-            if kind == "cases" and (folder / "summary.json").stat().st_mtime > table.stat().st_mtime:
+            if folder.parent.name == "cases" and (folder / "summary.json").stat().st_mtime > table.stat().st_mtime:
                 return False
         return True
+
+    def sweep_run_finished(self, folder, argv):
+        """A run of the sweep finished and current: its summary (with `breakout`, or a specimen for a genesis)."""
+        key = None if folder.parent.name == "genesis" else "breakout"
+        return self.current(None, argv) and self.run_complete(folder, key, ["specimen.ckpt"] if key is None else [])
 
     # --- running ---------------------------------------------------------------------------------------------
 
@@ -315,13 +317,8 @@ class Study:
         return rc
 
     def sweep_finished(self, runs):
-        """How many of the sweep's runs are finished and current (as `complete` counts them)."""
-        done = 0
-        for folder, argv in runs.items():
-            key = None if folder.parent.name == "genesis" else "breakout"
-            if self.run_complete(folder, key, ["specimen.ckpt"] if key is None else []) and self.current(None, argv):
-                done += 1
-        return done
+        """How many of the sweep's runs are finished and current."""
+        return sum(self.sweep_run_finished(folder, argv) for folder, argv in runs.items())
 
     def progress_line(self, step, runs, elapsed, finished_before):
         """A line for a step still running after --progress-interval: a run's stages finished so far (its
