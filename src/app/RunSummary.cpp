@@ -13,6 +13,7 @@
 #include "app/ParameterReference.h"
 #include "app/Provenance.h"
 #include "io/AtomicFile.h"
+#include "io/RunFiles.h"
 #include "specimen/SizeDistribution.h"
 #include "specimen/SpecimenMetrics.h"
 
@@ -245,8 +246,8 @@ void write_size_curve(const std::filesystem::path& path, const Simulation& sim, 
 nlohmann::json write_run_summary(const Scenario& sc, const std::filesystem::path& out_dir,
                                  const nlohmann::json& stages) {
   const Simulation& sim = sc.prototype;
-  write_crack_log(out_dir / "cracks.csv", sim);
-  write_crushing_log(out_dir / "crushing.csv", sim);
+  write_crack_log(out_dir / run_files::crack_log, sim);
+  write_crushing_log(out_dir / run_files::crushing_log, sim);
 
   nlohmann::json walls = nlohmann::json::object();
   for (std::size_t w = 0; w < sim.walls.size(); ++w) {

@@ -199,7 +199,7 @@ nlohmann::json run_scenario(Scenario& sc, const RunOptions& options) {
     write_file_atomically(options.out_dir / "timing.json", timing.dump(2) + "\n");
     stages.push_back(std::move(report));
     // After every stage, so that a later `figure` stage plots the specimen as it is then.
-    write_size_curve(options.out_dir / "psd.csv", sim, stages);
+    write_size_curve(options.out_dir / run_files::size_curve, sim, stages);
   }
   history.commit();
   return write_run_summary(sc, options.out_dir, stages);

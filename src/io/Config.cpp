@@ -235,13 +235,11 @@ std::string Config::run_file_name(std::string_view key, std::optional<std::strin
 
 std::string Config::output_name(std::string_view key, std::optional<std::string> fallback) {
   const std::string name = run_file_name(key, std::move(fallback));
-  // The logs every run writes (stage/DamageEvents.cpp, the crushing log, the specimen's psd.csv).
-  static constexpr std::string_view logs[] = {"cracks.csv", "crushing.csv", "psd.csv"};
   const std::string normal = std::filesystem::path(name).lexically_normal().string();
-  const bool reserved = std::find(run_files::outputs.begin(), run_files::outputs.end(), normal) != run_files::outputs.end() ||
-                        std::find(std::begin(logs), std::end(logs), normal) != std::end(logs) ||
-                        normal == run_files::periodic_checkpoint || normal == run_files::interrupted_checkpoint ||
-                        normal == run_files::failed_checkpoint;
+  const bool reserved = std::find(run_files::outputs.begin(), run_files::outputs.end(), normal) !=
+                            run_files::outputs.end() ||
+                        normal == run_files::crack_log || normal == run_files::crushing_log ||
+                        normal == run_files::size_curve || run_files::is_checkpoint(normal);
   if (reserved) fail(key, fmt::format("'{}' is a file the run writes itself; choose another name", name));
   return name;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // The files a run writes into its --out folder under fixed names: read by the command line (what
-// --overwrite removes), the scenario parser (output names a scenario may not take), the stages that
-// write checkpoints and the sweep (which checkpoint a stopped run resumes from).
+// --overwrite removes), the scenario parser (output names a scenario may not take), the writers of
+// the logs and checkpoints, and the sweep (which checkpoint a stopped run resumes from).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -15,6 +15,10 @@ namespace dembreak::run_files {
 /// The run's own outputs, whose presence marks a folder as holding an earlier run.
 inline constexpr std::array<std::string_view, 5> outputs = {"summary.json", "history.csv", "history.csv.part",
                                                             "timing.json", "scenario.resolved.toml"};
+/// The logs every run writes beside them: the bond breaks, the crushing events, the grain-size curve.
+inline constexpr std::string_view crack_log = "cracks.csv";
+inline constexpr std::string_view crushing_log = "crushing.csv";
+inline constexpr std::string_view size_curve = "psd.csv";
 inline constexpr std::string_view periodic_checkpoint = "checkpoint.ckpt";    ///< output.checkpoint_interval
 inline constexpr std::string_view interrupted_checkpoint = "interrupted.ckpt";  ///< SIGINT or SIGTERM
 inline constexpr std::string_view failed_checkpoint = "failed.ckpt";          ///< a simulation failure

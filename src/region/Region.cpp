@@ -36,7 +36,7 @@ bool in_cross_section(const AnnularColumn& a, double x, double y) {
   const double dx = x - a.axis.x, dy = y - a.axis.y;
   if (within_radius(dx, dy, a.inner_radius) || !within_radius(dx, dy, a.outer_radius)) return false;
   if (a.theta_width >= 360.0) return true;
-  const double theta = std::atan2(y - a.axis.y, x - a.axis.x) * 180.0 / std::numbers::pi;
+  const double theta = std::atan2(dy, dx) * 180.0 / std::numbers::pi;
   double offset = std::fmod(theta - a.theta_from, 360.0);
   if (offset < 0.0) offset += 360.0;
   return offset < a.theta_width;

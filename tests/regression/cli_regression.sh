@@ -634,7 +634,8 @@ check "a value outside the hard range of its description is refused with the key
 for bad in "stages.drilled.file=../x.ckpt" "stages.drilled.file=/tmp/x.ckpt" "stages.final.directory=../vtk" \
            "stages.fig6.output=../x.png" "stages.drilled.file=summary.json" "stages.breakout.report_file=sub/../../x.json" \
            "output.vtk_directory=../vtk" "output.vtk_collection=/tmp/series.pvd" "stages.drilled.file=." \
-           "stages.fig6.input=../breakout.json" "stages.fig6.input=" "stages.fig6.input= breakout.json"; do
+           "stages.fig6.input=../breakout.json" "stages.fig6.input=" "stages.fig6.input= breakout.json" \
+           "stages.drilled.file=cracks.csv" "stages.drilled.file=checkpoint-0000040000-drill.ckpt"; do
   validate escape "$QUICK_BREAKOUT" --set "$bad"
   check "an output name, or a figure's input, that leaves --out, takes a run file or is blank is refused: --set $bad (exit $RC)" \
     bash -c '[[ $0 -eq 2 ]] && grep -Eq "(absolute path|leaves the run|a file the run writes itself|folder itself|must not be empty|starts or ends with a blank)" "$1"' "$RC" "$VERR"

@@ -139,7 +139,8 @@ TEST(verificationMeasurement, DiscAndRingMembershipIsHypotsAtTheRimAndEverywhere
       const Vec3 x{cx + rho * std::cos(theta), cy + rho * std::sin(theta), 0.0};
       const double h = std::hypot(x.x - cx, x.y - cy);
       ASSERT_EQ(contains(disc, x), h < radius) << "R " << radius << ", point at " << rho / radius << " R";
-      ASSERT_EQ(contains(ring, x), h >= 0.5 * radius && h < radius) << "R " << radius << ", point at " << rho / radius << " R";
+      ASSERT_EQ(contains(ring, x), h >= 0.5 * radius && h < radius)
+          << "R " << radius << ", point at " << rho / radius << " R";
       rim_points += std::abs(rho - rim) < 1e-8 * rim;
       inside += h < radius;
     }
