@@ -284,8 +284,8 @@ class Study:
         log = (step.folder / "stderr.log") if step.kind == "run" else (self.out / "steps" / "sweep.stderr.log")
         log.parent.mkdir(parents=True, exist_ok=True)
         start = time.monotonic()
-        finished_before = self.sweep_finished(runs) if step.kind == "sweep" else 0
         interval = self.args.progress_interval
+        finished_before = self.sweep_finished(runs) if step.kind == "sweep" and interval > 0 else 0
         with open(log, "a") as err:
             self.child = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=err, start_new_session=True)
             while True:
