@@ -262,23 +262,30 @@ def main():
         def radius_label(k):
             return f"a = {k[0]:g} mm, slab {k[1]:g} mm"
 
-        fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.5))
-        hole_colours = {}
-        plot_series(a1, cases, lambda r: r["a_mm"], lambda r: r["lr"], by_ratio, ratio_label, hole_colours)
-        no_band_marks(a1, rows, lambda r: r["a_mm"], listed)
-        a1.set_xlabel("hole radius a [mm]")
-        a1.set_ylabel("breakout length L/r")
-        y_from(a1, -0.3)
-        a1.grid(alpha=0.3)
-        a1.legend(fontsize=7)
-        hole_colours = {}
-        plot_series(a2, cases, lambda r: r["W_over_2a"], lambda r: r["lr"], by_radius, radius_label, hole_colours)
-        no_band_marks(a2, rows, lambda r: r["W_over_2a"], listed)
-        a2.set_xlabel("specimen width over hole diameter W/(2a)")
-        y_from(a2, -0.3)
-        a2.grid(alpha=0.3)
-        a2.legend(fontsize=7, loc="best")
-        fig.suptitle("breakout length against the hole radius and the specimen width", fontsize=10)
+        # A variable gets its panels where some series has two or more of its values: a sweep of
+        # the hole at a fixed W/(2a) has no W/(2a) axis to plot against, and the converse.
+        def swept(series_key, value):
+            values = {}
+            for g in cases:
+                values.setdefault(series_key(g), set()).add(value(g))
+            return any(len(v) > 1 for v in values.values())
+
+        both = ((lambda r: r["a_mm"], "hole radius a [mm]", by_ratio, ratio_label, lambda g: by_radius(g)[0]),
+                (lambda r: r["W_over_2a"], "specimen width over hole diameter W/(2a)", by_radius, radius_label,
+                 lambda g: by_ratio(g)[0]))
+        variables = [v for v in both if swept(v[2], v[4])] or [both[0]]
+        against = ("the hole radius and the specimen width" if len(variables) == 2
+                   else f"the {variables[0][1].split(' [')[0]}")
+        fig, axes = plt.subplots(1, len(variables), figsize=(5.5 * len(variables) + 0.5, 4.5), squeeze=False)
+        for ax, (x, xlabel, key, label, _) in zip(axes[0], variables):
+            plot_series(ax, cases, x, lambda r: r["lr"], key, label, {})
+            no_band_marks(ax, rows, x, listed)
+            ax.set_xlabel(xlabel)
+            y_from(ax, -0.3)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7, loc="best")
+        axes[0][0].set_ylabel("breakout length L/r")
+        fig.suptitle(f"breakout length against {against}", fontsize=10)
         fig.tight_layout(rect=(0, footer(fig, [r["case"] for r in rows if not r["found"]]), 1, 1))
         path = os.path.join(folder, "lr_vs_hole_radius.png")
         fig.savefig(path, dpi=150)
@@ -287,13 +294,11 @@ def main():
 
         # The other metrics against the same two variables: does the damage follow the hole's size
         # in grains (a) or the walls' distance in hole radii (W/(2a))?
-        fig, axes = plt.subplots(2, 3, figsize=(12, 7))
+        fig, axes = plt.subplots(len(variables), 3, figsize=(12, 3.5 * len(variables)), squeeze=False)
         metrics = ((lambda r: r["bonds"], "bonds broken after P"),
                    (lambda r: number(r["crushed_total"]), "grains crushed after P"),
                    (lambda r: r["width_mm"], "band width [mm] (bands only)"))
-        variables = ((lambda r: r["a_mm"], "hole radius a [mm]", by_ratio, ratio_label),
-                     (lambda r: r["W_over_2a"], "specimen width over hole diameter W/(2a)", by_radius, radius_label))
-        for i, (x, xlabel, key, label) in enumerate(variables):
+        for i, (x, xlabel, key, label, _) in enumerate(variables):
             for j, (y, ylabel) in enumerate(metrics):
                 ax = axes[i][j]
                 plot_series(ax, cases, x, y, key, label, {})
@@ -303,7 +308,7 @@ def main():
                 ax.grid(alpha=0.3)
                 if j == 0:
                     ax.legend(fontsize=7, loc="best")
-        fig.suptitle("damage against the hole radius and the specimen width (mean and spread over seeds)", fontsize=10)
+        fig.suptitle(f"damage against {against} (mean and spread over seeds)", fontsize=10)
         fig.tight_layout()
         path = os.path.join(folder, "metrics_vs_hole.png")
         fig.savefig(path, dpi=150)

@@ -16,6 +16,8 @@ Steps, each into its own folder under DIR (default out/study, out/study-quick):
   base-control, base  Figs. 6–7: the sweep's base case 50/30/20 MPa, seed 2024, and its control run,
                       run by the sweep's own commands into the sweep's folders, so the sweep reuses them
   sweep      Figs. 8–10  `dembreak sweep` of examples/castlegate-sweep.toml (quick: examples/quick-sweep.toml)
+  hole-sweep          the laboratory trends of the hole's size: `dembreak sweep` of
+                      examples/castlegate-hole-sweep.toml (quick: examples/quick-hole-sweep.toml)
 
 A step whose folder holds its run finished (summary.json complete, its figures present, and the
 scenario.resolved.toml its command resolves to now) is skipped; a run stopped part-way resumes from
@@ -46,17 +48,19 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 SCENARIOS = ROOT / "tests" / "regression" / "scenarios"
 SWEEP_FIGURES = ["lr_vs_stress_ratio.png", "bonds_vs_stress_difference.png", "crushed_vs_mean_stress.png",
                  "width_vs_stress.png"]
+HOLE_SWEEP_FIGURES = ["lr_vs_hole_radius.png", "metrics_vs_hole.png"]
 BREAKOUT_FIGURES = ["breakout_section.png", "bond_density.png", "delta_porosity.png", "history.png"]
 
 
 class Step:
-    """One `dembreak run` (kind "run") or the `dembreak sweep` (kind "sweep") of the study."""
+    """One `dembreak run` (kind "run") or one `dembreak sweep` (kind "sweep", with its runs {folder: argv})."""
 
-    def __init__(self, name, folder, argv, figures=(), summary_key=None, files=(), figure_of=""):
+    def __init__(self, name, folder, argv, figures=(), summary_key=None, files=(), figure_of="", runs=None):
         self.name, self.folder, self.argv = name, pathlib.Path(folder), list(argv)
         self.kind = "sweep" if argv[1] == "sweep" else "run"
         self.figures, self.summary_key, self.files = list(figures), summary_key, list(files)
         self.figure_of = figure_of
+        self.runs = runs or {}
 
 
 def run_command(dembreak, scenario, out, threads, sets=()):
@@ -90,20 +94,23 @@ class Study:
         self.numbers = tomllib.loads((ROOT / "tools" / "study_numbers.toml").read_text())
         self.sweep_file = ROOT / "examples" / ("quick-sweep.toml" if self.quick else "castlegate-sweep.toml")
         self.sweep_dir = self.out / "sweep"
+        self.hole_sweep_file = ROOT / "examples" / ("quick-hole-sweep.toml" if self.quick else
+                                                    "castlegate-hole-sweep.toml")
+        self.hole_sweep_dir = self.out / "hole-sweep"
         self.child = None
         self.stop_signal = None
         self.resolved_cache = {}
 
     # --- the steps -------------------------------------------------------------------------------------------
 
-    def sweep_commands(self):
-        """The sweep's runs, as `dembreak sweep --print-commands` gives them (absolute paths, --threads of
+    def sweep_commands(self, sweep_file, sweep_dir, threads):
+        """A sweep's runs, as `dembreak sweep --print-commands` gives them (absolute paths, --threads of
         --threads-per-job): {folder: argv}."""
-        proc = subprocess.run([self.dembreak, "sweep", str(self.sweep_file), "--out", str(self.sweep_dir),
-                               "--threads-per-job", str(self.args.threads), "--print-commands"],
+        proc = subprocess.run([self.dembreak, "sweep", str(sweep_file), "--out", str(sweep_dir),
+                               "--threads-per-job", str(threads), "--print-commands"],
                               capture_output=True, text=True)
         if proc.returncode != 0:
-            sys.exit(f"study: dembreak sweep --print-commands failed:\n{proc.stderr}")
+            sys.exit(f"study: dembreak sweep {sweep_file.name} --print-commands failed:\n{proc.stderr}")
         runs = {}
         for line in proc.stdout.splitlines():
             if line.strip():
@@ -121,7 +128,7 @@ class Study:
 
     def steps(self):
         d, t, out = self.dembreak, self.args.threads, self.out
-        runs = self.sweep_commands()
+        runs = self.sweep_commands(self.sweep_file, self.sweep_dir, t)
         case = self.base_case_folder(runs)
         control = pathlib.Path(set_value(runs[case], "stages.breakout.control"))
         specimen = set_value(runs[case], "specimen")
@@ -167,7 +174,12 @@ class Study:
         steps.append(Step("sweep", self.sweep_dir,
                           [d, "sweep", str(self.sweep_file), "--out", str(self.sweep_dir), "--jobs", str(jobs),
                            "--threads-per-job", "1", "--quiet"],
-                          ["figures/" + f for f in SWEEP_FIGURES], figure_of="Figs. 8–10"))
+                          ["figures/" + f for f in SWEEP_FIGURES], figure_of="Figs. 8–10", runs=runs))
+        steps.append(Step("hole-sweep", self.hole_sweep_dir,
+                          [d, "sweep", str(self.hole_sweep_file), "--out", str(self.hole_sweep_dir), "--jobs",
+                           str(jobs), "--threads-per-job", "1", "--quiet"],
+                          ["figures/" + f for f in HOLE_SWEEP_FIGURES], figure_of="laboratory trends",
+                          runs=self.sweep_commands(self.hole_sweep_file, self.hole_sweep_dir, t)))
         return steps, runs
 
     # --- folder state ----------------------------------------------------------------------------------------
@@ -212,15 +224,15 @@ class Study:
             return False
         return all((pathlib.Path(folder) / f).is_file() for f in [*files, *figures])
 
-    def complete(self, step, runs):
+    def complete(self, step):
         if step.kind == "run":
             return self.current(step) and self.run_complete(step.folder, step.summary_key, step.files, step.figures)
-        # The sweep: every one of its runs current and finished, sweep.csv newer than their summaries,
+        # A sweep: every one of its runs current and finished, sweep.csv newer than their summaries,
         # and its figures.
-        table = self.sweep_dir / "sweep.csv"
-        if not table.is_file() or not all((self.sweep_dir / f).is_file() for f in step.figures):
+        table = step.folder / "sweep.csv"
+        if not table.is_file() or not all((step.folder / f).is_file() for f in step.figures):
             return False
-        for folder, argv in runs.items():
+        for folder, argv in step.runs.items():
             if not self.sweep_run_finished(folder, argv):
                 return False
             if folder.parent.name == "cases" and (folder / "summary.json").stat().st_mtime > table.stat().st_mtime:
@@ -252,8 +264,8 @@ class Study:
             except ProcessLookupError:
                 pass
 
-    def execute(self, step, runs):
-        if self.complete(step, runs):
+    def execute(self, step):
+        if self.complete(step):
             print(f"study: {step.name}: done before", flush=True)
             rec = self.record(step)
             rec["last"] = "done before"
@@ -281,11 +293,11 @@ class Study:
         if step.kind == "run" and how == "fresh":
             rec = {}
         print(f"study: {step.name}: running ({how}) into {step.folder}", flush=True)
-        log = (step.folder / "stderr.log") if step.kind == "run" else (self.out / "steps" / "sweep.stderr.log")
+        log = (step.folder / "stderr.log") if step.kind == "run" else (self.out / "steps" / f"{step.name}.stderr.log")
         log.parent.mkdir(parents=True, exist_ok=True)
         start = time.monotonic()
         interval = self.args.progress_interval
-        finished_before = self.sweep_finished(runs) if step.kind == "sweep" and interval > 0 else 0
+        finished_before = self.sweep_finished(step.runs) if step.kind == "sweep" and interval > 0 else 0
         with open(log, "a") as err:
             self.child = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=err, start_new_session=True)
             while True:
@@ -293,7 +305,7 @@ class Study:
                     rc = self.child.wait(timeout=interval if interval > 0 else None)
                     break
                 except subprocess.TimeoutExpired:
-                    print(self.progress_line(step, runs, time.monotonic() - start, finished_before), flush=True)
+                    print(self.progress_line(step, time.monotonic() - start, finished_before), flush=True)
                 except InterruptedError:
                     continue
         self.child = None
@@ -317,13 +329,14 @@ class Study:
         return rc
 
     def sweep_finished(self, runs):
-        """How many of the sweep's runs are finished and current."""
+        """How many of a sweep's runs are finished and current."""
         return sum(self.sweep_run_finished(folder, argv) for folder, argv in runs.items())
 
-    def progress_line(self, step, runs, elapsed, finished_before):
+    def progress_line(self, step, elapsed, finished_before):
         """A line for a step still running after --progress-interval: a run's stages finished so far (its
-        timing.json), or the sweep's runs finished and an ETA at this invocation's rate."""
+        timing.json), or a sweep's runs finished and an ETA at this invocation's rate."""
         if step.kind == "sweep":
+            runs = step.runs
             done = self.sweep_finished(runs)
             here, left = done - finished_before, len(runs) - done
             eta = duration(elapsed / here * left) if here > 0 else "? (no run finished yet in this invocation)"
@@ -436,6 +449,8 @@ class Report:
         self.n = study.numbers
         self.lines = []
         self.figdir = study.out / "figures"
+        self.sweep_groups = {}  # the far-field sweep's rows by (σH, σv, σh) in MPa
+        self.hole_groups = {}   # the hole sweep's rows by (a, W, H) in mm (H None where it is not swept)
 
     def w(self, *lines):
         self.lines.extend(lines)
@@ -497,6 +512,8 @@ class Report:
         self.risnes()
         self.base()
         self.sweep()
+        self.hole_sweep()
+        self.lab_trends()
         text = "\n".join(self.lines).rstrip() + "\n"
         p = s.out / "study-report.md"
         tmp = p.with_suffix(".tmp")
@@ -516,7 +533,7 @@ class Report:
             how = "; ".join(p["how"] + (f" (stopped, exit {p['exit_code']})" if p["exit_code"] else "")
                             for p in procs) or "–"
             total += secs or 0.0
-            done = self.s.complete(st, self.runs) if st.kind == "sweep" else self.s.run_complete(
+            done = self.s.complete(st) if st.kind == "sweep" else self.s.run_complete(
                 st.folder, st.summary_key, st.files, st.figures)
             rows.append([f"`{st.name}`", st.figure_of or "–", self.rel(st.folder),
                          "finished" if done else "**missing**", how, f"{len(procs)}",
@@ -742,6 +759,7 @@ class Report:
             trend = (f"{'falls' if slope < 0 else 'does not fall'}: {ys[0]:,.0f} /m in the first bin, "
                      f"{ys[-1]:,.0f} /m in the last; slope {slope * 1e3:,.0f} /m per m")
         found = o.get("band_found")
+        widths = found and bool(o.get("width_stations"))  # a band too short for a station has no width
         # The y walls (σh) from the axis midway between them (the breakout stage's default axis).
         ys = [w["position_m"][1] for name, w in summ["walls"].items() if name in ("ymin", "ymax")]
         wall_r = (max(ys) - min(ys)) / 2 / o["analysis"]["hole_radius_m"] if len(ys) == 2 else float("nan")
@@ -755,9 +773,9 @@ class Report:
             ["length L from the hole centre (mm)", f"{b['length_mm']:g}", num(o["length_m"] * 1e3) if found else "–"],
             ["L/r", f"{b['length_over_radius']}", num(o["length_over_radius"], 2) if found else "–"],
             ["width, mean ± sd of the stations (mm)", f"{b['width_mm']:g} ± {b['width_spread_mm']:g}",
-             f"{o['width_mean_m'] * 1e3:.1f} ± {o['width_sd_m'] * 1e3:.1f}" if found else "–"],
+             f"{o['width_mean_m'] * 1e3:.1f} ± {o['width_sd_m'] * 1e3:.1f}" if widths else "–"],
             ["width in mean grain diameters", f"{b['width_mm'] / (d_study * 1e3):.1f} (d̄ = {d_study * 1e3:.2f} mm)",
-             f"{o['width_mean_m'] / d_mean:.1f} (d̄ = {d_mean * 1e3:.2f} mm)" if found else "–"],
+             f"{o['width_mean_m'] / d_mean:.1f} (d̄ = {d_mean * 1e3:.2f} mm)" if widths else "–"],
             ["bonds broken after P, tension + shear", f"{b['broken_bonds']}",
              f"{o['broken_bonds_tension'] + o['broken_bonds_shear']} ({o['broken_bonds_tension']} + "
              f"{o['broken_bonds_shear']})"],
@@ -830,6 +848,7 @@ class Report:
         groups = {}
         for r in rows:
             groups.setdefault(key(r), []).append(r)
+        self.sweep_groups = groups
 
         def vals(g, col, scale=1.0, band_only=False):
             out = []
@@ -855,8 +874,7 @@ class Report:
                           f"{sum(r['band_found'] == 'true' for r in g)}/{len(g)}", mean_sd(lr(g), 2),
                           f"{statistics.mean(walls):.1f}; {cut}",
                           mean_sd(vals(g, "width_mean_m", 1e3, True), 1),
-                          mean_sd([float(r["width_mean_m"]) / dd for r, dd in zip(g, d) if r["band_found"] == "true"],
-                                  1),
+                          mean_sd([band_width(r) / dd for r, dd in zip(g, d) if band_width(r) is not None], 1),
                           mean_sd(bonds, 0), mean_sd(vals(g, "crushed_total"), 0),
                           mean_sd(vals(g, "crushed_in_band", 1.0, True), 0), mean_sd(vals(g, "orientation_deg"), 0),
                           mean_sd(vals(g, "wall_clock_s", 1 / 60), 1)])
@@ -868,8 +886,12 @@ class Report:
                "distance to the lateral walls along σh is cut by them: its length says no more than that it "
                "reached them (the study's walls lie at 7.2 r). The study's Fig. 8 cases and base case "
                "form fracture-like bands along σh; it gives their numbers only for the base case (Figs. 6–7).", "")
+        self.resumed_runs(self.runs)
+        self.trends(groups, lr)
+
+    def resumed_runs(self, runs):
         resumed = []
-        for folder in self.runs:
+        for folder in runs:
             try:
                 case = json.loads((folder / "case.json").read_text())
             except (OSError, ValueError):
@@ -878,7 +900,6 @@ class Report:
                 resumed.append(f"`{self.rel(folder)}` ({case['resumed']}×, from {case.get('resumed_from', '?')})")
         if resumed:
             self.w("Runs of the sweep resumed from a checkpoint after an interruption: " + ", ".join(resumed) + ".", "")
-        self.trends(groups, lr)
 
     def trends(self, groups, lr):
         t = self.n["trends"]
@@ -923,7 +944,7 @@ class Report:
             seq = ", ".join(f"{x(k):.1f} → {y[k]:,.0f}" for k in order)
             rows.append([text, f"({xl} → count) {seq}; Spearman ρ = {num(rho, 2)}",
                          "–" if rho is None else ("holds" if rho > 0.8 else "partly" if rho > 0 else "does not hold")])
-        widths = [float(r["width_mean_m"]) * 1e3 for g in groups.values() for r in g if r["band_found"] == "true"]
+        widths = [band_width(r) * 1e3 for g in groups.values() for r in g if band_width(r) is not None]
         if widths:
             inside = sum(5 <= w <= 9 for w in widths)
             rows.append([t["width_constant"], f"{min(widths):.1f}–{max(widths):.1f} mm over {len(widths)} bands; "
@@ -935,6 +956,143 @@ class Report:
         self.table(["the study", "ours (case means)", ""], rows)
         self.w("\"Holds\" for the L/r lines: strictly monotonic on every line with two or more cases; for the counts: "
                "Spearman ρ of the case means above 0.8 (\"partly\": above 0).", "")
+
+    # The hole sweep and the laboratory trends -------------------------------------------------------------------
+
+    def hole_sweep(self):
+        self.w("## The hole's size: the laboratory trends", "")
+        self.w(f"`dembreak sweep {self.s.hole_sweep_file.relative_to(ROOT)}`: the base case's far field with the "
+               "hole radius a at a fixed ratio W/(2a) of the slab's width to the hole's diameter, and the walls' "
+               "distance W/(2a) at a fixed a; every specimen size its own genesis, every case its own control run. "
+               "Laboratory drilling (Haimson and Kovacich 2003 on Berea; Haimson and Lee 2004 on Mansfield) finds "
+               "longer breakouts in larger holes and a nearly constant width.", "")
+        rows = read_csv(self.s.hole_sweep_dir / "sweep.csv")
+        if not rows:
+            self.missing("hole-sweep")
+            return
+        for name, cap in zip(HOLE_SWEEP_FIGURES, ["L/r against the hole radius a and against W/(2a)",
+                                                   "bonds broken, grains crushed and band width against a and W/(2a)"]):
+            self.figure("hole-sweep", "figures/" + name, cap)
+        groups = {}
+        for r in rows:
+            groups.setdefault(hole_key(r), []).append(r)
+        self.hole_groups = groups
+        table = []
+        for k in sorted(groups, key=lambda k: (k[2] or 0, k[1] / (2 * k[0]), k[0])):
+            g = groups[k]
+            d = [float(r["mean_grain_diameter_m"]) for r in g]
+            bonds = [float(r["broken_bonds_tension"]) + float(r["broken_bonds_shear"]) for r in g]
+            table.append([f"{k[0]:g}", f"{k[1]:g}" + (f" × {k[2]:g}" if k[2] else ""), f"{k[1] / (2 * k[0]):.1f}",
+                          f"{k[0] * 1e-3 / statistics.mean(d):.1f}", ", ".join(r["seed"] for r in g),
+                          f"{sum(r['band_found'] == 'true' for r in g)}/{len(g)}",
+                          mean_sd(band_length_mm(g), 1), mean_sd(band_depth_mm(g), 1),
+                          mean_sd(band_lr(g), 2),
+                          mean_sd([band_width(r) * 1e3 for r in g if band_width(r) is not None], 1),
+                          mean_sd([band_width(r) / dd for r, dd in zip(g, d) if band_width(r) is not None], 1),
+                          mean_sd(bonds, 0), mean_sd([float(r["crushed_total"]) for r in g], 0),
+                          mean_sd([float(r["wall_clock_s"]) / 60 for r in g], 1)])
+        self.table(["a (mm)", "W (× H) (mm)", "W/(2a)", "a/d̄", "seeds", "bands", "L (mm)", "L − a (mm)", "L/r",
+                    "width (mm)", "width (d̄)", "bonds broken", "crushed after P", "wall-clock (min)"], table)
+        self.w("Mean ± standard deviation over the seeds; L is measured from the hole's centre and L − a from its "
+               "wall, a seed without a band counting as L = a (L/r = 0 in the L/r column, as in the figures).", "")
+        self.resumed_runs(self.s.hole_sweep_dir.glob("*/*"))
+
+    def lab_trends(self):
+        t = self.n["lab_trends"]
+        rows = []
+        # Length against σH − σh on each (σv, σh) line of the far-field sweep: L (from the wall) linear in it.
+        parts, holds = [], []
+        lines = {}
+        for k, g in self.sweep_groups.items():
+            lines.setdefault((k[1], k[2]), []).append((k[0] - k[2], statistics.mean(band_depth_mm(g))))
+        for (sv, sh), pts in sorted(lines.items(), key=lambda x: x[0][1]):
+            pts.sort()
+            if len(pts) < 2:
+                continue
+            rising = all(b[1] > a[1] for a, b in zip(pts, pts[1:]))
+            fit = linear_fit(pts) if len(pts) >= 3 else None
+            holds.append(rising and (fit is None or fit[2] >= 0.9))
+            text = f"σh = {sh:g}: " + ", ".join(f"{x:g} → {y:.1f} mm" for x, y in pts)
+            if fit:
+                text += (f" (slope {fit[0]:.2f} mm/MPa, L − a = 0 at σH − σh = {num(fit[3], 0)} MPa, "
+                         f"r = {fit[2]:.2f})")
+            parts.append(text)
+        rows.append([t["length_with_difference"], "; ".join(parts) or "–", verdict(holds)])
+        # Larger holes at a fixed W/(2a) (and slab thickness): a longer breakout beyond the wall.
+        parts, holds = [], []
+        series = {}
+        for k, g in self.hole_groups.items():
+            series.setdefault((round(k[1] / (2 * k[0]), 1), k[2]), []).append(
+                (k[0], statistics.mean(band_depth_mm(g)), statistics.mean(band_lr(g))))
+        for (ratio, h), pts in sorted(series.items(), key=lambda x: (x[0][1] or 0, x[0][0])):
+            pts.sort()
+            if len(pts) < 2:
+                continue
+            holds.append(all(b[1] > a[1] for a, b in zip(pts, pts[1:])))
+            parts.append(f"W/(2a) = {ratio:g}" + (f", H = {h:g} mm" if h else "") + ": " +
+                         ", ".join(f"a {a:g} → L − a {y:.1f} mm (L/r {lr:.2f})" for a, y, lr in pts))
+        rows.append([t["longer_with_larger_hole"], "; ".join(parts) or "–", verdict(holds)])
+        # The width over every band of both sweeps, in mm and in mean grain diameters.
+        bands = [(band_width(r) * 1e3, band_width(r) / float(r["mean_grain_diameter_m"]))
+                 for groups in (self.sweep_groups, self.hole_groups) for g in groups.values() for r in g
+                 if band_width(r) is not None]
+        if len(bands) >= 2:
+            mm, dd = [b[0] for b in bands], [b[1] for b in bands]
+            cv = statistics.stdev(dd) / statistics.mean(dd)
+            rows.append([t["width_constant"], f"{len(bands)} bands: {statistics.mean(mm):.1f} ± "
+                         f"{statistics.stdev(mm):.1f} mm ({min(mm):.1f}–{max(mm):.1f}), {statistics.mean(dd):.1f} ± "
+                         f"{statistics.stdev(dd):.1f} d̄; coefficient of variation {cv:.2f}",
+                         "holds" if cv <= 0.2 else ("partly" if cv <= 0.4 else "does not hold")])
+        else:
+            rows.append([t["width_constant"], f"{len(bands)} band(s)", "– (too few bands)"])
+        self.w("### The laboratory trends, measured", "")
+        self.table(["laboratory", "ours (case means)", ""], rows)
+        self.w("\"Holds\" for the lengths: L − a strictly increasing on every line (or series) with two or more "
+               "cases, and for σH − σh with three or more a linear fit with Pearson r ≥ 0.9; for the width: a "
+               "coefficient of variation of the bands' widths in grain diameters of at most 0.2 (\"partly\": "
+               "0.4). A seed without a band counts as L = a.", "")
+
+
+def hole_key(r):
+    """(a, W, H) in mm of a hole-sweep row; H None where the sweep does not set it."""
+    h = r.get("H_mm", "")
+    return float(r["a_mm"]), float(r["W_mm"]), float(h) if h not in ("", None) else None
+
+
+def band_lr(g):
+    """L/r of each seed, a seed without a band as 0 (as in the figures)."""
+    return [float(r["length_over_radius"]) if r["band_found"] == "true" else 0.0 for r in g]
+
+
+def band_length_mm(g):
+    """L from the hole's centre of each seed in mm, a seed without a band as L = a."""
+    return [(float(r["length_m"]) if r["band_found"] == "true" else float(r["hole_radius_m"])) * 1e3 for r in g]
+
+
+def band_width(r):
+    """The mean width in m of a row's band, None without a band or where it is too short for a width station."""
+    w = r["width_mean_m"]
+    return float(w) if r["band_found"] == "true" and w not in ("", "nan") else None
+
+
+def band_depth_mm(g):
+    """L − a of each seed in mm (the band's reach beyond the hole's wall), a seed without a band as 0."""
+    return [(float(r["length_m"]) - float(r["hole_radius_m"])) * 1e3 if r["band_found"] == "true" else 0.0
+            for r in g]
+
+
+def linear_fit(pts):
+    """Least squares y = s x + c of [(x, y)]: (s, c, Pearson r, the x where y = 0 or None)."""
+    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+    mx, my = statistics.mean(xs), statistics.mean(ys)
+    sxx = sum((x - mx) ** 2 for x in xs)
+    syy = sum((y - my) ** 2 for y in ys)
+    sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys))
+    if sxx == 0 or syy == 0:
+        return None
+    slope = sxy / sxx
+    c = my - slope * mx
+    return slope, c, sxy / math.sqrt(sxx * syy), (-c / slope if slope != 0 else None)
 
 
 def verdict(holds):
@@ -978,7 +1136,7 @@ def main():
                 print(f"study: {step.name}: cannot be resolved yet (an earlier step's output is missing); skipped",
                       flush=True)
                 continue
-            rc = study.execute(step, runs)
+            rc = study.execute(step)
             if rc != 0 and study.stop_signal is None:
                 failed.append(step.name)
     report = Report(study, steps, runs, time.monotonic() - start).write()

@@ -9,7 +9,8 @@
       command resumes the run from it to the first run's summary.json, byte for byte.
   check_study.py quick DEMBREAK WORK_DIR [THREADS]
       The quick study end to end (THREADS, default 2) (label `study`): every step finished, the report says it is at the
-      quick scale, every figure it shows is there, and a second invocation runs nothing."""
+      quick scale, every figure it shows is there, the hole sweep's three cases and the three laboratory trends are
+      in it, and a second invocation runs nothing."""
 import json
 import os
 import pathlib
@@ -89,8 +90,12 @@ def quick(dembreak, work, threads="2"):
     report = (out / "study-report.md").read_text()
     expect("QUICK SCALE" in report and "**missing**" not in report, "the report says the quick scale; no step missing")
     figures = re.findall(r"\]\((figures/[^)]+\.png)\)", report)
-    expect(len(figures) >= 12 and all((out / f).is_file() for f in figures),
+    expect(len(figures) >= 14 and all((out / f).is_file() for f in figures),
            f"every one of the report's {len(figures)} figures is there")
+    holes = (out / "hole-sweep" / "sweep.csv").read_text().strip().splitlines()
+    expect(len(holes) == 4, f"the hole sweep's table has its 3 cases ({len(holes) - 1})")
+    lab = report.split("### The laboratory trends, measured", 1)[-1].split("\n\n")[1].splitlines()
+    expect(len(lab) == 5 and all(row.count("|") == 4 for row in lab), "the three laboratory trends are measured")
     again = study(dembreak, out, "--threads", threads)
     expect(again.returncode == 0 and "running" not in again.stdout, "a second invocation runs nothing")
 
