@@ -45,7 +45,7 @@ demo: build-demo
 # The whole study (tools/study.py; README, "The whole study"): every figure of the study regenerated
 # and OUT/study-report.md, each figure beside the study's numbers and ours. Resumable: the same command
 # continues an interrupted study. SCALE=quick (or `make study-quick`) runs the quick scenarios into
-# out/study-quick, about 7 minutes on 2 cores; the full scale takes hours.
+# out/study-quick, 7–9 minutes on 2 cores; the full scale takes hours.
 SCALE ?= full
 STUDY_THREADS ?= $(JOBS)
 study: build-demo
