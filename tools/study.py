@@ -180,7 +180,7 @@ class Study:
                            str(jobs), "--threads-per-job", "1", "--quiet"],
                           ["figures/" + f for f in HOLE_SWEEP_FIGURES], figure_of="laboratory trends",
                           runs=self.sweep_commands(self.hole_sweep_file, self.hole_sweep_dir, t)))
-        return steps, runs
+        return steps
 
     # --- folder state ----------------------------------------------------------------------------------------
 
@@ -444,8 +444,8 @@ def spearman(xs, ys):
 
 
 class Report:
-    def __init__(self, study, steps, runs, elapsed):
-        self.s, self.steps, self.runs, self.elapsed = study, {st.name: st for st in steps}, runs, elapsed
+    def __init__(self, study, steps, elapsed):
+        self.s, self.steps, self.elapsed = study, {st.name: st for st in steps}, elapsed
         self.n = study.numbers
         self.lines = []
         self.figdir = study.out / "figures"
@@ -858,9 +858,6 @@ class Report:
                 out.append(float(r[col]) * scale if r[col] not in ("", "nan") else None)
             return out
 
-        def lr(g):  # a seed without a band counts as L/r = 0, as in the figures
-            return [float(r["length_over_radius"]) if r["band_found"] == "true" else 0.0 for r in g]
-
         table = []
         for k in sorted(groups):
             g = groups[k]
@@ -871,7 +868,7 @@ class Report:
             walls = [float(r["specimen_size_y_m"]) / 2 / float(r["hole_radius_m"]) for r in g]
             cut = sum(r["band_found"] == "true" and float(r["length_over_radius"]) >= 0.9 * w for r, w in zip(g, walls))
             table.append([labels.get(k, ""), f"{k[0]:g}/{k[1]:g}/{k[2]:g}", ", ".join(r["seed"] for r in g),
-                          f"{sum(r['band_found'] == 'true' for r in g)}/{len(g)}", mean_sd(lr(g), 2),
+                          f"{sum(r['band_found'] == 'true' for r in g)}/{len(g)}", mean_sd(band_lr(g), 2),
                           f"{statistics.mean(walls):.1f}; {cut}",
                           mean_sd(vals(g, "width_mean_m", 1e3, True), 1),
                           mean_sd([band_width(r) / dd for r, dd in zip(g, d) if band_width(r) is not None], 1),
@@ -886,8 +883,8 @@ class Report:
                "distance to the lateral walls along σh is cut by them: its length says no more than that it "
                "reached them (the study's walls lie at 7.2 r). The study's Fig. 8 cases and base case "
                "form fracture-like bands along σh; it gives their numbers only for the base case (Figs. 6–7).", "")
-        self.resumed_runs(self.runs)
-        self.trends(groups, lr)
+        self.resumed_runs(self.steps["sweep"].runs)
+        self.trends(groups)
 
     def resumed_runs(self, runs):
         resumed = []
@@ -901,9 +898,9 @@ class Report:
         if resumed:
             self.w("Runs of the sweep resumed from a checkpoint after an interruption: " + ", ".join(resumed) + ".", "")
 
-    def trends(self, groups, lr):
+    def trends(self, groups):
         t = self.n["trends"]
-        mean = {k: statistics.mean(lr(g)) for k, g in groups.items()}
+        mean = {k: statistics.mean(band_lr(g)) for k, g in groups.items()}
         rows = []
         # L/r against σH on each (σv, σh) line.
         lines = {}
@@ -995,7 +992,7 @@ class Report:
                     "width (mm)", "width (d̄)", "bonds broken", "crushed after P", "wall-clock (min)"], table)
         self.w("Mean ± standard deviation over the seeds; L is measured from the hole's centre and L − a from its "
                "wall, a seed without a band counting as L = a (L/r = 0 in the L/r column, as in the figures).", "")
-        self.resumed_runs(self.s.hole_sweep_dir.glob("*/*"))
+        self.resumed_runs(self.steps["hole-sweep"].runs)
 
     def lab_trends(self):
         t = self.n["lab_trends"]
@@ -1082,17 +1079,15 @@ def band_depth_mm(g):
 
 
 def linear_fit(pts):
-    """Least squares y = s x + c of [(x, y)]: (s, c, Pearson r, the x where y = 0 or None)."""
+    """Least squares y = s x + c of [(x, y)]: (s, c, Pearson r, the x where y = 0 or None); None where x or y
+    is constant."""
     xs, ys = [p[0] for p in pts], [p[1] for p in pts]
-    mx, my = statistics.mean(xs), statistics.mean(ys)
-    sxx = sum((x - mx) ** 2 for x in xs)
-    syy = sum((y - my) ** 2 for y in ys)
-    sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys))
-    if sxx == 0 or syy == 0:
+    try:
+        slope, c = statistics.linear_regression(xs, ys)
+        r = statistics.correlation(xs, ys)
+    except statistics.StatisticsError:
         return None
-    slope = sxy / sxx
-    c = my - slope * mx
-    return slope, c, sxy / math.sqrt(sxx * syy), (-c / slope if slope != 0 else None)
+    return slope, c, r, (-c / slope if slope != 0 else None)
 
 
 def verdict(holds):
@@ -1115,7 +1110,7 @@ def main():
     args = ap.parse_args()
     study = Study(args)
     study.out.mkdir(parents=True, exist_ok=True)
-    steps, runs = study.steps()
+    steps = study.steps()
     names = [s.name for s in steps]
     only = args.steps.split(",") if args.steps else names
     unknown = [n for n in only if n not in names]
@@ -1139,7 +1134,7 @@ def main():
             rc = study.execute(step)
             if rc != 0 and study.stop_signal is None:
                 failed.append(step.name)
-    report = Report(study, steps, runs, time.monotonic() - start).write()
+    report = Report(study, steps, time.monotonic() - start).write()
     print(f"study: report {report}", flush=True)
     if study.stop_signal is not None:
         print(f"study: stopped by signal {study.stop_signal}; the same command continues", flush=True)
